@@ -1,1 +1,12 @@
-//! missions
+//! UATV missions and the `uatv` program: calibration, the Table 6 comparison, the analytic
+//! model commands, reports and plots.
+
+pub mod calibration;
+pub mod commands;
+pub mod error;
+pub mod fit;
+pub mod plot;
+pub mod table2;
+pub mod table6;
+
+pub use error::CliError;

@@ -23,6 +23,10 @@ pub struct ShoeThrust {
     pub t5: f64,
     /// T = T1 + T2 + T3 + T4 + T5 (eq 18), N.
     pub thrust_n: f64,
+    /// Vertical load the eq 1 and eq 2 pressures would carry, b[(l − d)p + d·p₂], N. The paper's
+    /// model does not impose vertical equilibrium; when this far exceeds the applied load the
+    /// grouser-base pressure p₂ (and so T2) is larger than the load can produce.
+    pub equilibrium_load_n: f64,
 }
 
 /// Shear on the grouser side faces from Boussinesq strip-load stresses,
@@ -72,5 +76,6 @@ pub fn shoe_thrust(soil: &Soil, shoe: &TrackGeometry, load_n: f64, slip: f64) ->
         t3_t4,
         t5,
         thrust_n: t1 + t2 + t3_t4 + t5,
+        equilibrium_load_n: b * (plate * p + d * p2),
     }
 }

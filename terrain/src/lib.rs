@@ -11,6 +11,7 @@
 
 pub mod bekker;
 pub mod constraints;
+pub mod dem;
 pub mod earth_pressure;
 pub mod error;
 pub mod geometry;

@@ -1,0 +1,96 @@
+//! `uatv calibrate`: fit the soil to Table 6 and write the beach-sand preset.
+
+use std::path::PathBuf;
+
+use clap::Args;
+
+use super::{print_json, write_file};
+use crate::calibration::{CalibrationFile, Targets};
+use crate::error::CliError;
+use crate::fit::{self, Objective, PARAMETERS};
+
+/// Flags of `uatv calibrate`.
+#[derive(Debug, Args)]
+pub struct CalibrateArgs {
+    /// Target file; default: the built-in `assets/calibration/table6-targets.toml`.
+    #[arg(long)]
+    targets: Option<PathBuf>,
+    /// Number of Nelder–Mead starting points (Halton sequence).
+    #[arg(long, default_value_t = 48)]
+    starts: usize,
+    /// Where to write the fitted soil.
+    #[arg(long, default_value = "assets/soils/beach-sand.toml")]
+    soil_out: PathBuf,
+    /// Where to write the calibration (grouser base, operating slip, fit summary).
+    #[arg(long, default_value = "assets/calibration/beach-sand.toml")]
+    calibration_out: PathBuf,
+    /// What to minimise over the tolerance-normalised residuals.
+    #[arg(long, value_enum, default_value = "minimax")]
+    objective: Objective,
+    /// Fit and report only; write nothing.
+    #[arg(long)]
+    dry_run: bool,
+    /// Print the fit as JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Runs `uatv calibrate`.
+pub fn run(args: &CalibrateArgs) -> Result<(), CliError> {
+    let targets = match &args.targets {
+        Some(p) => Targets::load(p)?,
+        None => Targets::builtin()?,
+    };
+    let fit = fit::calibrate(&targets, args.starts, args.objective)?;
+    if !args.dry_run {
+        let header = "# Written by `uatv calibrate` (bounded least-squares fit to the paper's Table 6).\n\
+                      # Do not edit by hand: change assets/calibration/table6-targets.toml and re-run.\n";
+        let soil_text = toml::to_string(&fit.soil).map_err(|e| CliError::Usage(e.to_string()))?;
+        let soil_name = fit.soil.name.clone();
+        let cal = CalibrationFile {
+            soil: soil_name,
+            grouser_base_m: fit.grouser_base_m,
+            operating_slip: fit.operating_slip,
+            fit: Some(fit.summary()),
+        };
+        let cal_text = toml::to_string(&cal).map_err(|e| CliError::Usage(e.to_string()))?;
+        write_file(&args.soil_out, &format!("{header}{soil_text}"))?;
+        write_file(&args.calibration_out, &format!("{header}{cal_text}"))?;
+    }
+    if args.json {
+        return print_json(&fit);
+    }
+    let s = &fit.soil;
+    let values = [
+        s.cohesion_pa,
+        s.friction_angle_deg,
+        s.shear_modulus_k_m,
+        s.kc,
+        s.kphi,
+        s.n,
+        fit.grouser_base_m,
+        fit.operating_slip,
+    ];
+    println!(
+        "calibration ({:?}) from {} starts: sum of squared normalised residuals {:.4}, largest |residual|/tolerance {:.3}",
+        fit.objective, fit.starts, fit.cost, fit.max_normalised_residual
+    );
+    for (name, v) in PARAMETERS.iter().zip(values) {
+        let flag = if fit.at_bounds.iter().any(|b| b == name) { "  (at bound)" } else { "" };
+        println!("  {name:<20} {v:>14.6}{flag}");
+    }
+    println!("  residual                            value   /tolerance");
+    for (name, r) in &fit.residuals {
+        let n = fit.normalised_residuals[name];
+        let ok = if n.abs() <= 1.0 { "ok" } else { "MISSES" };
+        println!("  {name:<30} {r:>+10.3} {n:>+10.3}  {ok}");
+    }
+    if !args.dry_run {
+        println!(
+            "wrote {} and {}; rebuild to make them the built-in default",
+            args.soil_out.display(),
+            args.calibration_out.display()
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,93 @@
+//! The `uatv` subcommands.
+
+use std::path::{Path, PathBuf};
+
+use clap::{Args, Parser, Subcommand};
+use terrain::Soil;
+
+use crate::calibration::Calibration;
+use crate::error::CliError;
+
+pub mod calibrate;
+pub mod dp_curve;
+pub mod model;
+pub mod shoe;
+pub mod table6;
+
+/// UATV terrain-mission simulator.
+#[derive(Debug, Parser)]
+#[command(name = "uatv", version, about)]
+pub struct Cli {
+    /// What to run.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Table 6 side by side: the paper and the analytic model.
+    Table6(table6::Table6Args),
+    /// Full single-track breakdown (eqs 19–28) for one design, soil and slip.
+    Model(model::ModelArgs),
+    /// Soil thrust of one track shoe (eqs 8–18); `--table2` runs the paper's Table 2 matrix.
+    Shoe(shoe::ShoeArgs),
+    /// Fit the unknown soil parameters, grouser base and operating slip to Table 6.
+    Calibrate(calibrate::CalibrateArgs),
+    /// Drawbar pull against slip for pre, mid and post (CSV, PNG, SVG).
+    DpCurve(dp_curve::DpCurveArgs),
+}
+
+/// Runs one parsed command line.
+pub fn run(cli: Cli) -> Result<(), CliError> {
+    match cli.command {
+        Command::Table6(a) => table6::run(&a),
+        Command::Model(a) => model::run(&a),
+        Command::Shoe(a) => shoe::run(&a),
+        Command::Calibrate(a) => calibrate::run(&a),
+        Command::DpCurve(a) => dp_curve::run(&a),
+    }
+}
+
+/// Soil and calibration selection shared by the model commands.
+#[derive(Debug, Clone, Args)]
+pub struct SoilArgs {
+    /// Soil preset (beach-sand, dry-sand, lete-sand, sandy-loam, clay) or a soil TOML file;
+    /// default: the calibrated beach sand.
+    #[arg(long)]
+    pub soil: Option<String>,
+    /// Calibration file (soil, grouser base, operating slip); default: the built-in one.
+    #[arg(long)]
+    pub calibration: Option<PathBuf>,
+}
+
+impl SoilArgs {
+    /// The calibration, with the soil replaced when `--soil` is given.
+    pub fn resolve(&self) -> Result<Calibration, CliError> {
+        let mut cal = match &self.calibration {
+            Some(p) => Calibration::load(p)?,
+            None => Calibration::builtin()?,
+        };
+        if let Some(s) = &self.soil {
+            cal.soil = Soil::resolve(s)?;
+        }
+        Ok(cal)
+    }
+}
+
+/// Prints `value` as pretty JSON on stdout.
+pub fn print_json<T: serde::Serialize>(value: &T) -> Result<(), CliError> {
+    let text = serde_json::to_string_pretty(value).map_err(|e| CliError::Usage(e.to_string()))?;
+    println!("{text}");
+    Ok(())
+}
+
+/// Creates `dir` (and parents).
+pub fn create_dir(dir: &Path) -> Result<(), CliError> {
+    std::fs::create_dir_all(dir).map_err(|e| CliError::io(dir, e))
+}
+
+/// Writes `text` to `path`.
+pub fn write_file(path: &Path, text: &str) -> Result<(), CliError> {
+    std::fs::write(path, text).map_err(|e| CliError::io(path, e))
+}

@@ -1,0 +1,233 @@
+//! `uatv shoe`: single-shoe soil thrust (eqs 8–18) and the paper's Table 2 matrix.
+
+use clap::Args;
+use serde::Serialize;
+use terrain::grouser::{self, ShoeThrust};
+use terrain::{Soil, TrackGeometry};
+
+use super::{SoilArgs, print_json};
+use crate::error::CliError;
+use crate::table2::{self, Table2Row};
+
+/// Flags of `uatv shoe`.
+#[derive(Debug, Args)]
+pub struct ShoeArgs {
+    /// Shoe width b, mm.
+    #[arg(long, default_value_t = table2::SHOE_WIDTH_MM)]
+    width_mm: f64,
+    /// Grouser height h, mm.
+    #[arg(long, default_value_t = 15.0)]
+    grouser_height_mm: f64,
+    /// Shoe pitch = grouser spacing l, mm.
+    #[arg(long, default_value_t = 100.0)]
+    spacing_mm: f64,
+    /// V-shaped angle α, degrees (0 = straight grouser).
+    #[arg(long, default_value_t = 0.0)]
+    v_angle_deg: f64,
+    /// Grouser base length d, mm; default: the calibrated value.
+    #[arg(long)]
+    grouser_base_mm: Option<f64>,
+    /// Vertical load on the shoe, N.
+    #[arg(long, conflicts_with = "pressure_kpa")]
+    load_n: Option<f64>,
+    /// Vertical load as base pressure, kPa (load = p·b·l).
+    #[arg(long)]
+    pressure_kpa: Option<f64>,
+    /// Slip i: shear displacement j = i·x along the shoe. 1.0 (default) is a shoe dragged
+    /// over undisturbed soil, the soil-bin test.
+    #[arg(long, default_value_t = 1.0)]
+    slip: f64,
+    #[command(flatten)]
+    soil: SoilArgs,
+    /// Run the paper's Table 2 matrix instead of one shoe.
+    #[arg(long)]
+    table2: bool,
+    /// Print JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+/// T1..T5 of one shoe.
+#[derive(Debug, Serialize)]
+pub struct Terms {
+    /// T1, N.
+    pub t1: f64,
+    /// T2, N.
+    pub t2: f64,
+    /// T3 + T4, N.
+    pub t3_t4: f64,
+    /// T5, N.
+    pub t5: f64,
+}
+
+#[derive(Debug, Serialize)]
+struct ShoeReport {
+    thrust_n: f64,
+    terms: Terms,
+    pressure_pa: f64,
+    sinkage_m: f64,
+    load_n: f64,
+    slip: f64,
+    geometry: TrackGeometry,
+    soil: String,
+}
+
+#[derive(Debug, Serialize)]
+struct Table2Report {
+    soil: String,
+    slip: f64,
+    shoe_width_mm: f64,
+    grouser_base_mm: f64,
+    rows: Vec<Table2Result>,
+}
+
+#[derive(Debug, Serialize)]
+struct Table2Result {
+    #[serde(flatten)]
+    row: Table2Row,
+    model_thrust_n: f64,
+    terms: Terms,
+}
+
+fn terms(t: &ShoeThrust) -> Terms {
+    Terms {
+        t1: t.t1,
+        t2: t.t2,
+        t3_t4: t.t3_t4,
+        t5: t.t5,
+    }
+}
+
+/// Analytic thrust of one Table 2 row for a shoe of width `width_mm` and base `base_mm`.
+pub fn table2_thrust(
+    soil: &Soil,
+    row: &Table2Row,
+    width_mm: f64,
+    base_mm: f64,
+    slip: f64,
+) -> Result<ShoeThrust, CliError> {
+    let shoe = TrackGeometry::from_mm_deg(
+        width_mm,
+        row.grouser_spacing_mm,
+        row.grouser_height_mm,
+        row.grouser_spacing_mm,
+        row.v_angle_deg,
+        base_mm,
+    )?;
+    Ok(grouser::shoe_thrust(soil, &shoe, row.load_n, slip))
+}
+
+fn check_slip(slip: f64) -> Result<(), CliError> {
+    terrain::error::check_range("shoe", "slip", slip, 0.0, 1.0, "")?;
+    Ok(())
+}
+
+/// Runs `uatv shoe`.
+pub fn run(args: &ShoeArgs) -> Result<(), CliError> {
+    let cal = args.soil.resolve()?;
+    check_slip(args.slip)?;
+    let mut base_mm = args.grouser_base_mm.unwrap_or(cal.grouser_base_m * 1e3);
+    if args.table2 {
+        if args.grouser_base_mm.is_none() {
+            let fits = table2::largest_grouser_base_mm();
+            if fits < base_mm {
+                eprintln!(
+                    "note: grouser base d limited from the calibrated {base_mm:.1} mm to {fits:.1} mm, \
+                     the largest whose V-grouser footprint d/cos α fits every Table 2 pitch"
+                );
+                base_mm = fits;
+            }
+        }
+        let rows = table2::ROWS
+            .iter()
+            .map(|row| {
+                let t = table2_thrust(&cal.soil, row, args.width_mm, base_mm, args.slip)?;
+                Ok(Table2Result {
+                    row: *row,
+                    model_thrust_n: t.thrust_n,
+                    terms: terms(&t),
+                })
+            })
+            .collect::<Result<Vec<_>, CliError>>()?;
+        let report = Table2Report {
+            soil: cal.soil.name().into(),
+            slip: args.slip,
+            shoe_width_mm: args.width_mm,
+            grouser_base_mm: base_mm,
+            rows,
+        };
+        if args.json {
+            return print_json(&report);
+        }
+        println!(
+            "Table 2 on {} (shoe width {} mm, d {:.1} mm, slip {})",
+            report.soil, args.width_mm, base_mm, args.slip
+        );
+        println!("  set              h/mm  V/deg  l/mm  load/N   T1/N    T2/N  T3+T4/N   T5/N  thrust/N");
+        for r in &report.rows {
+            println!(
+                "  {:<16} {:>4} {:>6} {:>5} {:>7} {:>7.1} {:>7.1} {:>7.1} {:>7.1} {:>8.1}",
+                r.row.set,
+                r.row.grouser_height_mm,
+                r.row.v_angle_deg,
+                r.row.grouser_spacing_mm,
+                r.row.load_n,
+                r.terms.t1,
+                r.terms.t2,
+                r.terms.t3_t4,
+                r.terms.t5,
+                r.model_thrust_n
+            );
+        }
+        return Ok(());
+    }
+    let shoe = TrackGeometry::from_mm_deg(
+        args.width_mm,
+        args.spacing_mm,
+        args.grouser_height_mm,
+        args.spacing_mm,
+        args.v_angle_deg,
+        base_mm,
+    )?;
+    let load_n = match (args.load_n, args.pressure_kpa) {
+        (Some(w), _) => w,
+        (None, Some(p)) => p * 1e3 * shoe.contact_area(),
+        (None, None) => 1000.0,
+    };
+    terrain::error::check_range("shoe", "load_n", load_n, 0.0, 1e7, "N")?;
+    let t = grouser::shoe_thrust(&cal.soil, &shoe, load_n, args.slip);
+    let report = ShoeReport {
+        thrust_n: t.thrust_n,
+        terms: terms(&t),
+        pressure_pa: t.pressure_pa,
+        sinkage_m: t.sinkage_m,
+        load_n,
+        slip: args.slip,
+        geometry: shoe,
+        soil: cal.soil.name().into(),
+    };
+    if args.json {
+        return print_json(&report);
+    }
+    println!(
+        "shoe b {} mm, l {} mm, h {} mm, V {}°, d {:.1} mm, load {:.0} N on {} at slip {}",
+        args.width_mm,
+        args.spacing_mm,
+        args.grouser_height_mm,
+        args.v_angle_deg,
+        base_mm,
+        load_n,
+        report.soil,
+        args.slip
+    );
+    for (name, v) in [
+        ("T1 shoe base (eq 8)", t.t1),
+        ("T2 grouser base (eq 9)", t.t2),
+        ("T3+T4 sides (eq 13)", t.t3_t4),
+        ("T5 passive (eq 17)", t.t5),
+        ("T soil thrust (eq 18)", t.thrust_n),
+    ] {
+        println!("  {name:<24} {v:>10.2} N");
+    }
+    Ok(())
+}

@@ -1,0 +1,196 @@
+//! The soil bin: a box of settled sand, its bulk density and a virtual angle-of-repose test.
+
+use serde::Serialize;
+
+use super::body::{RigidBody, Shape};
+use super::params::Interaction;
+use super::vec3::V3;
+use super::world::{DemParams, DemWorld};
+use crate::error::{ParamError, check_range};
+
+/// Solid fraction assumed when sizing the fill, dimensionless (Table 1: 1638/2670 = 0.61).
+const FILL_SOLID_FRACTION: f64 = 0.62;
+/// Extra sand generated above the target depth and struck off after settling, fraction.
+const OVERFILL: f64 = 0.15;
+/// Lattice spacing of the generated particles in largest diameters: loose enough that no
+/// two touch at the start.
+const LATTICE_PER_DIAMETER: f64 = 1.3;
+
+/// A soil bin to fill, SI units.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct BinSpec {
+    /// Inside length (x), m.
+    pub length_m: f64,
+    /// Inside width (y), m.
+    pub width_m: f64,
+    /// Depth of the struck-off bed (z), m.
+    pub depth_m: f64,
+    /// Mean particle radius, m (coarse-grained value).
+    pub radius_m: f64,
+    /// Half-width of the uniform radius distribution as a fraction of the mean, dimensionless.
+    /// A little polydispersity stops monodisperse spheres from crystallising on the floor.
+    pub radius_spread: f64,
+    /// Time allowed for the fall and for settling after the strike-off, each, s.
+    pub settle_s: f64,
+    /// Coulomb friction during deposition, dimensionless; Table 1's values are restored
+    /// after the strike-off. Lower deposition friction packs denser (Salot, Gotteland &
+    /// Villard, Granular Matter 11 (2009) 221), standing in for the compaction that brings real
+    /// sand to its in-situ density; rolling friction is off during deposition.
+    pub fill_friction: f64,
+    /// Seed of the deterministic generator of positions and radii.
+    pub seed: u64,
+}
+
+impl BinSpec {
+    /// Checks every field; the error names it and its allowed range.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        let o = "soil bin";
+        check_range(o, "radius_m", self.radius_m, 1e-4, 0.1, "m")?;
+        let min = 8.0 * self.radius_m;
+        check_range(o, "length_m", self.length_m, min, 20.0, "m (at least 4 diameters)")?;
+        check_range(o, "width_m", self.width_m, min, 20.0, "m (at least 4 diameters)")?;
+        check_range(o, "depth_m", self.depth_m, min, 5.0, "m (at least 4 diameters)")?;
+        check_range(o, "radius_spread", self.radius_spread, 0.0, 0.5, "")?;
+        check_range(o, "settle_s", self.settle_s, 0.0, 100.0, "s")?;
+        check_range(o, "fill_friction", self.fill_friction, 0.0, 10.0, "")?;
+        Ok(())
+    }
+
+    /// Smallest particle radius, m.
+    pub fn min_radius(&self) -> f64 {
+        self.radius_m * (1.0 - self.radius_spread)
+    }
+}
+
+/// SplitMix64 (Steele, Lea & Flood, OOPSLA 2014): a tiny, seedable, portable generator.
+#[derive(Debug, Clone)]
+struct SplitMix64(u64);
+
+impl SplitMix64 {
+    fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform in [−1, 1).
+    fn signed(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 * (2.0 / (1u64 << 53) as f64) - 1.0
+    }
+}
+
+/// A settled, struck-off soil bed in its bin.
+#[derive(Debug, Clone)]
+pub struct SoilBed {
+    /// The world: the particles and the bin walls (body 0).
+    pub world: DemWorld,
+    /// The bin.
+    pub spec: BinSpec,
+    /// Height of the bed surface (mean top of the highest particles), m.
+    pub surface_z: f64,
+}
+
+/// The bin walls: floor and four sides, sand-like elastic surfaces with the
+/// particle–particle coefficients (the paper does not describe its bin walls).
+fn walls(world: &DemWorld, spec: &BinSpec) -> Result<RigidBody, ParamError> {
+    let law = world.surface_law(Some(&world.params().material), &world.params().interaction)?;
+    let plane = |point: V3, normal: V3| Shape::Plane { point, normal };
+    let (l, w) = (spec.length_m, spec.width_m);
+    Ok(RigidBody::new(
+        V3::ZERO,
+        vec![
+            plane(V3::ZERO, V3::new(0.0, 0.0, 1.0)),
+            plane(V3::ZERO, V3::new(1.0, 0.0, 0.0)),
+            plane(V3::new(l, 0.0, 0.0), V3::new(-1.0, 0.0, 0.0)),
+            plane(V3::ZERO, V3::new(0.0, 1.0, 0.0)),
+            plane(V3::new(0.0, w, 0.0), V3::new(0.0, -1.0, 0.0)),
+        ],
+        law,
+    ))
+}
+
+/// Fills `spec`'s bin by settling under gravity: particles on a jittered loose lattice
+/// (15 % more sand than the target depth holds) fall and settle for `settle_s` with the
+/// deposition friction; those whose centre lies above the target depth are struck off, as a
+/// bin is levelled with a blade, `params`' coefficients are restored and the bed settles
+/// again for `settle_s`.
+pub fn fill(spec: &BinSpec, params: DemParams) -> Result<SoilBed, ParamError> {
+    spec.validate()?;
+    let deposition = Interaction {
+        static_friction: spec.fill_friction,
+        rolling_friction: 0.0,
+        ..params.interaction
+    };
+    let mut world = DemWorld::new(DemParams {
+        interaction: deposition,
+        ..params
+    })?;
+    let body = walls(&world, spec)?;
+    world.add_body(body);
+    let rmax = spec.radius_m * (1.0 + spec.radius_spread);
+    let a = 2.0 * rmax * LATTICE_PER_DIAMETER;
+    let nx = ((spec.length_m - 2.0 * rmax) / a).floor() as usize + 1;
+    let ny = ((spec.width_m - 2.0 * rmax) / a).floor() as usize + 1;
+    let mean_volume = 4.0 / 3.0 * std::f64::consts::PI * spec.radius_m.powi(3) * (1.0 + spec.radius_spread.powi(2));
+    let target = spec.length_m * spec.width_m * spec.depth_m * FILL_SOLID_FRACTION * (1.0 + OVERFILL);
+    let count = (target / mean_volume).ceil() as usize;
+    let mut rng = SplitMix64(spec.seed);
+    let jitter = 0.5 * (a - 2.0 * rmax);
+    for k in 0..count {
+        let (ix, iy, iz) = (k % nx, (k / nx) % ny, k / (nx * ny));
+        let pos = V3::new(
+            rmax + ix as f64 * a + jitter * rng.signed(),
+            rmax + iy as f64 * a + jitter * rng.signed(),
+            rmax + iz as f64 * a + jitter * rng.signed(),
+        );
+        let r = spec.radius_m * (1.0 + spec.radius_spread * rng.signed());
+        world.add_particle(pos, V3::ZERO, r)?;
+    }
+    let settle_steps = (spec.settle_s / world.dt()).ceil() as usize;
+    world.run(settle_steps);
+    let keep: Vec<bool> = world.particles.pos.iter().map(|p| p.z <= spec.depth_m).collect();
+    world.retain_particles(&keep);
+    world.set_interaction(params.interaction)?;
+    world.bodies[0] = walls(&world, spec)?;
+    world.run(settle_steps);
+    let surface_z = surface_height(&world);
+    Ok(SoilBed {
+        world,
+        spec: *spec,
+        surface_z,
+    })
+}
+
+/// Mean top (z + R) of the highest tenth of the particles, m: the level a blade would feel.
+fn surface_height(world: &DemWorld) -> f64 {
+    let p = &world.particles;
+    let mut tops: Vec<f64> = (0..p.len()).map(|i| p.pos[i].z + p.radius[i]).collect();
+    tops.sort_unstable_by(|a, b| b.total_cmp(a));
+    let n = (tops.len() / 10).max(1);
+    tops[..n].iter().sum::<f64>() / n as f64
+}
+
+/// Bulk density of the bed interior, kg/m³: particle mass with centres inside the box that
+/// keeps two mean diameters from the side walls and floor and two below the surface, over the box
+/// volume. Counting by centre is unbiased away from walls, where the packing is homogeneous;
+/// the wall layers are excluded because their loosening scales with d/L, which coarse
+/// graining enlarges, while the paper's bin is effectively wall-free at d/L ≈ 0.006.
+pub fn bulk_density(bed: &SoilBed) -> f64 {
+    let m = 4.0 * bed.spec.radius_m;
+    let lo = V3::new(m, m, m);
+    let hi = V3::new(bed.spec.length_m - m, bed.spec.width_m - m, bed.surface_z - m);
+    let p = &bed.world.particles;
+    let inside = |q: V3| q.x >= lo.x && q.x < hi.x && q.y >= lo.y && q.y < hi.y && q.z >= lo.z && q.z < hi.z;
+    let mass: f64 = (0..p.len()).filter(|&i| inside(p.pos[i])).map(|i| p.mass[i]).sum();
+    let e = hi - lo;
+    mass / (e.x * e.y * e.z)
+}
+
+/// Wall-inclusive bulk density, kg/m³: all sand over bin area × surface height, what a
+/// scale and a ruler give for the real bin.
+pub fn gross_bulk_density(bed: &SoilBed) -> f64 {
+    let mass: f64 = bed.world.particles.mass.iter().sum();
+    mass / (bed.spec.length_m * bed.spec.width_m * bed.surface_z)
+}

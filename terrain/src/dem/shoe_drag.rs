@@ -1,0 +1,243 @@
+//! The single-shoe drag test of the paper's §3.3: a track shoe with one straight or
+//! V-shaped grouser, loaded vertically, left to settle, accelerated to the shearing speed
+//! and dragged through the bin while the soil thrust (the horizontal force resisting the
+//! drag) is recorded.
+//!
+//! The rig, as in the paper's Fig. 16 soil bin: the shoe slides on a vertical rail (free
+//! to sink, no pitch, roll or sideways motion) under a dead load W — its mass is W/g, so
+//! the load's inertia is that of the counterweights — and a carriage prescribes its
+//! horizontal motion. The sinkage is integrated with semi-implicit Euler at the DEM step.
+
+use serde::Serialize;
+
+use super::bin::SoilBed;
+use super::body::{RigidBody, Shape};
+use super::params::Interaction;
+use super::vec3::{Rot3, V3};
+use crate::error::{ParamError, check_range};
+
+/// A track shoe with one grouser, SI units.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ShoeSpec {
+    /// Shoe width b (across the drag direction), m.
+    pub width_m: f64,
+    /// Grouser spacing l = shoe pitch (plate length along the drag), m.
+    pub spacing_m: f64,
+    /// Grouser height h below the plate, m.
+    pub grouser_height_m: f64,
+    /// V-shaped angle α of each rib from the transverse direction, rad (0 = straight).
+    pub v_angle_rad: f64,
+    /// Grouser thickness along the drag, m.
+    pub grouser_thickness_m: f64,
+    /// Plate thickness, m.
+    pub plate_thickness_m: f64,
+    /// Vertical load W (the dead weight), N.
+    pub load_n: f64,
+}
+
+impl ShoeSpec {
+    /// Checks every field; the error names it and its allowed range.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        let o = "track shoe";
+        check_range(o, "width_m", self.width_m, 1e-3, 5.0, "m")?;
+        check_range(o, "spacing_m", self.spacing_m, 1e-3, 2.0, "m")?;
+        check_range(o, "grouser_height_m", self.grouser_height_m, 0.0, 0.5, "m")?;
+        check_range(o, "v_angle_rad", self.v_angle_rad, 0.0, 80f64.to_radians(), "rad (0 ..= 80°)")?;
+        check_range(o, "grouser_thickness_m", self.grouser_thickness_m, 1e-4, 0.2, "m")?;
+        check_range(o, "plate_thickness_m", self.plate_thickness_m, 1e-4, 0.2, "m")?;
+        check_range(o, "load_n", self.load_n, 0.0, 1e6, "N")?;
+        Ok(())
+    }
+
+    /// Plate length along the drag, m: the pitch, or longer when a wide V reaches beyond it
+    /// (the ribs span (b/2)·tan α along the drag, more than a 90 mm pitch above ~33° on a
+    /// 280 mm shoe); the plate always carries the whole grouser.
+    pub fn plate_length(&self) -> f64 {
+        self.spacing_m
+            .max(0.5 * self.width_m * self.v_angle_rad.tan() + self.grouser_thickness_m)
+    }
+
+    /// The shoe's boxes in its frame: origin at the plate's bottom centre, x along the drag,
+    /// z up. A V's two ribs meet on the centre line and open towards +x, the drag
+    /// direction, so the soil they sweep is enclosed (paper §2.1, Fig. 3).
+    pub fn shapes(&self) -> Vec<Shape> {
+        let (b, h, t) = (self.width_m, self.grouser_height_m, self.grouser_thickness_m);
+        let mut shapes = vec![Shape::Box {
+            center: V3::new(0.0, 0.0, 0.5 * self.plate_thickness_m),
+            rot: Rot3::IDENTITY,
+            half: V3::new(0.5 * self.plate_length(), 0.5 * b, 0.5 * self.plate_thickness_m),
+        }];
+        if h > 0.0 {
+            let a = self.v_angle_rad;
+            if a == 0.0 {
+                shapes.push(Shape::Box {
+                    center: V3::new(0.0, 0.0, -0.5 * h),
+                    rot: Rot3::IDENTITY,
+                    half: V3::new(0.5 * t, 0.5 * b, 0.5 * h),
+                });
+            } else {
+                // Each rib spans half the width; its centre sits at y = ±b/4 and, with the
+                // apex at x = −(b/4)·tan α, at x = 0 so the V is centred on the plate.
+                for side in [-1.0, 1.0] {
+                    shapes.push(Shape::Box {
+                        center: V3::new(0.0, side * 0.25 * b, -0.5 * h),
+                        rot: Rot3::about_z(-side * a),
+                        half: V3::new(0.5 * t, 0.25 * b / a.cos(), 0.5 * h),
+                    });
+                }
+            }
+        }
+        shapes
+    }
+}
+
+/// The test's timeline and speed (paper §3.3), s and m/s.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Timeline {
+    /// Settling under load at rest, s (paper: 0–0.6 s).
+    pub settle_s: f64,
+    /// Linear acceleration to the drag speed, s (paper: 0.6–0.7 s).
+    pub accel_s: f64,
+    /// Drag speed, m/s (paper: 0.2 m/s).
+    pub speed_m_s: f64,
+    /// End of the test, s.
+    pub end_s: f64,
+    /// Start of the window whose mean thrust is the steady value, s (paper: from 1.4 s).
+    pub steady_from_s: f64,
+    /// Thrust sampling interval (each sample is the mean over it), s.
+    pub sample_s: f64,
+}
+
+impl Timeline {
+    /// The paper's: settle to 0.6 s, accelerate to 0.2 m/s by 0.7 s, drag to 2.0 s and
+    /// average from 1.4 s, when the paper's curves have converged.
+    pub const PAPER: Timeline = Timeline {
+        settle_s: 0.6,
+        accel_s: 0.1,
+        speed_m_s: 0.2,
+        end_s: 2.0,
+        steady_from_s: 1.4,
+        sample_s: 5e-3,
+    };
+
+    /// Checks every field; the error names it and its allowed range.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        let o = "drag timeline";
+        check_range(o, "settle_s", self.settle_s, 0.0, 100.0, "s")?;
+        check_range(o, "accel_s", self.accel_s, 0.0, 100.0, "s")?;
+        check_range(o, "speed_m_s", self.speed_m_s, 0.0, 10.0, "m/s")?;
+        let moving = self.settle_s + self.accel_s;
+        check_range(o, "steady_from_s", self.steady_from_s, moving, 1000.0, "s (after the acceleration)")?;
+        check_range(o, "end_s", self.end_s, self.steady_from_s, 1000.0, "s (after steady_from_s)")?;
+        check_range(o, "sample_s", self.sample_s, 1e-6, 1.0, "s")?;
+        Ok(())
+    }
+
+    /// Prescribed drag speed at time `t`, m/s.
+    pub fn speed(&self, t: f64) -> f64 {
+        if t <= self.settle_s {
+            0.0
+        } else if t >= self.settle_s + self.accel_s {
+            self.speed_m_s
+        } else {
+            self.speed_m_s * (t - self.settle_s) / self.accel_s
+        }
+    }
+
+    /// Distance dragged by the end, m.
+    pub fn travel(&self) -> f64 {
+        self.speed_m_s * (self.end_s - self.settle_s - 0.5 * self.accel_s)
+    }
+}
+
+/// One test's record, SI units.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DragRecord {
+    /// Sample times (end of each interval), s.
+    pub time_s: Vec<f64>,
+    /// Soil thrust, the soil's horizontal force against the drag, mean over each interval, N.
+    pub thrust_n: Vec<f64>,
+    /// Vertical soil reaction, mean over each interval, N.
+    pub vertical_n: Vec<f64>,
+    /// Sinkage of the grouser tips below the initial surface, m.
+    pub sinkage_m: Vec<f64>,
+    /// Mean thrust over the steady window, N.
+    pub steady_thrust_n: f64,
+    /// Standard deviation of the samples in the steady window, N.
+    pub steady_thrust_std_n: f64,
+    /// Mean vertical reaction over the steady window, N (≈ the load once settled).
+    pub steady_vertical_n: f64,
+}
+
+/// Drags `shoe` through a copy of `bed` on `timeline`, the shoe–sand contact having the
+/// sand's elastic moduli (the paper gives none for rubber) and `interaction`'s coefficients
+/// (Table 1 particle–rubber by default). The shoe starts at the −x end with its grouser tips
+/// at the surface; the bin must be long enough for the travel.
+pub fn drag(
+    bed: &SoilBed,
+    shoe: &ShoeSpec,
+    interaction: &Interaction,
+    timeline: &Timeline,
+) -> Result<DragRecord, ParamError> {
+    shoe.validate()?;
+    timeline.validate()?;
+    let mut world = bed.world.clone();
+    let law = world.surface_law(Some(&world.params().material), interaction)?;
+    let margin = 4.0 * bed.spec.radius_m;
+    let half_len = 0.5 * shoe.plate_length();
+    let x0 = margin + half_len + 0.5 * shoe.width_m * shoe.v_angle_rad.tan();
+    check_range(
+        "track shoe",
+        "travel_m + shoe length",
+        x0 + half_len + timeline.travel() + margin,
+        0.0,
+        bed.spec.length_m,
+        "m (the bin length)",
+    )?;
+    check_range("track shoe", "width_m", shoe.width_m, 0.0, bed.spec.width_m - 2.0 * margin, "m (bin width less 4 diameters)")?;
+    let tip_z = bed.surface_z;
+    let z0 = tip_z + shoe.grouser_height_m;
+    let id = world.add_body(RigidBody::new(V3::new(x0, 0.5 * bed.spec.width_m, z0), shoe.shapes(), law));
+    let mass = shoe.load_n / crate::GRAVITY;
+    let dt = world.dt();
+    let per_sample = ((timeline.sample_s / dt).round() as usize).max(1);
+    let samples = ((timeline.end_s / dt).ceil() as usize).div_ceil(per_sample);
+    let mut rec = DragRecord {
+        time_s: Vec::with_capacity(samples),
+        thrust_n: Vec::with_capacity(samples),
+        vertical_n: Vec::with_capacity(samples),
+        sinkage_m: Vec::with_capacity(samples),
+        steady_thrust_n: 0.0,
+        steady_thrust_std_n: 0.0,
+        steady_vertical_n: 0.0,
+    };
+    let mut vz = 0.0;
+    for _ in 0..samples {
+        let (mut fx, mut fz) = (0.0, 0.0);
+        for _ in 0..per_sample {
+            world.step();
+            let t = world.time();
+            let b = &mut world.bodies[id];
+            fx += b.force.x;
+            fz += b.force.z;
+            if mass > 0.0 {
+                vz += dt * (b.force.z - shoe.load_n) / mass;
+            }
+            b.velocity = V3::new(timeline.speed(t), 0.0, vz);
+            b.position += b.velocity * dt;
+        }
+        let k = per_sample as f64;
+        rec.time_s.push(world.time());
+        rec.thrust_n.push(-fx / k);
+        rec.vertical_n.push(fz / k);
+        rec.sinkage_m.push(z0 - world.bodies[id].position.z);
+    }
+    let steady: Vec<usize> = (0..rec.time_s.len()).filter(|&i| rec.time_s[i] > timeline.steady_from_s).collect();
+    let n = steady.len().max(1) as f64;
+    let mean = |v: &[f64]| steady.iter().map(|&i| v[i]).sum::<f64>() / n;
+    rec.steady_thrust_n = mean(&rec.thrust_n);
+    rec.steady_vertical_n = mean(&rec.vertical_n);
+    let m = rec.steady_thrust_n;
+    rec.steady_thrust_std_n = (steady.iter().map(|&i| (rec.thrust_n[i] - m).powi(2)).sum::<f64>() / n).sqrt();
+    Ok(rec)
+}
