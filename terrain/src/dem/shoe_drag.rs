@@ -153,7 +153,7 @@ impl Timeline {
 /// One test's record, SI units.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct DragRecord {
-    /// Sample times (end of each interval), s.
+    /// Sample times from the start of the test (end of each interval), s.
     pub time_s: Vec<f64>,
     /// Soil thrust, the soil's horizontal force against the drag, mean over each interval, N.
     pub thrust_n: Vec<f64>,
@@ -185,7 +185,7 @@ pub fn drag(
     let law = world.surface_law(Some(&world.params().material), interaction)?;
     let margin = 4.0 * bed.spec.radius_m;
     let half_len = 0.5 * shoe.plate_length();
-    let x0 = margin + half_len + 0.5 * shoe.width_m * shoe.v_angle_rad.tan();
+    let x0 = margin + half_len;
     check_range(
         "track shoe",
         "travel_m + shoe length",
@@ -212,11 +212,12 @@ pub fn drag(
         steady_vertical_n: 0.0,
     };
     let mut vz = 0.0;
+    let t0 = world.time();
     for _ in 0..samples {
         let (mut fx, mut fz) = (0.0, 0.0);
         for _ in 0..per_sample {
             world.step();
-            let t = world.time();
+            let t = world.time() - t0;
             let b = &mut world.bodies[id];
             fx += b.force.x;
             fz += b.force.z;
@@ -227,7 +228,7 @@ pub fn drag(
             b.position += b.velocity * dt;
         }
         let k = per_sample as f64;
-        rec.time_s.push(world.time());
+        rec.time_s.push(world.time() - t0);
         rec.thrust_n.push(-fx / k);
         rec.vertical_n.push(fz / k);
         rec.sinkage_m.push(z0 - world.bodies[id].position.z);
