@@ -196,7 +196,10 @@ impl Targets {
             ("bounds.operating_slip", b.operating_slip),
         ] {
             if !(lo.is_finite() && hi.is_finite() && lo <= hi && lo >= 0.0) {
-                return Err(bad(name, format!("[{lo}, {hi}] must be finite with 0 <= lower <= upper")));
+                return Err(bad(
+                    name,
+                    format!("[{lo}, {hi}] must be finite with 0 <= lower <= upper"),
+                ));
             }
         }
         if !(t.weight_n > 0.0) {

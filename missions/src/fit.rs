@@ -297,7 +297,11 @@ pub fn calibrate(targets: &Targets, starts: usize, objective: Objective) -> Resu
     })?;
     let (raw, norm) = problem.residuals(&model);
     let named = |v: [f64; 8]| -> BTreeMap<String, f64> {
-        RESIDUALS.iter().zip(v).map(|(k, v)| (k.to_string(), v)).collect()
+        RESIDUALS
+            .iter()
+            .zip(v)
+            .map(|(k, v)| (k.to_string(), v))
+            .collect()
     };
     let at_bounds = PARAMETERS
         .iter()

@@ -95,10 +95,13 @@ where
         .map_err(e)?;
     for (k, s) in chart.series.iter().enumerate() {
         let color = Palette99::pick(k).to_rgba();
-        ctx.draw_series(LineSeries::new(s.points.iter().copied(), color.stroke_width(3)))
-            .map_err(e)?
-            .label(&s.name)
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(3)));
+        ctx.draw_series(LineSeries::new(
+            s.points.iter().copied(),
+            color.stroke_width(3),
+        ))
+        .map_err(e)?
+        .label(&s.name)
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(3)));
     }
     ctx.configure_series_labels()
         .background_style(WHITE.mix(0.85))

@@ -63,7 +63,10 @@ impl Table6 {
     /// The variation column computed from the values.
     pub fn deltas(&self) -> Deltas {
         Deltas {
-            ground_pressure_pre_post: pct(self.ground_pressure_pa.pre, self.ground_pressure_pa.post),
+            ground_pressure_pre_post: pct(
+                self.ground_pressure_pa.pre,
+                self.ground_pressure_pa.post,
+            ),
             drawbar_pull_pre_post: pct(self.drawbar_pull_n.pre, self.drawbar_pull_n.post),
             drawbar_pull_mid_post: pct(self.drawbar_pull_n.mid, self.drawbar_pull_n.post),
             gradability_pre_post: pct(self.max_gradability_deg.pre, self.max_gradability_deg.post),

@@ -21,6 +21,11 @@ pub fn sinkage(soil: &Soil, width_m: f64, pressure_pa: f64) -> f64 {
 }
 
 /// Pressure under the grouser tips, which sink z + h: p₂ = (kc/b + kφ)(z + h)ⁿ, Pa (eq 2, kc/b as in eq 1).
-pub fn grouser_tip_pressure(soil: &Soil, width_m: f64, sinkage_m: f64, grouser_height_m: f64) -> f64 {
+pub fn grouser_tip_pressure(
+    soil: &Soil,
+    width_m: f64,
+    sinkage_m: f64,
+    grouser_height_m: f64,
+) -> f64 {
     pressure(soil, width_m, sinkage_m + grouser_height_m)
 }

@@ -73,10 +73,18 @@ impl PowerLimit {
 }
 
 /// Eq 29: (F_rc + F_rb + W f cos θ + W sin θ)·v ≤ η·P_max, in W.
-pub fn power(soil: &Soil, geometry: &TrackGeometry, op: &Operating, limit: &PowerLimit) -> ConstraintValue {
+pub fn power(
+    soil: &Soil,
+    geometry: &TrackGeometry,
+    op: &Operating,
+    limit: &PowerLimit,
+) -> ConstraintValue {
     let t = evaluate(soil, geometry, op);
     let resistance = t.compaction_n + t.bulldozing_n + t.rolling_n + t.grade_n;
-    ConstraintValue::new(resistance * limit.speed_m_s, limit.efficiency * limit.max_power_w)
+    ConstraintValue::new(
+        resistance * limit.speed_m_s,
+        limit.efficiency * limit.max_power_w,
+    )
 }
 
 /// Eq 30: 2h/tan(45° − φ/2) ≤ l — the Rankine passive wedge in front of one grouser

@@ -34,11 +34,7 @@ pub const MAX_V_ANGLE: f64 = 89.0 * std::f64::consts::PI / 180.0;
 
 impl TrackGeometry {
     /// Validates each dimension; the error names the field and its allowed range.
-    pub fn new(
-        width_m: f64,
-        length_m: f64,
-        grouser: GrouserGeometry,
-    ) -> Result<Self, ParamError> {
+    pub fn new(width_m: f64, length_m: f64, grouser: GrouserGeometry) -> Result<Self, ParamError> {
         let o = "track geometry";
         check_range(o, "width_m", width_m, 1e-3, 5.0, "m")?;
         check_range(o, "length_m", length_m, 1e-3, 20.0, "m")?;
@@ -46,7 +42,14 @@ impl TrackGeometry {
         check_range(o, "grouser_height_m", g.height_m, 0.0, 0.5, "m")?;
         check_range(o, "grouser_spacing_m", g.spacing_m, 1e-3, 2.0, "m")?;
         check_range(o, "v_angle_rad", g.v_angle_rad, 0.0, MAX_V_ANGLE, "rad")?;
-        check_range(o, "grouser_base_m", g.base_m, 0.0, g.spacing_m, "m (at most the spacing)")?;
+        check_range(
+            o,
+            "grouser_base_m",
+            g.base_m,
+            0.0,
+            g.spacing_m,
+            "m (at most the spacing)",
+        )?;
         let geometry = Self {
             width_m,
             length_m,

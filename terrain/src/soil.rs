@@ -66,7 +66,14 @@ impl Soil {
         let owner = format!("soil '{}'", spec.name);
         let o = owner.as_str();
         use limits::*;
-        check_range(o, "cohesion_pa", spec.cohesion_pa, COHESION_PA.0, COHESION_PA.1, "Pa")?;
+        check_range(
+            o,
+            "cohesion_pa",
+            spec.cohesion_pa,
+            COHESION_PA.0,
+            COHESION_PA.1,
+            "Pa",
+        )?;
         let phi_deg = check_range(
             o,
             "friction_angle_deg",
@@ -211,9 +218,18 @@ pub const PRESET_NAMES: [&str; 5] = ["beach-sand", "dry-sand", "lete-sand", "san
 
 /// The preset files in `assets/soils/`, embedded so the program runs from any folder.
 const PRESETS: [(&str, &str); 5] = [
-    ("beach-sand", include_str!("../../assets/soils/beach-sand.toml")),
+    (
+        "beach-sand",
+        include_str!("../../assets/soils/beach-sand.toml"),
+    ),
     ("dry-sand", include_str!("../../assets/soils/dry-sand.toml")),
-    ("lete-sand", include_str!("../../assets/soils/lete-sand.toml")),
-    ("sandy-loam", include_str!("../../assets/soils/sandy-loam.toml")),
+    (
+        "lete-sand",
+        include_str!("../../assets/soils/lete-sand.toml"),
+    ),
+    (
+        "sandy-loam",
+        include_str!("../../assets/soils/sandy-loam.toml"),
+    ),
     ("clay", include_str!("../../assets/soils/clay.toml")),
 ];

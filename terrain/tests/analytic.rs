@@ -44,18 +44,30 @@ fn bekker_pressure_and_sinkage() {
     // n = 1 so z = p/(kc/b + kφ) = 0.049 833 9 m.
     let s = soil();
     close(bekker::stiffness(&s, 0.3), 1_003_333.333, 1e-9);
-    close(track::ground_pressure(&track_geometry(), W), 50_000.0, 1e-12);
+    close(
+        track::ground_pressure(&track_geometry(), W),
+        50_000.0,
+        1e-12,
+    );
     close(bekker::sinkage(&s, 0.3, 50_000.0), 0.049_833_887, 1e-7);
     close(bekker::pressure(&s, 0.3, 0.049_833_887), 50_000.0, 1e-7);
     // Eq 2: p₂ = 1 003 333.33 · (0.033 223 + 0.02) = 53 400 Pa.
-    close(bekker::grouser_tip_pressure(&s, 0.3, 0.033_222_591, 0.02), 53_400.0, 1e-7);
+    close(
+        bekker::grouser_tip_pressure(&s, 0.3, 0.033_222_591, 0.02),
+        53_400.0,
+        1e-7,
+    );
 }
 
 #[test]
 fn janosi_hanamoto_shear() {
     // τ = (1000 + 50 000 · 0.577 35)(1 − e^(−10/20)) = 29 867.51 · 0.393 469 = 11 751.9 Pa.
     let s = soil();
-    close(shear::stress(&s, 50_000.0, 0.010), 29_867.513 * 0.393_469_34, 1e-7);
+    close(
+        shear::stress(&s, 50_000.0, 0.010),
+        29_867.513 * 0.393_469_34,
+        1e-7,
+    );
     // Mean over L at iL/K = 0.2·0.6/0.02 = 6: 1 − (1 − e^−6)/6 = 0.833 746 46.
     close(shear::mean_mobilisation(&s, 0.6, 0.2), 0.833_746_46, 1e-8);
     assert_eq!(shear::mean_mobilisation(&s, 0.6, 0.0), 0.0);
@@ -63,7 +75,11 @@ fn janosi_hanamoto_shear() {
 
 #[test]
 fn rankine_and_terzaghi_factors() {
-    close(earth_pressure::rankine_passive(30f64.to_radians()), 3.0, 1e-12);
+    close(
+        earth_pressure::rankine_passive(30f64.to_radians()),
+        3.0,
+        1e-12,
+    );
     // Terzaghi's tabulated general-shear factors (Terzaghi 1943; e.g. Das, Principles of
     // Foundation Engineering, Table 3.1): φ = 30°: Nc 37.16, Nq 22.46; φ = 20°: Nc 17.69, Nq 7.44.
     let f30 = earth_pressure::terzaghi(30f64.to_radians());
@@ -75,7 +91,11 @@ fn rankine_and_terzaghi_factors() {
     // Coduto's Nγ at 30°: 2(22.456 + 1)·0.577 35/(1 + 0.4 sin 120°) = 27.085/1.346 41 = 20.116.
     close(f30.ngamma, 20.116, 5e-4);
     // Local shear at φ = 30°: tan φ′ = 0.384 90, φ′ = 21.0517°.
-    close(earth_pressure::local_shear_angle(30f64.to_radians()).to_degrees(), 21.051_72, 1e-6);
+    close(
+        earth_pressure::local_shear_angle(30f64.to_radians()).to_degrees(),
+        21.051_72,
+        1e-6,
+    );
 }
 
 #[test]
@@ -124,7 +144,11 @@ fn drawbar_pull_and_gradability() {
     let theta = performance::max_gradability(&s, &g, W, SLIP).unwrap();
     close(theta.to_degrees(), 21.8429, 1e-5);
     let at = |t: f64| performance::drawbar_pull(&s, &g, &Operating::new(W, SLIP, t).unwrap());
-    assert!(at(theta).abs() < 1e-6, "DP at the gradability is {}", at(theta));
+    assert!(
+        at(theta).abs() < 1e-6,
+        "DP at the gradability is {}",
+        at(theta)
+    );
     assert!(at(theta - 0.01) > 0.0 && at(theta + 0.01) < 0.0);
 }
 

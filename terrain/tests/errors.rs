@@ -15,17 +15,41 @@ fn soil_error(spec: SoilSpec) -> String {
 
 #[test]
 fn negative_nan_and_out_of_range_soil_fields_are_named() {
-    let e = soil_error(SoilSpec { cohesion_pa: -5.0, ..spec() });
-    assert!(e.contains("soil 'dry-sand'") && e.contains("`cohesion_pa` = -5") && e.contains("0 ..= 200000 Pa"), "{e}");
-    let e = soil_error(SoilSpec { friction_angle_deg: f64::NAN, ..spec() });
-    assert!(e.contains("`friction_angle_deg` = NaN") && e.contains("0.5 ..= 50 deg"), "{e}");
+    let e = soil_error(SoilSpec {
+        cohesion_pa: -5.0,
+        ..spec()
+    });
+    assert!(
+        e.contains("soil 'dry-sand'")
+            && e.contains("`cohesion_pa` = -5")
+            && e.contains("0 ..= 200000 Pa"),
+        "{e}"
+    );
+    let e = soil_error(SoilSpec {
+        friction_angle_deg: f64::NAN,
+        ..spec()
+    });
+    assert!(
+        e.contains("`friction_angle_deg` = NaN") && e.contains("0.5 ..= 50 deg"),
+        "{e}"
+    );
     let e = soil_error(SoilSpec { n: 3.0, ..spec() });
     assert!(e.contains("`n` = 3"), "{e}");
-    let e = soil_error(SoilSpec { shear_modulus_k_m: 0.0, ..spec() });
+    let e = soil_error(SoilSpec {
+        shear_modulus_k_m: 0.0,
+        ..spec()
+    });
     assert!(e.contains("shear_modulus_k_m"), "{e}");
-    let e = soil_error(SoilSpec { bulk_density_kg_m3: f64::INFINITY, ..spec() });
+    let e = soil_error(SoilSpec {
+        bulk_density_kg_m3: f64::INFINITY,
+        ..spec()
+    });
     assert!(e.contains("bulk_density_kg_m3"), "{e}");
-    let e = soil_error(SoilSpec { kc: 0.0, kphi: 0.0, ..spec() });
+    let e = soil_error(SoilSpec {
+        kc: 0.0,
+        kphi: 0.0,
+        ..spec()
+    });
     assert!(e.contains("kc + kphi > 0"), "{e}");
 }
 
@@ -34,21 +58,36 @@ fn unknown_and_missing_toml_keys_name_the_file_and_key() {
     let origin = Path::new("soils/typo.toml");
     let text = include_str!("../../assets/soils/dry-sand.toml").replace("cohesion_pa", "cohesion");
     let e = Soil::from_toml_str(&text, origin).unwrap_err().to_string();
-    assert!(e.starts_with("soils/typo.toml:") && e.contains("cohesion"), "{e}");
-    let text = include_str!("../../assets/soils/dry-sand.toml").to_string() + "colour = \"yellow\"\n";
+    assert!(
+        e.starts_with("soils/typo.toml:") && e.contains("cohesion"),
+        "{e}"
+    );
+    let text =
+        include_str!("../../assets/soils/dry-sand.toml").to_string() + "colour = \"yellow\"\n";
     let e = Soil::from_toml_str(&text, origin).unwrap_err().to_string();
     assert!(e.contains("unknown field `colour`"), "{e}");
     let text = include_str!("../../assets/soils/dry-sand.toml").replace("n = 1.1", "n = -1.1");
     let e = Soil::from_toml_str(&text, origin).unwrap_err().to_string();
-    assert!(e.starts_with("soils/typo.toml:") && e.contains("`n` = -1.1"), "{e}");
+    assert!(
+        e.starts_with("soils/typo.toml:") && e.contains("`n` = -1.1"),
+        "{e}"
+    );
 }
 
 #[test]
 fn missing_files_and_unknown_presets_are_reported() {
-    let e = Soil::from_toml_file(Path::new("/nonexistent/soil.toml")).unwrap_err().to_string();
-    assert!(e.contains("/nonexistent/soil.toml") && e.contains("cannot read"), "{e}");
+    let e = Soil::from_toml_file(Path::new("/nonexistent/soil.toml"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("/nonexistent/soil.toml") && e.contains("cannot read"),
+        "{e}"
+    );
     let e = Soil::resolve("quicksand").unwrap_err().to_string();
-    assert!(e.contains("unknown soil `quicksand`") && e.contains("dry-sand"), "{e}");
+    assert!(
+        e.contains("unknown soil `quicksand`") && e.contains("dry-sand"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -61,15 +100,47 @@ fn every_preset_loads() {
 
 #[test]
 fn bad_geometry_and_operating_point() {
-    let e = TrackGeometry::from_mm_deg(-280.0, 630.0, 15.0, 75.0, 45.0, 10.0).unwrap_err().to_string();
-    assert!(e.contains("track geometry") && e.contains("`width_m` = -0.28"), "{e}");
-    let e = TrackGeometry::from_mm_deg(280.0, 630.0, 15.0, 75.0, 90.0, 10.0).unwrap_err().to_string();
+    let e = TrackGeometry::from_mm_deg(-280.0, 630.0, 15.0, 75.0, 45.0, 10.0)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("track geometry") && e.contains("`width_m` = -0.28"),
+        "{e}"
+    );
+    let e = TrackGeometry::from_mm_deg(280.0, 630.0, 15.0, 75.0, 90.0, 10.0)
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("v_angle_rad"), "{e}");
     // d/(l cos α) = 60/(75·cos 45°) = 1.13 > 1: grouser tips would cover more than the track.
-    let e = TrackGeometry::from_mm_deg(280.0, 630.0, 15.0, 75.0, 45.0, 60.0).unwrap_err().to_string();
-    assert!(e.contains("grouser_base_m / (grouser_spacing_m * cos v_angle)"), "{e}");
-    let g = GrouserGeometry { height_m: f64::NAN, spacing_m: 0.1, v_angle_rad: 0.0, base_m: 0.0 };
-    assert!(TrackGeometry::new(0.3, 0.6, g).unwrap_err().to_string().contains("grouser_height_m"));
-    assert!(Operating::new(1e4, 1.5, 0.0).unwrap_err().to_string().contains("`slip` = 1.5"));
-    assert!(Operating::new(-1.0, 0.1, 0.0).unwrap_err().to_string().contains("weight_n"));
+    let e = TrackGeometry::from_mm_deg(280.0, 630.0, 15.0, 75.0, 45.0, 60.0)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("grouser_base_m / (grouser_spacing_m * cos v_angle)"),
+        "{e}"
+    );
+    let g = GrouserGeometry {
+        height_m: f64::NAN,
+        spacing_m: 0.1,
+        v_angle_rad: 0.0,
+        base_m: 0.0,
+    };
+    assert!(
+        TrackGeometry::new(0.3, 0.6, g)
+            .unwrap_err()
+            .to_string()
+            .contains("grouser_height_m")
+    );
+    assert!(
+        Operating::new(1e4, 1.5, 0.0)
+            .unwrap_err()
+            .to_string()
+            .contains("`slip` = 1.5")
+    );
+    assert!(
+        Operating::new(-1.0, 0.1, 0.0)
+            .unwrap_err()
+            .to_string()
+            .contains("weight_n")
+    );
 }

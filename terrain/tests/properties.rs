@@ -6,8 +6,15 @@ use terrain::soil::SoilSpec;
 use terrain::{GrouserGeometry, Soil, TrackGeometry, bekker, track};
 
 fn soil_strategy() -> impl Strategy<Value = Soil> {
-    (0.0..5000.0, 20.0..42.0, 0.005..0.05, 0.0..1e5, 1e5..2e7, 0.5..1.5).prop_map(
-        |(c, phi, k, kc, kphi, n)| {
+    (
+        0.0..5000.0,
+        20.0..42.0,
+        0.005..0.05,
+        0.0..1e5,
+        1e5..2e7,
+        0.5..1.5,
+    )
+        .prop_map(|(c, phi, k, kc, kphi, n)| {
             Soil::new(SoilSpec {
                 name: "random".into(),
                 source: "proptest".into(),
@@ -20,8 +27,7 @@ fn soil_strategy() -> impl Strategy<Value = Soil> {
                 bulk_density_kg_m3: 1638.0,
             })
             .unwrap()
-        },
-    )
+        })
 }
 
 fn track_strategy() -> impl Strategy<Value = TrackGeometry> {

@@ -14,8 +14,16 @@ fn model() -> table6::Table6 {
 #[test]
 fn ground_pressure_within_one_pascal() {
     let m = model();
-    assert!((m.ground_pressure_pa.pre - 56_689.0).abs() <= 1.0, "{}", m.ground_pressure_pa.pre);
-    assert!((m.ground_pressure_pa.post - 33_807.0).abs() <= 1.0, "{}", m.ground_pressure_pa.post);
+    assert!(
+        (m.ground_pressure_pa.pre - 56_689.0).abs() <= 1.0,
+        "{}",
+        m.ground_pressure_pa.pre
+    );
+    assert!(
+        (m.ground_pressure_pa.post - 33_807.0).abs() <= 1.0,
+        "{}",
+        m.ground_pressure_pa.post
+    );
     // The paper prints −4.04 %; its own two values give −40.4 %.
     assert!((m.deltas().ground_pressure_pre_post - (-40.36)).abs() < 0.01);
 }
@@ -23,9 +31,17 @@ fn ground_pressure_within_one_pascal() {
 #[test]
 fn drawbar_pulls_within_five_percent() {
     let dp = model().drawbar_pull_n;
-    for (name, got, paper) in [("pre", dp.pre, 2526.0), ("mid", dp.mid, 3315.0), ("post", dp.post, 3937.0)] {
+    for (name, got, paper) in [
+        ("pre", dp.pre, 2526.0),
+        ("mid", dp.mid, 3315.0),
+        ("post", dp.post, 3937.0),
+    ] {
         let err = (got / paper - 1.0).abs();
-        assert!(err <= 0.05, "{name}: model {got:.1} N vs paper {paper} N ({:.2} %)", err * 100.0);
+        assert!(
+            err <= 0.05,
+            "{name}: model {got:.1} N vs paper {paper} N ({:.2} %)",
+            err * 100.0
+        );
     }
 }
 
@@ -44,7 +60,10 @@ fn table6_deltas_within_five_points() {
         ("drawbar pull mid→post", d.drawbar_pull_mid_post, 18.76),
         ("gradability pre→post", d.gradability_pre_post, 57.33),
     ] {
-        assert!((got - paper).abs() <= 5.0, "{name}: model {got:+.2} % vs paper {paper:+.2} %");
+        assert!(
+            (got - paper).abs() <= 5.0,
+            "{name}: model {got:+.2} % vs paper {paper:+.2} %"
+        );
     }
     // The ordering the paper reports: post > mid > pre.
     let dp = model().drawbar_pull_n;
@@ -58,13 +77,22 @@ fn calibration_reproduces_the_committed_preset() {
     let committed = Calibration::builtin().unwrap();
     let s = committed.soil.spec();
     let rel = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b.abs().max(1e-12);
-    assert!(rel(fit.soil.cohesion_pa, s.cohesion_pa), "re-run `uatv calibrate`: c {} vs {}", fit.soil.cohesion_pa, s.cohesion_pa);
+    assert!(
+        rel(fit.soil.cohesion_pa, s.cohesion_pa),
+        "re-run `uatv calibrate`: c {} vs {}",
+        fit.soil.cohesion_pa,
+        s.cohesion_pa
+    );
     assert!(rel(fit.soil.friction_angle_deg, s.friction_angle_deg));
     assert!(rel(fit.soil.shear_modulus_k_m, s.shear_modulus_k_m));
     assert!(rel(fit.soil.kc, s.kc) && rel(fit.soil.kphi, s.kphi) && rel(fit.soil.n, s.n));
     assert!(rel(fit.grouser_base_m, committed.grouser_base_m));
     assert!(rel(fit.operating_slip, committed.operating_slip));
-    assert!(fit.max_normalised_residual <= 1.0, "a Table 6 figure is out of tolerance: {:?}", fit.normalised_residuals);
+    assert!(
+        fit.max_normalised_residual <= 1.0,
+        "a Table 6 figure is out of tolerance: {:?}",
+        fit.normalised_residuals
+    );
 }
 
 #[test]
@@ -72,7 +100,10 @@ fn least_squares_fit_is_deterministic_and_reports_every_residual() {
     let targets = Targets::builtin().unwrap();
     let a = fit::calibrate(&targets, 8, Objective::LeastSquares).unwrap();
     let b = fit::calibrate(&targets, 8, Objective::LeastSquares).unwrap();
-    assert_eq!(serde_json::to_string(&a).unwrap(), serde_json::to_string(&b).unwrap());
+    assert_eq!(
+        serde_json::to_string(&a).unwrap(),
+        serde_json::to_string(&b).unwrap()
+    );
     assert_eq!(a.residuals.len(), fit::RESIDUALS.len());
     // Each normalised residual is its raw residual over the tolerance.
     let dp_pre = a.residuals["drawbar_pull_pre"] / (2526.0 * 0.05);

@@ -76,7 +76,11 @@ pub fn run(args: &CalibrateArgs) -> Result<(), CliError> {
         fit.objective, fit.starts, fit.cost, fit.max_normalised_residual
     );
     for (name, v) in PARAMETERS.iter().zip(values) {
-        let flag = if fit.at_bounds.iter().any(|b| b == name) { "  (at bound)" } else { "" };
+        let flag = if fit.at_bounds.iter().any(|b| b == name) {
+            "  (at bound)"
+        } else {
+            ""
+        };
         println!("  {name:<20} {v:>14.6}{flag}");
     }
     println!("  residual                            value   /tolerance");

@@ -35,7 +35,9 @@ pub fn run(args: &DpCurveArgs) -> Result<(), CliError> {
         .iter()
         .map(|d| d.geometry(cal.grouser_base_m))
         .collect::<Result<Vec<_>, _>>()?;
-    let slips: Vec<f64> = (0..=args.steps).map(|k| k as f64 / args.steps as f64).collect();
+    let slips: Vec<f64> = (0..=args.steps)
+        .map(|k| k as f64 / args.steps as f64)
+        .collect();
     let mut series: Vec<Series> = TABLE6
         .iter()
         .map(|d| Series {
@@ -57,7 +59,10 @@ pub fn run(args: &DpCurveArgs) -> Result<(), CliError> {
     create_dir(&args.out)?;
     write_file(&args.out.join("dp-slip.csv"), &csv)?;
     let chart = Chart {
-        title: format!("Drawbar pull vs slip, one track, W = 10 kN, {}", cal.soil.name()),
+        title: format!(
+            "Drawbar pull vs slip, one track, W = 10 kN, {}",
+            cal.soil.name()
+        ),
         x_label: "slip i".into(),
         y_label: "drawbar pull / N".into(),
         series,
@@ -65,6 +70,9 @@ pub fn run(args: &DpCurveArgs) -> Result<(), CliError> {
     for ext in ["png", "svg"] {
         plot::write(&args.out.join(format!("dp-slip.{ext}")), &chart)?;
     }
-    println!("wrote dp-slip.csv, dp-slip.png, dp-slip.svg to {}", args.out.display());
+    println!(
+        "wrote dp-slip.csv, dp-slip.png, dp-slip.svg to {}",
+        args.out.display()
+    );
     Ok(())
 }

@@ -57,6 +57,7 @@ impl TrackArgs {
 
 /// Flags of `uatv model`.
 #[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
 pub struct ModelArgs {
     #[command(flatten)]
     track: TrackArgs,

@@ -11,6 +11,7 @@ use crate::table2::{self, Table2Row};
 
 /// Flags of `uatv shoe`.
 #[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
 pub struct ShoeArgs {
     /// Shoe width b, mm.
     #[arg(long, default_value_t = table2::SHOE_WIDTH_MM)]
@@ -67,6 +68,7 @@ struct ShoeReport {
     pressure_pa: f64,
     sinkage_m: f64,
     load_n: f64,
+    equilibrium_load_n: f64,
     slip: f64,
     geometry: TrackGeometry,
     soil: String,
@@ -163,7 +165,9 @@ pub fn run(args: &ShoeArgs) -> Result<(), CliError> {
             "Table 2 on {} (shoe width {} mm, d {:.1} mm, slip {})",
             report.soil, args.width_mm, base_mm, args.slip
         );
-        println!("  set              h/mm  V/deg  l/mm  load/N   T1/N    T2/N  T3+T4/N   T5/N  thrust/N");
+        println!(
+            "  set              h/mm  V/deg  l/mm  load/N   T1/N    T2/N  T3+T4/N   T5/N  thrust/N"
+        );
         for r in &report.rows {
             println!(
                 "  {:<16} {:>4} {:>6} {:>5} {:>7} {:>7.1} {:>7.1} {:>7.1} {:>7.1} {:>8.1}",
@@ -202,6 +206,7 @@ pub fn run(args: &ShoeArgs) -> Result<(), CliError> {
         pressure_pa: t.pressure_pa,
         sinkage_m: t.sinkage_m,
         load_n,
+        equilibrium_load_n: t.equilibrium_load_n,
         slip: args.slip,
         geometry: shoe,
         soil: cal.soil.name().into(),

@@ -41,26 +41,79 @@ pub fn run(args: &Table6Args) -> Result<(), CliError> {
         cal.operating_slip,
         cal.grouser_base_m * 1e3
     );
-    println!("  {:<34} {:>10} {:>10} {:>8}", "metric", "paper", "model", "error");
+    println!(
+        "  {:<34} {:>10} {:>10} {:>8}",
+        "metric", "paper", "model", "error"
+    );
     let rows = [
-        ("ground pressure pre / Pa", p.ground_pressure_pa.pre, m.ground_pressure_pa.pre),
-        ("ground pressure post / Pa", p.ground_pressure_pa.post, m.ground_pressure_pa.post),
-        ("drawbar pull pre / N", p.drawbar_pull_n.pre, m.drawbar_pull_n.pre),
-        ("drawbar pull mid / N", p.drawbar_pull_n.mid, m.drawbar_pull_n.mid),
-        ("drawbar pull post / N", p.drawbar_pull_n.post, m.drawbar_pull_n.post),
-        ("max gradability pre / deg", p.max_gradability_deg.pre, m.max_gradability_deg.pre),
-        ("max gradability post / deg", p.max_gradability_deg.post, m.max_gradability_deg.post),
+        (
+            "ground pressure pre / Pa",
+            p.ground_pressure_pa.pre,
+            m.ground_pressure_pa.pre,
+        ),
+        (
+            "ground pressure post / Pa",
+            p.ground_pressure_pa.post,
+            m.ground_pressure_pa.post,
+        ),
+        (
+            "drawbar pull pre / N",
+            p.drawbar_pull_n.pre,
+            m.drawbar_pull_n.pre,
+        ),
+        (
+            "drawbar pull mid / N",
+            p.drawbar_pull_n.mid,
+            m.drawbar_pull_n.mid,
+        ),
+        (
+            "drawbar pull post / N",
+            p.drawbar_pull_n.post,
+            m.drawbar_pull_n.post,
+        ),
+        (
+            "max gradability pre / deg",
+            p.max_gradability_deg.pre,
+            m.max_gradability_deg.pre,
+        ),
+        (
+            "max gradability post / deg",
+            p.max_gradability_deg.post,
+            m.max_gradability_deg.post,
+        ),
     ];
     for (name, a, b) in rows {
-        println!("  {name:<34} {a:>10.2} {b:>10.2} {:>+7.2}%", (b / a - 1.0) * 100.0);
+        println!(
+            "  {name:<34} {a:>10.2} {b:>10.2} {:>+7.2}%",
+            (b / a - 1.0) * 100.0
+        );
     }
     let (dp, dm) = (p.deltas(), m.deltas());
-    println!("  {:<34} {:>10} {:>10} {:>8}", "variation / %", "paper", "model", "diff/pp");
+    println!(
+        "  {:<34} {:>10} {:>10} {:>8}",
+        "variation / %", "paper", "model", "diff/pp"
+    );
     for (name, a, b) in [
-        ("ground pressure pre→post", dp.ground_pressure_pre_post, dm.ground_pressure_pre_post),
-        ("drawbar pull pre→post", dp.drawbar_pull_pre_post, dm.drawbar_pull_pre_post),
-        ("drawbar pull mid→post", dp.drawbar_pull_mid_post, dm.drawbar_pull_mid_post),
-        ("max gradability pre→post", dp.gradability_pre_post, dm.gradability_pre_post),
+        (
+            "ground pressure pre→post",
+            dp.ground_pressure_pre_post,
+            dm.ground_pressure_pre_post,
+        ),
+        (
+            "drawbar pull pre→post",
+            dp.drawbar_pull_pre_post,
+            dm.drawbar_pull_pre_post,
+        ),
+        (
+            "drawbar pull mid→post",
+            dp.drawbar_pull_mid_post,
+            dm.drawbar_pull_mid_post,
+        ),
+        (
+            "max gradability pre→post",
+            dp.gradability_pre_post,
+            dm.gradability_pre_post,
+        ),
     ] {
         println!("  {name:<34} {a:>+10.2} {b:>+10.2} {:>+8.2}", b - a);
     }

@@ -1,0 +1,242 @@
+//! `uatv soil-bin`: the DEM soil bin and single-shoe drag test (paper §3.1–3.3), side by
+//! side with the analytic shoe model (eqs 8–18). All physics lives in `terrain::dem`.
+
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+use clap::Args;
+use serde::Serialize;
+use terrain::dem::shoe_drag::{DragCampaign, DragTest, GROUSER_THICKNESS_M, ShoeSpec, Timeline};
+use terrain::{Soil, TrackGeometry, grouser};
+
+use crate::commands::{create_dir, print_json, write_file};
+use crate::error::CliError;
+use crate::plot::{self, Chart, Series};
+use crate::table2;
+
+/// Flags of `uatv soil-bin`.
+#[derive(Args, Debug)]
+pub struct SoilBinArgs {
+    /// Run the DEM soil bin (required: the analytic model alone is `uatv shoe`).
+    #[arg(long)]
+    pub dem: bool,
+    /// Drag every shoe of the paper's Table 2 instead of the one given by the shoe flags.
+    #[arg(long)]
+    pub table2: bool,
+    /// Quick mode: 7.5 mm particles (2.5× coarse-grained) in a 0.4 × 0.34 × 0.1 m bin on a
+    /// 0.5 s timeline, seconds per shoe. Without it: the paper's 2.5 × 1 × 0.2 m bin and 2 s timeline.
+    #[arg(long)]
+    pub quick: bool,
+    /// Particle size over the paper's 3 mm in full mode (coarse graining; 1 = the paper's
+    /// ~2.7 million particles, hours per shoe).
+    #[arg(long, default_value_t = 1.0, conflicts_with = "quick")]
+    pub scale: f64,
+    /// Print JSON.
+    #[arg(long)]
+    pub json: bool,
+    /// Shoe width b, mm (the paper does not give it; Table 4's 280 mm track).
+    #[arg(long, default_value_t = table2::SHOE_WIDTH_MM)]
+    pub width_mm: f64,
+    /// Grouser height h, mm.
+    #[arg(long, default_value_t = 15.0)]
+    pub grouser_height_mm: f64,
+    /// Grouser spacing l = shoe pitch, mm.
+    #[arg(long, default_value_t = 100.0)]
+    pub spacing_mm: f64,
+    /// V-shaped angle α, degrees (0 = straight grouser).
+    #[arg(long, default_value_t = 0.0)]
+    pub v_angle_deg: f64,
+    /// Vertical load on the shoe, N.
+    #[arg(long, default_value_t = 1000.0)]
+    pub load_n: f64,
+    /// Directory for `thrust_vs_time.csv` and `thrust_vs_time.png`.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+/// One shoe: its geometry, load and the two thrusts.
+#[derive(Debug, Serialize)]
+struct Row {
+    grouser_height_mm: f64,
+    grouser_spacing_mm: f64,
+    v_angle_deg: f64,
+    load_n: f64,
+    dem_thrust_n: f64,
+    dem_thrust_std_n: f64,
+    dem_vertical_n: f64,
+    dem_final_sinkage_mm: f64,
+    model_thrust_n: f64,
+}
+
+#[derive(Debug, Serialize)]
+struct Report {
+    rows: Vec<Row>,
+    bulk_density_kg_m3: f64,
+    mode: &'static str,
+    particles: usize,
+    particle_radius_mm: f64,
+    coarse_graining_scale: f64,
+    time_step_s: f64,
+    shoe_width_mm: f64,
+    timeline: Timeline,
+    model_soil: String,
+    model_slip: f64,
+}
+
+/// A shoe as (height mm, spacing mm, V-angle °, load N).
+type Case = (f64, f64, f64, f64);
+
+/// Runs `uatv soil-bin`.
+pub fn run(args: &SoilBinArgs) -> Result<(), CliError> {
+    if !args.dem {
+        return Err(CliError::Usage(
+            "soil-bin needs --dem (the analytic shoe model alone is `uatv shoe`)".into(),
+        ));
+    }
+    let cases: Vec<Case> = if args.table2 {
+        table2::ROWS
+            .iter()
+            .map(|r| {
+                (
+                    r.grouser_height_mm,
+                    r.grouser_spacing_mm,
+                    r.v_angle_deg,
+                    r.load_n,
+                )
+            })
+            .collect()
+    } else {
+        vec![(
+            args.grouser_height_mm,
+            args.spacing_mm,
+            args.v_angle_deg,
+            args.load_n,
+        )]
+    };
+    let shoes = cases
+        .iter()
+        .map(|&(h, l, v, w)| ShoeSpec::from_mm_deg(args.width_mm, h, l, v, w))
+        .collect::<Result<Vec<_>, _>>()?;
+    let test = if args.quick {
+        DragTest::quick()
+    } else {
+        DragTest::paper(args.scale)?
+    };
+    let soil = Soil::preset("beach-sand")?;
+    let slip = 1.0;
+    let model = cases
+        .iter()
+        .map(|&(h, l, v, w)| {
+            let g =
+                TrackGeometry::from_mm_deg(args.width_mm, l, h, l, v, GROUSER_THICKNESS_M * 1e3)?;
+            Ok(grouser::shoe_thrust(&soil, &g, w, slip).thrust_n)
+        })
+        .collect::<Result<Vec<f64>, CliError>>()?;
+    let campaign = test.run(&shoes)?;
+    let rows: Vec<Row> = cases
+        .iter()
+        .zip(&campaign.records)
+        .zip(&model)
+        .map(|((&(h, l, v, w), r), &m)| Row {
+            grouser_height_mm: h,
+            grouser_spacing_mm: l,
+            v_angle_deg: v,
+            load_n: w,
+            dem_thrust_n: r.steady_thrust_n,
+            dem_thrust_std_n: r.steady_thrust_std_n,
+            dem_vertical_n: r.steady_vertical_n,
+            dem_final_sinkage_mm: r.sinkage_m.last().copied().unwrap_or(0.0) * 1e3,
+            model_thrust_n: m,
+        })
+        .collect();
+    if let Some(dir) = &args.out {
+        write_outputs(dir, &rows, &campaign)?;
+    }
+    let report = Report {
+        rows,
+        bulk_density_kg_m3: campaign.bulk_density_kg_m3,
+        mode: if args.quick { "quick" } else { "full" },
+        particles: campaign.particles,
+        particle_radius_mm: test.bin.radius_m * 1e3,
+        coarse_graining_scale: test.coarse_graining.scale,
+        time_step_s: campaign.time_step_s,
+        shoe_width_mm: args.width_mm,
+        timeline: test.timeline,
+        model_soil: soil.name().to_string(),
+        model_slip: slip,
+    };
+    if args.json {
+        return print_json(&report);
+    }
+    println!(
+        "DEM soil bin ({} mode): {} particles of {:.1} mm, bulk density {:.0} kg/m³, Δt = {:.2e} s",
+        report.mode,
+        report.particles,
+        report.particle_radius_mm,
+        report.bulk_density_kg_m3,
+        report.time_step_s
+    );
+    println!("  h/mm  l/mm  α/°   W/N   DEM/N  (σ/N)  model/N");
+    for r in &report.rows {
+        println!(
+            "  {:4.0} {:5.0} {:4.0} {:6.0} {:7.1} ({:5.1}) {:7.1}",
+            r.grouser_height_mm,
+            r.grouser_spacing_mm,
+            r.v_angle_deg,
+            r.load_n,
+            r.dem_thrust_n,
+            r.dem_thrust_std_n,
+            r.model_thrust_n
+        );
+    }
+    Ok(())
+}
+
+fn label(r: &Row) -> String {
+    format!(
+        "h {} mm, l {} mm, α {}°, W {} N",
+        r.grouser_height_mm, r.grouser_spacing_mm, r.v_angle_deg, r.load_n
+    )
+}
+
+/// Thrust versus time of every shoe as CSV (one column per shoe) and as a PNG chart.
+fn write_outputs(
+    dir: &std::path::Path,
+    rows: &[Row],
+    campaign: &DragCampaign,
+) -> Result<(), CliError> {
+    create_dir(dir)?;
+    let mut csv = String::from("time_s");
+    for r in rows {
+        write!(csv, ",\"thrust_n {}\"", label(r)).expect("writing to a String");
+    }
+    csv.push('\n');
+    let times = campaign.records.first().map_or(&[][..], |r| &r.time_s[..]);
+    for (k, t) in times.iter().enumerate() {
+        write!(csv, "{t}").expect("writing to a String");
+        for rec in &campaign.records {
+            write!(csv, ",{}", rec.thrust_n[k]).expect("writing to a String");
+        }
+        csv.push('\n');
+    }
+    write_file(&dir.join("thrust_vs_time.csv"), &csv)?;
+    let chart = Chart {
+        title: "DEM soil thrust of a dragged track shoe".into(),
+        x_label: "time / s".into(),
+        y_label: "soil thrust / N".into(),
+        series: rows
+            .iter()
+            .zip(&campaign.records)
+            .map(|(r, rec)| Series {
+                name: label(r),
+                points: rec
+                    .time_s
+                    .iter()
+                    .copied()
+                    .zip(rec.thrust_n.iter().copied())
+                    .collect(),
+            })
+            .collect(),
+    };
+    plot::write(&dir.join("thrust_vs_time.png"), &chart)
+}

@@ -1,0 +1,186 @@
+//! The `uatv` program as a user runs it: JSON shapes, files written, errors for bad input.
+
+use std::process::Command;
+
+use serde_json::Value;
+
+fn uatv(args: &[&str]) -> (bool, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_uatv"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.success(),
+        String::from_utf8(out.stdout).unwrap(),
+        String::from_utf8(out.stderr).unwrap(),
+    )
+}
+
+fn json(args: &[&str]) -> Value {
+    let (ok, out, err) = uatv(args);
+    assert!(ok, "uatv {args:?} failed: {err}");
+    serde_json::from_str(&out).unwrap()
+}
+
+#[test]
+fn table6_json_has_the_stable_shape() {
+    let v = json(&["table6", "--json"]);
+    for side in ["paper", "model"] {
+        let m = &v[side];
+        for k in ["pre", "post"] {
+            assert!(
+                m["ground_pressure_pa"][k].is_f64(),
+                "{side}.ground_pressure_pa.{k}"
+            );
+            assert!(m["max_gradability_deg"][k].is_f64());
+        }
+        for k in ["pre", "mid", "post"] {
+            assert!(m["drawbar_pull_n"][k].is_f64());
+        }
+    }
+    assert_eq!(v["paper"]["drawbar_pull_n"]["pre"], 2526.0);
+}
+
+#[test]
+fn model_json_lists_inputs_in_si_and_every_term() {
+    let v = json(&["model", "--design", "pre", "--slip", "0.2", "--json"]);
+    let i = &v["inputs"];
+    assert_eq!(i["width_m"], 0.28);
+    assert_eq!(i["slip"], 0.2);
+    assert!((i["v_angle_rad"].as_f64().unwrap() - 45f64.to_radians()).abs() < 1e-12);
+    for k in [
+        "grouser_base_m",
+        "cohesion_pa",
+        "friction_angle_rad",
+        "kc",
+        "kphi",
+        "n",
+        "unit_weight_n_m3",
+        "load_n",
+    ] {
+        assert!(i[k].is_number(), "inputs.{k}");
+    }
+    for k in [
+        "p_pa",
+        "z_m",
+        "f1_n",
+        "f2_n",
+        "f3_n",
+        "h_n",
+        "bulldozing_n",
+        "compaction_n",
+        "rolling_n",
+        "drawbar_pull_n",
+        "max_gradability_deg",
+    ] {
+        assert!(v[k].is_f64(), "{k}");
+    }
+    let num = |k: &str| v[k].as_f64().unwrap();
+    let dp = num("h_n") - num("compaction_n") - num("bulldozing_n") - num("rolling_n");
+    assert!((dp - num("drawbar_pull_n")).abs() < 1e-9);
+    // Flags override the design: a wider track has lower ground pressure.
+    let wide = json(&["model", "--design", "pre", "--width-mm", "340", "--json"]);
+    assert!(wide["p_pa"].as_f64().unwrap() < num("p_pa"));
+}
+
+#[test]
+fn shoe_json_and_table2() {
+    let v = json(&["shoe", "--pressure-kpa", "40", "--json"]);
+    let t = &v["terms"];
+    let sum: f64 = ["t1", "t2", "t3_t4", "t5"]
+        .iter()
+        .map(|k| t[k].as_f64().unwrap())
+        .sum();
+    assert!((sum - v["thrust_n"].as_f64().unwrap()).abs() < 1e-9);
+    // 40 kPa on a 0.28 m × 0.1 m shoe is 1120 N.
+    assert!((v["load_n"].as_f64().unwrap() - 1120.0).abs() < 1e-9);
+    let report = json(&["shoe", "--table2", "--json"]);
+    let rows = report["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 12);
+    let thrust = |k: usize| rows[k]["model_thrust_n"].as_f64().unwrap();
+    // The paper's trends (§2.3, Figs 12–15): up with load and height, down with spacing, up with V-angle.
+    assert!(thrust(0) < thrust(1) && thrust(1) < thrust(2));
+    assert!(thrust(3) < thrust(4) && thrust(4) < thrust(5));
+    assert!(thrust(6) > thrust(7) && thrust(7) > thrust(8));
+    assert!(thrust(9) < thrust(10) && thrust(10) < thrust(11));
+}
+
+#[test]
+fn dp_curve_writes_csv_and_plots() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("dp");
+    let (ok, _, err) = uatv(&["dp-curve", "--out", out.to_str().unwrap(), "--steps", "20"]);
+    assert!(ok, "{err}");
+    let csv = std::fs::read_to_string(out.join("dp-slip.csv")).unwrap();
+    assert_eq!(
+        csv.lines().next().unwrap(),
+        "slip,pre_dp_n,mid_dp_n,post_dp_n"
+    );
+    assert_eq!(csv.lines().count(), 22);
+    let png = std::fs::read(out.join("dp-slip.png")).unwrap();
+    assert_eq!(&png[1..4], b"PNG");
+    let svg = std::fs::read_to_string(out.join("dp-slip.svg")).unwrap();
+    assert!(svg.contains("<svg"));
+}
+
+#[test]
+fn bad_input_is_named() {
+    let (ok, _, err) = uatv(&["model", "--design", "tiger"]);
+    assert!(
+        !ok && err.contains("--design `tiger`") && err.contains("pre, mid, post"),
+        "{err}"
+    );
+    let (ok, _, err) = uatv(&["model", "--width-mm", "-10"]);
+    assert!(!ok && err.contains("`width_m` = -0.01"), "{err}");
+    let (ok, _, err) = uatv(&["model", "--slip", "NaN"]);
+    assert!(!ok && err.contains("`slip` = NaN"), "{err}");
+    let (ok, _, err) = uatv(&["model", "--soil", "/no/such/soil.toml"]);
+    assert!(!ok && err.contains("/no/such/soil.toml"), "{err}");
+
+    let dir = tempfile::tempdir().unwrap();
+    let soil = dir.path().join("wet.toml");
+    let text = include_str!("../../assets/soils/dry-sand.toml").replace("kphi", "k_phi");
+    std::fs::write(&soil, text).unwrap();
+    let (ok, _, err) = uatv(&["model", "--soil", soil.to_str().unwrap()]);
+    assert!(
+        !ok && err.contains("wet.toml") && err.contains("k_phi"),
+        "{err}"
+    );
+
+    let targets = dir.path().join("targets.toml");
+    let text = include_str!("../../assets/calibration/table6-targets.toml")
+        .replace("n = [0.5, 1.5]", "n = [1.5, 0.5]");
+    std::fs::write(&targets, text).unwrap();
+    let (ok, _, err) = uatv(&[
+        "calibrate",
+        "--dry-run",
+        "--targets",
+        targets.to_str().unwrap(),
+    ]);
+    assert!(
+        !ok && err.contains("targets.toml") && err.contains("bounds.n"),
+        "{err}"
+    );
+}
+
+#[test]
+fn calibrate_writes_files_that_load_back() {
+    let dir = tempfile::tempdir().unwrap();
+    let soil = dir.path().join("soil.toml");
+    let cal = dir.path().join("cal.toml");
+    let (ok, out, err) = uatv(&[
+        "calibrate",
+        "--starts",
+        "4",
+        "--soil-out",
+        soil.to_str().unwrap(),
+        "--calibration-out",
+        cal.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    assert!(out.contains("drawbar_pull_pre") && out.contains("largest |residual|/tolerance"));
+    let s = terrain::Soil::from_toml_file(&soil).unwrap();
+    assert_eq!(s.name(), "beach-sand");
+    let text = std::fs::read_to_string(&cal).unwrap();
+    assert!(text.contains("operating_slip = 0.1") && text.contains("[fit.normalised_residuals]"));
+}
