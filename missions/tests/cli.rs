@@ -184,3 +184,87 @@ fn calibrate_writes_files_that_load_back() {
     let text = std::fs::read_to_string(&cal).unwrap();
     assert!(text.contains("operating_slip = 0.1") && text.contains("[fit.normalised_residuals]"));
 }
+
+#[test]
+fn optimize_bad_bounds_are_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let bounds = dir.path().join("bounds.toml");
+    let good = "track_width_mm = [1.0, 340.0]\ntrack_length_mm = [1.0, 870.0]\ngrouser_height_mm = [0.0, 75.0]\ngrouser_spacing_mm = [50.0, 150.0]\nv_angle_deg = [0.0, 89.0]\n";
+    for (text, expect) in [
+        (
+            good.replace("[50.0, 150.0]", "[150.0, 50.0]"),
+            "`grouser_spacing_mm` = [150, 50]",
+        ),
+        (
+            good.replace("[0.0, 75.0]", "[nan, 75.0]"),
+            "`grouser_height_mm` = [NaN, 75]",
+        ),
+        (
+            format!("{good}grouser_colour = [1.0, 2.0]\n"),
+            "unknown field `grouser_colour`",
+        ),
+    ] {
+        std::fs::write(&bounds, text).unwrap();
+        let out = dir.path().join("out");
+        let (ok, _, err) = uatv(&[
+            "optimize",
+            "--bounds",
+            bounds.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(
+            !ok && err.contains("bounds.toml") && err.contains(expect),
+            "{err}"
+        );
+    }
+}
+
+#[test]
+fn optimize_writes_results_and_a_convergence_plot() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("opt");
+    let v = json(&[
+        "optimize",
+        "--iterations",
+        "100",
+        "--runs",
+        "1",
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    for k in [
+        "track_width_mm",
+        "track_length_mm",
+        "grouser_height_mm",
+        "grouser_spacing_mm",
+        "v_angle_deg",
+    ] {
+        assert!(v["optimum"][k].is_f64(), "optimum.{k}");
+    }
+    for c in [
+        "power_eq29",
+        "grouser_height_eq30",
+        "grouser_tip_fraction",
+        "ground_pressure",
+    ] {
+        let c = &v["constraints"][c];
+        assert!(c["value"].is_f64() && c["limit"].is_f64() && c["satisfied"].is_boolean());
+    }
+    assert!(v["table5"]["drawbar_pull_n"].is_f64());
+    assert!(
+        v["cross_check"]["method"]
+            .as_str()
+            .unwrap()
+            .contains("grid")
+    );
+    assert!(v["cross_check"]["drawbar_pull_n"].is_f64());
+    assert_eq!(
+        &std::fs::read(out.join("convergence.png")).unwrap()[1..4],
+        b"PNG"
+    );
+    let saved: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("optimize.json")).unwrap()).unwrap();
+    assert_eq!(saved["optimum"], v["optimum"]);
+}
