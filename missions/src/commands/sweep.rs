@@ -1,0 +1,123 @@
+//! `uatv sweep`: evaluate a design-space plan, optionally one shard of it; `uatv sweep merge`.
+
+use std::path::{Path, PathBuf};
+
+use clap::{Args, Subcommand};
+use indicatif::{ProgressBar, ProgressStyle};
+
+use super::{create_dir, write_file};
+use crate::error::CliError;
+use crate::plot;
+use crate::sweep::{self, Plan, Shard, SweepOutput};
+
+/// Flags of `uatv sweep`.
+#[derive(Debug, Args)]
+#[command(args_conflicts_with_subcommands = true)]
+pub struct SweepArgs {
+    /// `merge` joins shard outputs.
+    #[command(subcommand)]
+    command: Option<SweepCommand>,
+    /// The plan (TOML), e.g. assets/sweeps/grouser.toml.
+    plan: Option<PathBuf>,
+    /// Run only shard k of n (1-based), e.g. `--shard 3/8` for a Slurm array task.
+    #[arg(long)]
+    shard: Option<Shard>,
+    /// Output folder.
+    #[arg(long, default_value = "out/sweep")]
+    out: PathBuf,
+}
+
+/// Sweep subcommands.
+#[derive(Debug, Subcommand)]
+pub enum SweepCommand {
+    /// Join shard outputs (files or folders holding sweep-shard-*.json) into sweep.json/.csv.
+    Merge {
+        /// Shard files or folders.
+        #[arg(required = true)]
+        inputs: Vec<PathBuf>,
+        /// Output folder.
+        #[arg(long, default_value = "out/sweep")]
+        out: PathBuf,
+    },
+}
+
+fn write_outputs(out: &SweepOutput, dir: &Path, stem: &str) -> Result<(), CliError> {
+    create_dir(dir)?;
+    let json = serde_json::to_string_pretty(out).map_err(|e| CliError::Usage(e.to_string()))?;
+    write_file(&dir.join(format!("{stem}.json")), &json)?;
+    write_file(&dir.join(format!("{stem}.csv")), &sweep::to_csv(out))?;
+    if out.shard.n == 1 {
+        if let Some(chart) = sweep::chart(out) {
+            plot::write(&dir.join(format!("{stem}.png")), &chart)?;
+        }
+    }
+    let failed = out.rows.iter().filter(|r| r.error.is_some()).count();
+    println!(
+        "{} of {} cases ({} could not be evaluated) → {}/{stem}.json, .csv",
+        out.rows.len(),
+        out.total_cases,
+        failed,
+        dir.display()
+    );
+    Ok(())
+}
+
+fn shard_files(inputs: &[PathBuf]) -> Result<Vec<PathBuf>, CliError> {
+    let mut files = Vec::new();
+    for p in inputs {
+        if p.is_dir() {
+            let mut found: Vec<PathBuf> = std::fs::read_dir(p)
+                .map_err(|e| CliError::io(p, e))?
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|f| {
+                    f.file_name()
+                        .and_then(|n| n.to_str())
+                        .is_some_and(|n| n.starts_with("sweep-shard-") && n.ends_with(".json"))
+                })
+                .collect();
+            found.sort();
+            files.extend(found);
+        } else {
+            files.push(p.clone());
+        }
+    }
+    Ok(files)
+}
+
+/// Runs `uatv sweep`.
+pub fn run(args: &SweepArgs) -> Result<(), CliError> {
+    if let Some(SweepCommand::Merge { inputs, out }) = &args.command {
+        let parts = shard_files(inputs)?
+            .into_iter()
+            .map(|f| {
+                let text = std::fs::read_to_string(&f).map_err(|e| CliError::io(&f, e))?;
+                let part: SweepOutput =
+                    serde_json::from_str(&text).map_err(|e| CliError::Input {
+                        path: f.clone(),
+                        message: e.to_string(),
+                    })?;
+                Ok((f, part))
+            })
+            .collect::<Result<Vec<_>, CliError>>()?;
+        return write_outputs(&sweep::merge(parts)?, out, "sweep");
+    }
+    let path = args
+        .plan
+        .as_ref()
+        .ok_or_else(|| CliError::Usage("uatv sweep: give a plan file (or `merge`)".into()))?;
+    let plan = Plan::load(path)?;
+    let shard = args.shard.unwrap_or(Shard { k: 1, n: 1 });
+    let cases = (plan.total_cases() + shard.n - shard.k) / shard.n;
+    let bar = ProgressBar::new(cases as u64).with_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} cases, {per_sec}, eta {eta}")
+            .expect("static template"),
+    );
+    let output = sweep::run(&plan, shard, || bar.inc(1))?;
+    bar.finish_and_clear();
+    let stem = if shard.n == 1 {
+        "sweep".to_string()
+    } else {
+        format!("sweep-shard-{}-of-{}", shard.k, shard.n)
+    };
+    write_outputs(&output, &args.out, &stem)
+}
