@@ -214,10 +214,18 @@ impl From<Soil> for SoilSpec {
 }
 
 /// Names of the built-in presets, in the order `uatv` lists them.
-pub const PRESET_NAMES: [&str; 5] = ["beach-sand", "dry-sand", "lete-sand", "sandy-loam", "clay"];
+pub const PRESET_NAMES: [&str; 7] = [
+    "beach-sand",
+    "dry-sand",
+    "lete-sand",
+    "sandy-loam",
+    "clay",
+    "saturated-sand",
+    "swash-sand",
+];
 
 /// The preset files in `assets/soils/`, embedded so the program runs from any folder.
-const PRESETS: [(&str, &str); 5] = [
+const PRESETS: [(&str, &str); 7] = [
     (
         "beach-sand",
         include_str!("../../assets/soils/beach-sand.toml"),
@@ -232,4 +240,12 @@ const PRESETS: [(&str, &str); 5] = [
         include_str!("../../assets/soils/sandy-loam.toml"),
     ),
     ("clay", include_str!("../../assets/soils/clay.toml")),
+    (
+        "saturated-sand",
+        include_str!("../../assets/soils/saturated-sand.toml"),
+    ),
+    (
+        "swash-sand",
+        include_str!("../../assets/soils/swash-sand.toml"),
+    ),
 ];
