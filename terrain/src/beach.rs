@@ -101,14 +101,15 @@ impl Beach {
         if spec.zones.is_empty() {
             return Err(bad("field `zones`: needs at least one zone".into()));
         }
-        if !(spec.zones[0].from_x_m <= spec.profile[0][0]) {
+        let first = spec.zones[0].from_x_m;
+        if first.is_nan() || first > spec.profile[0][0] {
             return Err(bad(format!(
                 "field `zones[0].from_x_m` = {}: the first zone must start at or before the profile's first x = {}",
                 spec.zones[0].from_x_m, spec.profile[0][0]
             )));
         }
         for (k, w) in spec.zones.windows(2).enumerate() {
-            if !(w[1].from_x_m > w[0].from_x_m) {
+            if w[1].from_x_m.is_nan() || w[1].from_x_m <= w[0].from_x_m {
                 return Err(bad(format!(
                     "field `zones[{}].from_x_m` = {}: zones must start at strictly increasing x",
                     k + 1,
@@ -116,17 +117,16 @@ impl Beach {
                 )));
             }
         }
-        if let Some(u) = spec.undulation {
-            if !(u.amplitude_m >= 0.0
+        if let Some(u) = spec.undulation
+            && !(u.amplitude_m >= 0.0
                 && u.amplitude_m <= 10.0
                 && u.wavelength_m > 0.0
                 && u.wavelength_m.is_finite())
-            {
-                return Err(bad(format!(
-                    "field `undulation`: amplitude_m = {} (allowed 0 ..= 10 m), wavelength_m = {} (allowed > 0 m)",
-                    u.amplitude_m, u.wavelength_m
-                )));
-            }
+        {
+            return Err(bad(format!(
+                "field `undulation`: amplitude_m = {} (allowed 0 ..= 10 m), wavelength_m = {} (allowed > 0 m)",
+                u.amplitude_m, u.wavelength_m
+            )));
         }
         let dir = origin.parent().unwrap_or(Path::new("."));
         let soils = spec
