@@ -77,6 +77,21 @@ pub struct Fit {
 }
 
 impl Fit {
+    /// The fitted values in [`PARAMETERS`] order.
+    pub fn parameter_values(&self) -> [f64; 8] {
+        let s = &self.soil;
+        [
+            s.cohesion_pa,
+            s.friction_angle_deg,
+            s.shear_modulus_k_m,
+            s.kc,
+            s.kphi,
+            s.n,
+            self.grouser_base_m,
+            self.operating_slip,
+        ]
+    }
+
     /// The summary stored in the calibration file.
     pub fn summary(&self) -> FitSummary {
         FitSummary {

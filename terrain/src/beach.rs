@@ -150,11 +150,7 @@ impl Beach {
 
     /// Reads a beach TOML file.
     pub fn from_toml_file(path: &Path) -> Result<Self, TerrainError> {
-        let text = std::fs::read_to_string(path).map_err(|source| TerrainError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
-        Self::from_toml_str(&text, path)
+        Self::from_toml_str(&crate::error::read_text(path)?, path)
     }
 
     /// Parses a beach from TOML text; `origin` names it in errors.

@@ -22,8 +22,8 @@ pub enum TerrainError {
     /// A parameter is out of range.
     #[error(transparent)]
     Param(#[from] ParamError),
-    /// A soil file could not be read.
-    #[error("{path}: cannot read soil file: {source}")]
+    /// A soil or terrain file could not be read.
+    #[error("{path}: cannot read file: {source}")]
     Io {
         /// The file.
         path: PathBuf,
@@ -65,4 +65,12 @@ pub fn check_range(
             allowed: format!("{lo} ..= {hi} {unit}").trim_end().to_string(),
         })
     }
+}
+
+/// Reads a text file, naming it in the error.
+pub fn read_text(path: &std::path::Path) -> Result<String, TerrainError> {
+    std::fs::read_to_string(path).map_err(|source| TerrainError::Io {
+        path: path.to_path_buf(),
+        source,
+    })
 }

@@ -129,11 +129,7 @@ impl Soil {
 
     /// Reads a soil TOML file.
     pub fn from_toml_file(path: &Path) -> Result<Self, TerrainError> {
-        let text = std::fs::read_to_string(path).map_err(|source| TerrainError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
-        Self::from_toml_str(&text, path)
+        Self::from_toml_str(&crate::error::read_text(path)?, path)
     }
 
     /// A built-in preset by name (see [`PRESET_NAMES`]).

@@ -60,17 +60,7 @@ pub fn run(args: &CalibrateArgs) -> Result<(), CliError> {
     if args.json {
         return print_json(&fit);
     }
-    let s = &fit.soil;
-    let values = [
-        s.cohesion_pa,
-        s.friction_angle_deg,
-        s.shear_modulus_k_m,
-        s.kc,
-        s.kphi,
-        s.n,
-        fit.grouser_base_m,
-        fit.operating_slip,
-    ];
+    let values = fit.parameter_values();
     println!(
         "calibration ({:?}) from {} starts: sum of squared normalised residuals {:.4}, largest |residual|/tolerance {:.3}",
         fit.objective, fit.starts, fit.cost, fit.max_normalised_residual
