@@ -202,7 +202,7 @@ impl Targets {
                 ));
             }
         }
-        if !(t.weight_n > 0.0) {
+        if t.weight_n.is_nan() || t.weight_n <= 0.0 {
             return Err(bad("weight_n", format!("{} must be > 0 N", t.weight_n)));
         }
         let tol = &t.tolerance;
@@ -211,7 +211,7 @@ impl Targets {
             ("tolerance.gradability_deg", tol.gradability_deg),
             ("tolerance.delta_pct_points", tol.delta_pct_points),
         ] {
-            if !(v > 0.0 && v.is_finite()) {
+            if !v.is_finite() || v <= 0.0 {
                 return Err(bad(name, format!("{v} must be a finite number > 0")));
             }
         }

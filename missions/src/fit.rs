@@ -145,7 +145,7 @@ impl<'a> Problem<'a> {
     }
 
     /// Maps a point of the unit cube to parameter values.
-    fn from_unit(&self, t: &[f64]) -> [f64; 8] {
+    fn unit_to_params(&self, t: &[f64]) -> [f64; 8] {
         std::array::from_fn(|k| {
             let [lo, hi] = self.bounds[k];
             let t = t[k].clamp(0.0, 1.0);
@@ -159,7 +159,7 @@ impl<'a> Problem<'a> {
 
     fn params(&self, u: &[f64]) -> [f64; 8] {
         let t: Vec<f64> = u.iter().map(|u| 0.5 * (1.0 + u.sin())).collect();
-        self.from_unit(&t)
+        self.unit_to_params(&t)
     }
 
     fn soil(&self, x: &[f64; 8]) -> Result<Soil, terrain::ParamError> {
@@ -358,13 +358,13 @@ mod tests {
     fn unit_map_respects_bounds_and_log_scale() {
         let targets = Targets::builtin().unwrap();
         let p = Problem::new(&targets, Objective::LeastSquares);
-        let lo = p.from_unit(&[0.0; 8]);
-        let hi = p.from_unit(&[1.0; 8]);
+        let lo = p.unit_to_params(&[0.0; 8]);
+        let hi = p.unit_to_params(&[1.0; 8]);
         let b = &targets.bounds;
         assert_eq!(lo[0], b.cohesion_pa[0]);
         assert_eq!(hi[4], b.kphi[1]);
         // kφ spans 200×, so it is log-spaced: the midpoint is the geometric mean.
-        let mid = p.from_unit(&[0.5; 8]);
+        let mid = p.unit_to_params(&[0.5; 8]);
         assert!((mid[4] - (b.kphi[0] * b.kphi[1]).sqrt()).abs() < 1e-6 * mid[4]);
         assert!((mid[1] - 0.5 * (b.friction_angle_deg[0] + b.friction_angle_deg[1])).abs() < 1e-12);
     }

@@ -5,7 +5,11 @@ pub mod calibration;
 pub mod commands;
 pub mod error;
 pub mod fit;
+pub mod mission;
+pub mod optimize;
 pub mod plot;
+pub mod soil_bin;
+pub mod sweep;
 pub mod table2;
 pub mod table6;
 

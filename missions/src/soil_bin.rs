@@ -72,6 +72,7 @@ struct Row {
 struct Report {
     rows: Vec<Row>,
     bulk_density_kg_m3: f64,
+    gross_bulk_density_kg_m3: f64,
     mode: &'static str,
     particles: usize,
     particle_radius_mm: f64,
@@ -155,6 +156,7 @@ pub fn run(args: &SoilBinArgs) -> Result<(), CliError> {
     let report = Report {
         rows,
         bulk_density_kg_m3: campaign.bulk_density_kg_m3,
+        gross_bulk_density_kg_m3: campaign.gross_bulk_density_kg_m3,
         mode: if args.quick { "quick" } else { "full" },
         particles: campaign.particles,
         particle_radius_mm: test.bin.radius_m * 1e3,

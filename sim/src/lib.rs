@@ -1,3 +1,15 @@
-//! Full-vehicle simulation of the UATV (rapier3d world, track contact stations, drivetrain,
-//! loads, recording). Empty until the full-vehicle issue lands; the analytic model lives in
-//! `terrain` and the track designs in `vehicle-models`.
+//! Full-vehicle simulation of the UATV: a rapier3d world of hull and four pitching track
+//! bodies, each belt a continuum of contact stations on a deformable soil bed, one motor per
+//! track, and an observer trait for recording. The analytic model it must reproduce in steady
+//! state lives in `terrain`; the vehicle description in `vehicle-models`.
+
+pub mod belt;
+pub mod drivetrain;
+pub mod experiment;
+pub mod observer;
+pub mod world;
+
+pub use belt::ContactParams;
+pub use drivetrain::TrackCommand;
+pub use observer::{Discard, Observer, Recorder, Sample};
+pub use world::{Sim, SimConfig, SimError};

@@ -9,6 +9,7 @@
 //! All quantities are SI: metres, newtons, pascals, radians (field names ending in `_deg`
 //! are the only exception and say so).
 
+pub mod beach;
 pub mod bekker;
 pub mod constraints;
 pub mod dem;
@@ -16,6 +17,7 @@ pub mod earth_pressure;
 pub mod error;
 pub mod geometry;
 pub mod grouser;
+pub mod heightfield;
 pub mod performance;
 pub mod resistance;
 pub mod shear;

@@ -3,13 +3,22 @@
 
 use terrain::dem::contact::{Geometry, History, Kinematics};
 use terrain::dem::params::{damping_ratio, rayleigh_time_step};
-use terrain::dem::{ContactLaw, DemParams, DemWorld, Interaction, Material, RigidBody, RollingModel, Shape, V3};
+use terrain::dem::{
+    ContactLaw, DemParams, DemWorld, Interaction, Material, RigidBody, RollingModel, Shape, V3,
+};
 
 const R: f64 = 3e-3;
 const SAND: Material = Material::TABLE1_SAND;
 
 fn pp_law(rolling: RollingModel) -> ContactLaw {
-    ContactLaw::new(&SAND, Some(&SAND), &Interaction::TABLE1_PARTICLE_PARTICLE, rolling, "test").unwrap()
+    ContactLaw::new(
+        &SAND,
+        Some(&SAND),
+        &Interaction::TABLE1_PARTICLE_PARTICLE,
+        rolling,
+        "test",
+    )
+    .unwrap()
 }
 
 /// E* for two Table 1 spheres computed from G and ν independently of the crate:
@@ -46,7 +55,11 @@ fn hertz_force_follows_four_thirds_e_star_sqrt_r_delta_three_halves() {
         let (g, k) = still(overlap);
         let f = law.evaluate(&g, &k, &mut History::default(), 1e-6);
         let expected = 4.0 / 3.0 * e_star_sand() * (R / 2.0).sqrt() * overlap.powf(1.5);
-        assert!((f.force_i.z - expected).abs() < 1e-10 * expected, "δ = {overlap}: {} vs {expected}", f.force_i.z);
+        assert!(
+            (f.force_i.z - expected).abs() < 1e-10 * expected,
+            "δ = {overlap}: {} vs {expected}",
+            f.force_i.z
+        );
         assert_eq!(f.force_i.x, 0.0);
     }
 }
@@ -59,8 +72,10 @@ fn head_on_collision_restores_the_set_restitution() {
         let mut params = DemParams::table1(R).unwrap();
         params.gravity = [0.0; 3];
         let mut w = DemWorld::new(params).unwrap();
-        w.add_particle(V3::new(-R * 1.001, 0.0, 0.0), V3::new(v / 2.0, 0.0, 0.0), R).unwrap();
-        w.add_particle(V3::new(R * 1.001, 0.0, 0.0), V3::new(-v / 2.0, 0.0, 0.0), R).unwrap();
+        w.add_particle(V3::new(-R * 1.001, 0.0, 0.0), V3::new(v / 2.0, 0.0, 0.0), R)
+            .unwrap();
+        w.add_particle(V3::new(R * 1.001, 0.0, 0.0), V3::new(-v / 2.0, 0.0, 0.0), R)
+            .unwrap();
         let mut touched = false;
         for _ in 0..200_000 {
             w.step();
@@ -73,7 +88,14 @@ fn head_on_collision_restores_the_set_restitution() {
         assert!(touched, "no collision at {v} m/s");
         let e = (w.particles.vel[1].x - w.particles.vel[0].x) / v;
         let set = Interaction::TABLE1_PARTICLE_PARTICLE.restitution;
-        assert!((e - set).abs() < 0.02 * set, "v = {v} m/s: e = {e}, set {set}");
+        eprintln!(
+            "particle–particle at {v} m/s: e = {e:.5} (set {set}, error {:+.2} %)",
+            100.0 * (e / set - 1.0)
+        );
+        assert!(
+            (e - set).abs() < 0.02 * set,
+            "v = {v} m/s: e = {e}, set {set}"
+        );
     }
 }
 
@@ -83,13 +105,16 @@ fn wall_collision_restores_the_set_restitution() {
     let mut params = DemParams::table1(R).unwrap();
     params.gravity = [0.0; 3];
     let mut w = DemWorld::new(params).unwrap();
-    let law = w.surface_law(None, &Interaction::TABLE1_PARTICLE_RUBBER).unwrap();
+    let law = w
+        .surface_law(None, &Interaction::TABLE1_PARTICLE_RUBBER)
+        .unwrap();
     let floor = Shape::Plane {
         point: V3::ZERO,
         normal: V3::new(0.0, 0.0, 1.0),
     };
     w.add_body(RigidBody::new(V3::ZERO, vec![floor], law));
-    w.add_particle(V3::new(0.0, 0.0, R * 1.001), V3::new(0.0, 0.0, -0.5), R).unwrap();
+    w.add_particle(V3::new(0.0, 0.0, R * 1.001), V3::new(0.0, 0.0, -0.5), R)
+        .unwrap();
     for _ in 0..100_000 {
         w.step();
         if w.particles.vel[0].z > 0.0 && w.particles.pos[0].z > R {
@@ -98,6 +123,10 @@ fn wall_collision_restores_the_set_restitution() {
     }
     let e = w.particles.vel[0].z / 0.5;
     let set = Interaction::TABLE1_PARTICLE_RUBBER.restitution;
+    eprintln!(
+        "particle–wall at 0.5 m/s: e = {e:.5} (set {set}, error {:+.2} %)",
+        100.0 * (e / set - 1.0)
+    );
     assert!((e - set).abs() < 0.02 * set, "e = {e}, set {set}");
 }
 
@@ -124,20 +153,33 @@ fn tangential_spring_stops_at_the_coulomb_limit() {
         let elastic = st * xi + dashpot;
         let limit = 0.75 * fn_;
         if st * xi < limit {
-            assert!((-f.force_i.x - elastic).abs() < 1e-9 * elastic, "step {step}: {} vs {elastic}", -f.force_i.x);
+            assert!(
+                (-f.force_i.x - elastic).abs() < 1e-9 * elastic,
+                "step {step}: {} vs {elastic}",
+                -f.force_i.x
+            );
         } else {
             sliding_steps += 1;
-            assert!((-f.force_i.x - limit).abs() < 1e-12 * limit, "step {step}: {} vs μFn {limit}", -f.force_i.x);
+            assert!(
+                (-f.force_i.x - limit).abs() < 1e-12 * limit,
+                "step {step}: {} vs μFn {limit}",
+                -f.force_i.x
+            );
         }
     }
-    assert!(sliding_steps > 100, "the test must reach sliding ({sliding_steps} steps)");
+    assert!(
+        sliding_steps > 100,
+        "the test must reach sliding ({sliding_steps} steps)"
+    );
 }
 
 /// A sphere resting on a rigid floor settles at the Hertz overlap δ = (3mg/(4E*√R))^{2/3}.
 #[test]
 fn resting_sphere_sits_at_the_hertz_static_overlap() {
     let mut w = DemWorld::new(DemParams::table1(R).unwrap()).unwrap();
-    let law = w.surface_law(None, &Interaction::TABLE1_PARTICLE_PARTICLE).unwrap();
+    let law = w
+        .surface_law(None, &Interaction::TABLE1_PARTICLE_PARTICLE)
+        .unwrap();
     let floor = Shape::Plane {
         point: V3::ZERO,
         normal: V3::new(0.0, 0.0, 1.0),
@@ -150,7 +192,11 @@ fn resting_sphere_sits_at_the_hertz_static_overlap() {
     let e_star = 2.0 * 1.15e7 * 1.3 / (1.0 - 0.09);
     let expected = (3.0 * m * 9.80665 / (4.0 * e_star * R.sqrt())).powf(2.0 / 3.0);
     let overlap = R - w.particles.pos[0].z;
-    assert!((overlap - expected).abs() < 1e-3 * expected, "δ = {overlap}, Hertz {expected}");
+    eprintln!("resting overlap {overlap:.6e} m, Hertz {expected:.6e} m");
+    assert!(
+        (overlap - expected).abs() < 1e-3 * expected,
+        "δ = {overlap}, Hertz {expected}"
+    );
     assert!(w.particles.vel[0].norm() < 1e-6);
 }
 
@@ -165,8 +211,16 @@ fn constant_rolling_torque_uses_the_particle_radius() {
     let f = law.evaluate(&g, &k, &mut History::default(), 1e-6);
     let fn_ = f.force_i.z;
     let expected = 0.27 * fn_ * (R - overlap / 2.0);
-    assert!((f.rolling_i.y + expected).abs() < 1e-12 * expected, "{:?} vs −{expected}", f.rolling_i);
-    assert_eq!(f.rolling_j, V3::ZERO, "a sphere that does not spin gets no constant torque");
+    assert!(
+        (f.rolling_i.y + expected).abs() < 1e-12 * expected,
+        "{:?} vs −{expected}",
+        f.rolling_i
+    );
+    assert_eq!(
+        f.rolling_j,
+        V3::ZERO,
+        "a sphere that does not spin gets no constant torque"
+    );
 }
 
 /// A sphere rolling on a rigid floor under a constant rolling torque μr·m·g·R decelerates
@@ -174,7 +228,9 @@ fn constant_rolling_torque_uses_the_particle_radius() {
 #[test]
 fn rolling_sphere_decelerates_at_five_sevenths_mu_r_g() {
     let mut w = DemWorld::new(DemParams::table1(R).unwrap()).unwrap();
-    let law = w.surface_law(None, &Interaction::TABLE1_PARTICLE_PARTICLE).unwrap();
+    let law = w
+        .surface_law(None, &Interaction::TABLE1_PARTICLE_PARTICLE)
+        .unwrap();
     let floor = Shape::Plane {
         point: V3::ZERO,
         normal: V3::new(0.0, 0.0, 1.0),
@@ -191,7 +247,10 @@ fn rolling_sphere_decelerates_at_five_sevenths_mu_r_g() {
     w.run((0.1 / w.dt()) as usize);
     let decel = (va - w.particles.vel[0].x) / (w.time() - t0);
     let expected = 5.0 / 7.0 * 0.27 * 9.80665;
-    assert!((decel - expected).abs() < 0.02 * expected, "deceleration {decel} m/s², expected {expected}");
+    assert!(
+        (decel - expected).abs() < 0.02 * expected,
+        "deceleration {decel} m/s², expected {expected}"
+    );
 }
 
 /// The elastic–plastic rolling spring holds a sphere on a slope flatter than atan μr
@@ -206,7 +265,9 @@ fn elastic_plastic_rolling_holds_below_atan_mu_r() {
         let (s, c) = deg.to_radians().sin_cos();
         params.gravity = [9.80665 * s, 0.0, -9.80665 * c];
         let mut w = DemWorld::new(params).unwrap();
-        let law = w.surface_law(None, &Interaction::TABLE1_PARTICLE_PARTICLE).unwrap();
+        let law = w
+            .surface_law(None, &Interaction::TABLE1_PARTICLE_PARTICLE)
+            .unwrap();
         let floor = Shape::Plane {
             point: V3::ZERO,
             normal: V3::new(0.0, 0.0, 1.0),
@@ -221,7 +282,10 @@ fn elastic_plastic_rolling_holds_below_atan_mu_r() {
     let (s, c) = 18f64.to_radians().sin_cos();
     let expected = 0.5 * 5.0 / 7.0 * 9.80665 * (s - 0.27 * c) * run * run;
     let rolled = travel(18.0);
-    assert!((rolled - expected).abs() < 0.03 * expected, "18° slope: rolled {rolled} m, expected {expected}");
+    assert!(
+        (rolled - expected).abs() < 0.03 * expected,
+        "18° slope: rolled {rolled} m, expected {expected}"
+    );
 }
 
 #[test]
@@ -239,9 +303,22 @@ fn bad_parameters_are_rejected_naming_the_field() {
     assert_eq!(e.field, "restitution");
     let mut m = SAND;
     m.poisson = -0.1;
-    let e = ContactLaw::new(&m, None, &Interaction::TABLE1_PARTICLE_PARTICLE, RollingModel::ConstantTorque, "wall").unwrap_err();
+    let e = ContactLaw::new(
+        &m,
+        None,
+        &Interaction::TABLE1_PARTICLE_PARTICLE,
+        RollingModel::ConstantTorque,
+        "wall",
+    )
+    .unwrap_err();
     assert_eq!(e.field, "poisson");
     let mut w = DemWorld::new(DemParams::table1(R).unwrap()).unwrap();
-    assert_eq!(w.add_particle(V3::ZERO, V3::ZERO, -1.0).unwrap_err().field, "radius");
-    assert_eq!(DemParams::table1(f64::NAN).unwrap_err().field, "min_radius_m");
+    assert_eq!(
+        w.add_particle(V3::ZERO, V3::ZERO, -1.0).unwrap_err().field,
+        "radius"
+    );
+    assert_eq!(
+        DemParams::table1(f64::NAN).unwrap_err().field,
+        "min_radius_m"
+    );
 }

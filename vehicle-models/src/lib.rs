@@ -1,5 +1,10 @@
-//! UATV vehicle descriptions: the paper's track designs (pre, mid, post) and the design space.
+//! UATV vehicle descriptions: the paper's track designs (pre, mid, post), the design space,
+//! and URDF vehicles with their track and drivetrain sidecar.
 
+pub mod design_space;
 pub mod designs;
+pub mod sidecar;
+pub mod urdf;
 
 pub use designs::{TRACK_WEIGHT_N, TrackDesign};
+pub use urdf::{Vehicle, VehicleError};

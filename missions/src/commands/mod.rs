@@ -8,10 +8,14 @@ use terrain::Soil;
 use crate::calibration::Calibration;
 use crate::error::CliError;
 
+pub mod bench;
 pub mod calibrate;
 pub mod dp_curve;
 pub mod model;
+pub mod optimize;
+pub mod run;
 pub mod shoe;
+pub mod sweep;
 pub mod table6;
 
 /// UATV terrain-mission simulator.
@@ -36,6 +40,16 @@ pub enum Command {
     Calibrate(calibrate::CalibrateArgs),
     /// Drawbar pull against slip for pre, mid and post (CSV, PNG, SVG).
     DpCurve(dp_curve::DpCurveArgs),
+    /// Search the track design space (WOA, paper §5) under constraints 29–30, with a grid cross-check.
+    Optimize(optimize::OptimizeArgs),
+    /// DEM soil bin: single-shoe drag test (`--dem`), the paper's Table 2 matrix (`--table2`).
+    SoilBin(crate::soil_bin::SoilBinArgs),
+    /// Evaluate a design-space plan in parallel (`--shard k/n` for clusters; `sweep merge`).
+    Sweep(sweep::SweepArgs),
+    /// Run a simulated mission (full vehicle in rapier on deformable soil): results, CSV, plots.
+    Run(run::RunArgs),
+    /// Real-time factor of the simulated missions on this machine.
+    Bench(bench::BenchArgs),
 }
 
 /// Runs one parsed command line.
@@ -46,6 +60,11 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Shoe(a) => shoe::run(&a),
         Command::Calibrate(a) => calibrate::run(&a),
         Command::DpCurve(a) => dp_curve::run(&a),
+        Command::Optimize(a) => optimize::run(&a),
+        Command::Sweep(a) => sweep::run(&a),
+        Command::SoilBin(a) => crate::soil_bin::run(&a),
+        Command::Run(a) => run::run(&a),
+        Command::Bench(a) => bench::run(&a),
     }
 }
 

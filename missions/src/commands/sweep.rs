@@ -46,10 +46,10 @@ fn write_outputs(out: &SweepOutput, dir: &Path, stem: &str) -> Result<(), CliErr
     let json = serde_json::to_string_pretty(out).map_err(|e| CliError::Usage(e.to_string()))?;
     write_file(&dir.join(format!("{stem}.json")), &json)?;
     write_file(&dir.join(format!("{stem}.csv")), &sweep::to_csv(out))?;
-    if out.shard.n == 1 {
-        if let Some(chart) = sweep::chart(out) {
-            plot::write(&dir.join(format!("{stem}.png")), &chart)?;
-        }
+    if out.shard.n == 1
+        && let Some(chart) = sweep::chart(out)
+    {
+        plot::write(&dir.join(format!("{stem}.png")), &chart)?;
     }
     let failed = out.rows.iter().filter(|r| r.error.is_some()).count();
     println!(

@@ -13,7 +13,7 @@ use crate::table6::{self, Table6};
 pub struct Table6Args {
     #[command(flatten)]
     soil: SoilArgs,
-    /// Print JSON `{"paper": M, "model": M}`.
+    /// Print JSON `{"paper": M, "model": M, "sim": M}`.
     #[arg(long)]
     json: bool,
 }
@@ -22,6 +22,8 @@ pub struct Table6Args {
 struct Table6Report {
     paper: Table6,
     model: Table6,
+    /// From the simulated drawbar-pull and grade-climb missions.
+    sim: Table6,
 }
 
 /// Runs `uatv table6`.
@@ -30,6 +32,7 @@ pub fn run(args: &Table6Args) -> Result<(), CliError> {
     let report = Table6Report {
         paper: Targets::builtin()?.paper,
         model: table6::model(&cal)?,
+        sim: crate::mission::table6::simulated(&cal)?,
     };
     if args.json {
         return print_json(&report);
@@ -117,5 +120,67 @@ pub fn run(args: &Table6Args) -> Result<(), CliError> {
     ] {
         println!("  {name:<34} {a:>+10.2} {b:>+10.2} {:>+8.2}", b - a);
     }
+    sim_rows(m, &report.sim);
     Ok(())
+}
+
+/// The simulated missions beside the model.
+fn sim_rows(m: &Table6, s: &Table6) {
+    println!(
+        "  {:<34} {:>10} {:>10} {:>8}",
+        "simulated missions", "model", "sim", "error"
+    );
+    let rows = [
+        (
+            "drawbar pull pre / N",
+            m.drawbar_pull_n.pre,
+            s.drawbar_pull_n.pre,
+        ),
+        (
+            "drawbar pull mid / N",
+            m.drawbar_pull_n.mid,
+            s.drawbar_pull_n.mid,
+        ),
+        (
+            "drawbar pull post / N",
+            m.drawbar_pull_n.post,
+            s.drawbar_pull_n.post,
+        ),
+        (
+            "max gradability pre / deg",
+            m.max_gradability_deg.pre,
+            s.max_gradability_deg.pre,
+        ),
+        (
+            "max gradability post / deg",
+            m.max_gradability_deg.post,
+            s.max_gradability_deg.post,
+        ),
+    ];
+    for (name, a, b) in rows {
+        println!(
+            "  {name:<34} {a:>10.2} {b:>10.2} {:>+7.2}%",
+            (b / a - 1.0) * 100.0
+        );
+    }
+    let (dm, ds) = (m.deltas(), s.deltas());
+    for (name, a, b) in [
+        (
+            "drawbar pull pre→post / %",
+            dm.drawbar_pull_pre_post,
+            ds.drawbar_pull_pre_post,
+        ),
+        (
+            "drawbar pull mid→post / %",
+            dm.drawbar_pull_mid_post,
+            ds.drawbar_pull_mid_post,
+        ),
+        (
+            "max gradability pre→post / %",
+            dm.gradability_pre_post,
+            ds.gradability_pre_post,
+        ),
+    ] {
+        println!("  {name:<34} {a:>+10.2} {b:>+10.2} {:>+7.2}pp", b - a);
+    }
 }

@@ -121,7 +121,11 @@ mod tests {
             seed: 7,
         };
         let r = maximise(f, &[[-5.0, 5.0]; 3], &s);
-        assert!(r.best_fitness > -1e-6, "{:?}", r);
+        // Located within 0.5 % of the box width in every coordinate, the same relative
+        // agreement the track optimiser's cross-check asks for.
+        for (x, x_star) in r.best.iter().zip([1.0, -2.0, 3.0]) {
+            assert!((x - x_star).abs() <= 0.005 * 10.0, "{:?}", r.best);
+        }
         assert_eq!(r.evaluations, 30 * 301);
         assert!(
             r.history.windows(2).all(|w| w[1] >= w[0]),

@@ -4,7 +4,7 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-use super::bin::{BinSpec, fill};
+use super::bin::{BinSpec, FILL_FRICTION, fill};
 use super::world::DemParams;
 use crate::error::ParamError;
 
@@ -21,7 +21,7 @@ pub struct Throughput {
     pub particle_steps_per_s: f64,
 }
 
-/// A settled cubic-ish bin of about `particles` Table 1 spheres (coarse-grained 2×, 6 mm
+/// A settled bin (square, half as deep as wide) of about `particles` Table 1 spheres (coarse-grained 2×, 6 mm
 /// radius, 10 % spread; Hertz–Mindlin with constant-torque rolling friction and walls).
 pub fn bed_for(particles: usize) -> Result<super::bin::SoilBed, ParamError> {
     let r = 6e-3;
@@ -34,8 +34,8 @@ pub fn bed_for(particles: usize) -> Result<super::bin::SoilBed, ParamError> {
         depth_m: 0.5 * side,
         radius_m: r,
         radius_spread: 0.1,
-        settle_s: 0.05,
-        fill_friction: 0.2,
+        settle_s: 0.25,
+        fill_friction: FILL_FRICTION,
         seed: 1,
     };
     fill(&spec, DemParams::table1(spec.min_radius())?)

@@ -8,6 +8,11 @@ use super::vec3::V3;
 use super::world::{DemParams, DemWorld};
 use crate::error::{ParamError, check_range};
 
+/// Deposition friction of the bins, dimensionless: packs the bed to Table 1's 1638 kg/m³
+/// within a few per cent (quick bin: 1652 kg/m³). With Table 1's μs = 0.75 and μr = 0.27
+/// during deposition the same fill stays at about 1000 kg/m³ (solid fraction 0.38).
+pub const FILL_FRICTION: f64 = 0.4;
+
 /// Solid fraction assumed when sizing the fill, dimensionless (Table 1: 1638/2670 = 0.61).
 const FILL_SOLID_FRACTION: f64 = 0.62;
 /// Extra sand generated above the target depth and struck off after settling, fraction.
@@ -30,7 +35,7 @@ pub struct BinSpec {
     /// Half-width of the uniform radius distribution as a fraction of the mean, dimensionless.
     /// A little polydispersity stops monodisperse spheres from crystallising on the floor.
     pub radius_spread: f64,
-    /// Time allowed for the fall and for settling after the strike-off, each, s.
+    /// Settling time after the fall and again after the strike-off, s.
     pub settle_s: f64,
     /// Coulomb friction during deposition, dimensionless; Table 1's values are restored
     /// after the strike-off. Lower deposition friction packs denser (Salot, Gotteland &
@@ -47,9 +52,30 @@ impl BinSpec {
         let o = "soil bin";
         check_range(o, "radius_m", self.radius_m, 1e-4, 0.1, "m")?;
         let min = 8.0 * self.radius_m;
-        check_range(o, "length_m", self.length_m, min, 20.0, "m (at least 4 diameters)")?;
-        check_range(o, "width_m", self.width_m, min, 20.0, "m (at least 4 diameters)")?;
-        check_range(o, "depth_m", self.depth_m, min, 5.0, "m (at least 4 diameters)")?;
+        check_range(
+            o,
+            "length_m",
+            self.length_m,
+            min,
+            20.0,
+            "m (at least 4 diameters)",
+        )?;
+        check_range(
+            o,
+            "width_m",
+            self.width_m,
+            min,
+            20.0,
+            "m (at least 4 diameters)",
+        )?;
+        check_range(
+            o,
+            "depth_m",
+            self.depth_m,
+            min,
+            5.0,
+            "m (at least 4 diameters)",
+        )?;
         check_range(o, "radius_spread", self.radius_spread, 0.0, 0.5, "")?;
         check_range(o, "settle_s", self.settle_s, 0.0, 100.0, "s")?;
         check_range(o, "fill_friction", self.fill_friction, 0.0, 10.0, "")?;
@@ -112,8 +138,8 @@ fn walls(world: &DemWorld, spec: &BinSpec) -> Result<RigidBody, ParamError> {
 }
 
 /// Fills `spec`'s bin by settling under gravity: particles on a jittered loose lattice
-/// (15 % more sand than the target depth holds) fall and settle for `settle_s` with the
-/// deposition friction; those whose centre lies above the target depth are struck off, as a
+/// (15 % more sand than the target depth holds) fall, for the free-fall time of the top
+/// layer plus `settle_s`, with the deposition friction; those whose centre lies above the target depth are struck off, as a
 /// bin is levelled with a blade, `params`' coefficients are restored and the bed settles
 /// again for `settle_s`.
 pub fn fill(spec: &BinSpec, params: DemParams) -> Result<SoilBed, ParamError> {
@@ -133,8 +159,12 @@ pub fn fill(spec: &BinSpec, params: DemParams) -> Result<SoilBed, ParamError> {
     let a = 2.0 * rmax * LATTICE_PER_DIAMETER;
     let nx = ((spec.length_m - 2.0 * rmax) / a).floor() as usize + 1;
     let ny = ((spec.width_m - 2.0 * rmax) / a).floor() as usize + 1;
-    let mean_volume = 4.0 / 3.0 * std::f64::consts::PI * spec.radius_m.powi(3) * (1.0 + spec.radius_spread.powi(2));
-    let target = spec.length_m * spec.width_m * spec.depth_m * FILL_SOLID_FRACTION * (1.0 + OVERFILL);
+    let mean_volume = 4.0 / 3.0
+        * std::f64::consts::PI
+        * spec.radius_m.powi(3)
+        * (1.0 + spec.radius_spread.powi(2));
+    let target =
+        spec.length_m * spec.width_m * spec.depth_m * FILL_SOLID_FRACTION * (1.0 + OVERFILL);
     let count = (target / mean_volume).ceil() as usize;
     let mut rng = SplitMix64(spec.seed);
     let jitter = 0.5 * (a - 2.0 * rmax);
@@ -148,13 +178,23 @@ pub fn fill(spec: &BinSpec, params: DemParams) -> Result<SoilBed, ParamError> {
         let r = spec.radius_m * (1.0 + spec.radius_spread * rng.signed());
         world.add_particle(pos, V3::ZERO, r)?;
     }
-    let settle_steps = (spec.settle_s / world.dt()).ceil() as usize;
-    world.run(settle_steps);
-    let keep: Vec<bool> = world.particles.pos.iter().map(|p| p.z <= spec.depth_m).collect();
+    // The top layer must have fallen to the bed before the strike-off: free fall from the
+    // generated column's top to the target depth, then `settle_s`.
+    let top = world.particles.pos.iter().fold(0.0f64, |a, q| a.max(q.z));
+    let fall_s = (2.0 * (top - spec.depth_m).max(0.0) / crate::GRAVITY).sqrt();
+    let dt = world.dt();
+    let steps = |t: f64| (t / dt).ceil() as usize;
+    world.run(steps(fall_s + spec.settle_s));
+    let keep: Vec<bool> = world
+        .particles
+        .pos
+        .iter()
+        .map(|p| p.z <= spec.depth_m)
+        .collect();
     world.retain_particles(&keep);
     world.set_interaction(params.interaction)?;
     world.bodies[0] = walls(&world, spec)?;
-    world.run(settle_steps);
+    world.run(steps(spec.settle_s));
     let surface_z = surface_height(&world);
     Ok(SoilBed {
         world,
@@ -180,10 +220,18 @@ fn surface_height(world: &DemWorld) -> f64 {
 pub fn bulk_density(bed: &SoilBed) -> f64 {
     let m = 4.0 * bed.spec.radius_m;
     let lo = V3::new(m, m, m);
-    let hi = V3::new(bed.spec.length_m - m, bed.spec.width_m - m, bed.surface_z - m);
+    let hi = V3::new(
+        bed.spec.length_m - m,
+        bed.spec.width_m - m,
+        bed.surface_z - m,
+    );
     let p = &bed.world.particles;
-    let inside = |q: V3| q.x >= lo.x && q.x < hi.x && q.y >= lo.y && q.y < hi.y && q.z >= lo.z && q.z < hi.z;
-    let mass: f64 = (0..p.len()).filter(|&i| inside(p.pos[i])).map(|i| p.mass[i]).sum();
+    let inside =
+        |q: V3| q.x >= lo.x && q.x < hi.x && q.y >= lo.y && q.y < hi.y && q.z >= lo.z && q.z < hi.z;
+    let mass: f64 = (0..p.len())
+        .filter(|&i| inside(p.pos[i]))
+        .map(|i| p.mass[i])
+        .sum();
     let e = hi - lo;
     mass / (e.x * e.y * e.z)
 }
@@ -193,4 +241,80 @@ pub fn bulk_density(bed: &SoilBed) -> f64 {
 pub fn gross_bulk_density(bed: &SoilBed) -> f64 {
     let mass: f64 = bed.world.particles.mass.iter().sum();
     mass / (bed.spec.length_m * bed.spec.width_m * bed.surface_z)
+}
+
+/// Index of the bin's +x wall among the walls' shapes (the gate of the repose test).
+const GATE: usize = 2;
+
+/// Result of the virtual angle-of-repose test.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Repose {
+    /// Angle of repose from the fitted surface slope, degrees.
+    pub angle_deg: f64,
+    /// The surface profile: (distance from the back wall, height), m.
+    pub profile: Vec<(f64, f64)>,
+    /// Particles in the pile.
+    pub particles: usize,
+}
+
+/// Virtual angle-of-repose test by column collapse: `column` is filled and settled as a
+/// bin, then its +x wall (the gate) is opened and the sand runs out over the rough floor
+/// for `collapse_s`. The angle is that of a straight line fitted (least squares) to the
+/// surface heights, strip by strip one diameter wide, between 20 % and 80 % of the pile
+/// height: the slope free of the crest and the toe. The side walls stay: with a narrow
+/// column their friction steepens the slope, as in a physical box test. The angle is NaN
+/// when fewer than two strips lie on the slope (a column too small for its particles).
+pub fn angle_of_repose(
+    column: &BinSpec,
+    params: DemParams,
+    collapse_s: f64,
+) -> Result<Repose, ParamError> {
+    check_range("repose test", "collapse_s", collapse_s, 0.0, 100.0, "s")?;
+    let mut bed = fill(column, params)?;
+    let world = &mut bed.world;
+    if let Shape::Plane { point, .. } = &mut world.bodies[0].shapes[GATE] {
+        // Opened by moving it far out of reach; contacts with it end at the next step.
+        point.x = 1e3;
+    }
+    world.run((collapse_s / world.dt()).ceil() as usize);
+    let p = &world.particles;
+    let strip = 2.0 * column.radius_m;
+    let x_end = p.pos.iter().fold(0.0f64, |a, q| a.max(q.x));
+    let strips = (x_end / strip).ceil() as usize;
+    let mut tops = vec![Vec::new(); strips.max(1)];
+    for i in 0..p.len() {
+        let k = ((p.pos[i].x / strip) as usize).min(tops.len() - 1);
+        tops[k].push(p.pos[i].z + p.radius[i]);
+    }
+    // Height of a strip: mean of its three highest tops, robust to one stray grain.
+    let profile: Vec<(f64, f64)> = tops
+        .into_iter()
+        .enumerate()
+        .filter(|(_, t)| !t.is_empty())
+        .map(|(k, mut t)| {
+            t.sort_unstable_by(|a, b| b.total_cmp(a));
+            let n = t.len().min(3);
+            (
+                (k as f64 + 0.5) * strip,
+                t[..n].iter().sum::<f64>() / n as f64,
+            )
+        })
+        .collect();
+    let h = profile.iter().fold(0.0f64, |a, q| a.max(q.1));
+    let slope: Vec<(f64, f64)> = profile
+        .iter()
+        .copied()
+        .filter(|&(_, z)| z > 0.2 * h && z < 0.8 * h)
+        .collect();
+    let n = slope.len() as f64;
+    let (sx, sz) = slope.iter().fold((0.0, 0.0), |a, q| (a.0 + q.0, a.1 + q.1));
+    let (mx, mz) = (sx / n, sz / n);
+    let (sxz, sxx) = slope.iter().fold((0.0, 0.0), |a, q| {
+        (a.0 + (q.0 - mx) * (q.1 - mz), a.1 + (q.0 - mx).powi(2))
+    });
+    Ok(Repose {
+        angle_deg: (-sxz / sxx).atan().to_degrees(),
+        profile,
+        particles: p.len(),
+    })
 }

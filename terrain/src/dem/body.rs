@@ -78,37 +78,60 @@ impl RigidBody {
         self.velocity + self.angular_velocity.cross(p - self.position)
     }
 
-    /// World-frame box around shape `k` grown by `margin` m; `None` for an unbounded plane.
-    pub(crate) fn bounds(&self, k: usize, margin: f64) -> Option<(V3, V3)> {
-        match self.shapes[k] {
-            Shape::Plane { .. } => None,
-            Shape::Box { center, rot, half } => {
-                let r = self.rotation.then(&rot);
-                let c = self.position + self.rotation.apply(center);
-                let e = |row: V3| row.x.abs() * half.x + row.y.abs() * half.y + row.z.abs() * half.z + margin;
-                let ext = V3::new(e(r.rows[0]), e(r.rows[1]), e(r.rows[2]));
-                Some((c - ext, c + ext))
+    /// Its shapes in world coordinates at the current pose.
+    pub(crate) fn placed(&self) -> Vec<Placed> {
+        self.shapes
+            .iter()
+            .map(|s| match *s {
+                Shape::Plane { point, normal } => Placed::Plane {
+                    point: self.position + self.rotation.apply(point),
+                    normal: self.rotation.apply(normal),
+                },
+                Shape::Box { center, rot, half } => Placed::Box {
+                    center: self.position + self.rotation.apply(center),
+                    rot: self.rotation.then(&rot),
+                    half,
+                },
+            })
+            .collect()
+    }
+}
+
+/// A shape transformed to world coordinates, computed once per step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Placed {
+    Plane { point: V3, normal: V3 },
+    Box { center: V3, rot: Rot3, half: V3 },
+}
+
+impl Placed {
+    /// World-frame box around the shape grown by `margin` m; `None` for an unbounded plane.
+    pub(crate) fn bounds(&self, margin: f64) -> Option<(V3, V3)> {
+        match *self {
+            Placed::Plane { .. } => None,
+            Placed::Box { center, rot, half } => {
+                let e = |row: V3| {
+                    row.x.abs() * half.x + row.y.abs() * half.y + row.z.abs() * half.z + margin
+                };
+                let ext = V3::new(e(rot.rows[0]), e(rot.rows[1]), e(rot.rows[2]));
+                Some((center - ext, center + ext))
             }
         }
     }
 
-    /// The contact of a sphere (centre `c`, radius `r`) with shape `k`, if they overlap.
-    pub(crate) fn touch(&self, k: usize, c: V3, r: f64) -> Option<Touch> {
-        match self.shapes[k] {
-            Shape::Plane { point, normal } => {
-                let n = self.rotation.apply(normal);
-                let p = self.position + self.rotation.apply(point);
-                let overlap = r - (c - p).dot(n);
+    /// The contact of a sphere (centre `c`, radius `r`) with the shape, if they overlap.
+    pub(crate) fn touch(&self, c: V3, r: f64) -> Option<Touch> {
+        match *self {
+            Placed::Plane { point, normal } => {
+                let overlap = r - (c - point).dot(normal);
                 (overlap > 0.0).then(|| Touch {
-                    normal: n,
+                    normal,
                     overlap,
-                    point: c - n * (r - overlap),
+                    point: c - normal * (r - overlap),
                 })
             }
-            Shape::Box { center, rot, half } => {
-                let rw = self.rotation.then(&rot);
-                let bc = self.position + self.rotation.apply(center);
-                let q = rw.apply_inverse(c - bc);
+            Placed::Box { center, rot, half } => {
+                let q = rot.apply_inverse(c - center);
                 let clamped = V3::new(
                     q.x.clamp(-half.x, half.x),
                     q.y.clamp(-half.y, half.y),
@@ -124,18 +147,23 @@ impl RigidBody {
                 } else {
                     // Centre inside the box: push out through the nearest face.
                     let gaps = [half.x - q.x.abs(), half.y - q.y.abs(), half.z - q.z.abs()];
-                    let axis = (0..3).min_by(|&a, &b| gaps[a].total_cmp(&gaps[b])).unwrap_or(0);
+                    let axis = (0..3)
+                        .min_by(|&a, &b| gaps[a].total_cmp(&gaps[b]))
+                        .unwrap_or(0);
                     let mut n = [0.0; 3];
-                    let s = q.to_array()[axis].signum();
-                    n[axis] = if s == 0.0 { 1.0 } else { s };
+                    n[axis] = q.to_array()[axis].signum();
                     let mut p = q.to_array();
                     p[axis] = n[axis] * half.to_array()[axis];
-                    (V3::new(n[0], n[1], n[2]), r + gaps[axis], V3::new(p[0], p[1], p[2]))
+                    (
+                        V3::new(n[0], n[1], n[2]),
+                        r + gaps[axis],
+                        V3::new(p[0], p[1], p[2]),
+                    )
                 };
                 Some(Touch {
-                    normal: rw.apply(n_local),
+                    normal: rot.apply(n_local),
                     overlap,
-                    point: bc + rw.apply(p_local),
+                    point: center + rot.apply(p_local),
                 })
             }
         }

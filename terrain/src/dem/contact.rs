@@ -108,7 +108,11 @@ fn rotate_into_plane(h: V3, n: V3) -> V3 {
     }
     let p = tangential_part(h, n);
     let new = p.norm2();
-    if new == 0.0 { V3::ZERO } else { p * (old / new).sqrt() }
+    if new == 0.0 {
+        V3::ZERO
+    } else {
+        p * (old / new).sqrt()
+    }
 }
 
 impl ContactLaw {
@@ -142,29 +146,14 @@ impl ContactLaw {
         })
     }
 
-    /// Elastic Hertz normal force 4/3·E*·√R*·δ^{3/2}, N.
-    pub fn hertz_force(&self, r_star: f64, overlap: f64) -> f64 {
-        4.0 / 3.0 * self.e_star * (r_star * overlap).sqrt() * overlap
-    }
-
-    /// Mindlin no-slip tangential stiffness 8G*√(R*δ), N/m.
-    pub fn tangential_stiffness(&self, r_star: f64, overlap: f64) -> f64 {
-        8.0 * self.g_star * (r_star * overlap).sqrt()
-    }
-
-    /// Static Hertz overlap under a steady normal load `force` N, δ = (3F/(4E*√R*))^{2/3}, m.
-    pub fn static_overlap(&self, r_star: f64, force: f64) -> f64 {
-        (3.0 * force / (4.0 * self.e_star * r_star.sqrt())).powf(2.0 / 3.0)
-    }
-
     /// Forces of a contact with `g.overlap > 0`, advancing its `history` over `dt` s.
     pub fn evaluate(&self, g: &Geometry, k: &Kinematics, history: &mut History, dt: f64) -> Forces {
         let n = g.normal;
         let root = (g.r_star * g.overlap).sqrt();
         let sn = 2.0 * self.e_star * root;
         let vn = k.v_rel.dot(n);
-        let fn_total = 4.0 / 3.0 * self.e_star * root * g.overlap
-            - self.damping * (sn * g.m_star).sqrt() * vn;
+        let fn_total =
+            4.0 / 3.0 * self.e_star * root * g.overlap - self.damping * (sn * g.m_star).sqrt() * vn;
         let fn_pos = fn_total.max(0.0);
 
         let vt = k.v_rel - n * vn;
@@ -206,7 +195,10 @@ impl ContactLaw {
                     if m > 0.0 { w * (1.0 / m) } else { V3::ZERO }
                 };
                 let t = self.mu_r * fn_pos;
-                (unit(k.omega_i) * (-t * g.arm_i), unit(k.omega_j) * (-t * g.arm_j))
+                (
+                    unit(k.omega_i) * (-t * g.arm_i),
+                    unit(k.omega_j) * (-t * g.arm_j),
+                )
             }
             RollingModel::ElasticPlastic { damping_ratio } => {
                 let n = g.normal;

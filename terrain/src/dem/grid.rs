@@ -28,7 +28,10 @@ impl CellGrid {
     /// Bins `pos` in cells of edge at least `cell` m.
     pub fn build(pos: &[V3], cell: f64) -> Self {
         let (lo, hi) = pos.iter().fold(
-            (V3::new(f64::MAX, f64::MAX, f64::MAX), V3::new(f64::MIN, f64::MIN, f64::MIN)),
+            (
+                V3::new(f64::MAX, f64::MAX, f64::MAX),
+                V3::new(f64::MIN, f64::MIN, f64::MIN),
+            ),
             |(a, b), &p| (a.min(p), b.max(p)),
         );
         if pos.is_empty() {
@@ -45,7 +48,10 @@ impl CellGrid {
             order: Vec::new(),
         };
         let ncell = grid.dims.iter().product::<usize>();
-        let ids: Vec<usize> = pos.par_iter().map(|&p| grid.linear(grid.cell_of(p))).collect();
+        let ids: Vec<usize> = pos
+            .par_iter()
+            .map(|&p| grid.linear(grid.cell_of(p)))
+            .collect();
         let mut count = vec![0u32; ncell + 1];
         for &c in &ids {
             count[c + 1] += 1;
@@ -65,7 +71,8 @@ impl CellGrid {
     }
 
     fn cell_of(&self, p: V3) -> [usize; 3] {
-        let c = |x: f64, o: f64, d: usize| (((x - o) / self.cell).floor().max(0.0) as usize).min(d - 1);
+        let c =
+            |x: f64, o: f64, d: usize| (((x - o) / self.cell).floor().max(0.0) as usize).min(d - 1);
         [
             c(p.x, self.origin.x, self.dims[0]),
             c(p.y, self.origin.y, self.dims[1]),

@@ -30,8 +30,22 @@ impl Material {
 
     /// Checks each field; the error names it and its allowed range.
     pub fn validate(&self, owner: &str) -> Result<(), ParamError> {
-        check_range(owner, "density_kg_m3", self.density_kg_m3, 1.0, 1e5, "kg/m³")?;
-        check_range(owner, "shear_modulus_pa", self.shear_modulus_pa, 1e3, 1e12, "Pa")?;
+        check_range(
+            owner,
+            "density_kg_m3",
+            self.density_kg_m3,
+            1.0,
+            1e5,
+            "kg/m³",
+        )?;
+        check_range(
+            owner,
+            "shear_modulus_pa",
+            self.shear_modulus_pa,
+            1e3,
+            1e12,
+            "Pa",
+        )?;
         check_range(owner, "poisson", self.poisson, 0.0, 0.49, "")?;
         Ok(())
     }
@@ -71,8 +85,22 @@ impl Interaction {
     /// Checks each field; the error names it and its allowed range.
     pub fn validate(&self, owner: &str) -> Result<(), ParamError> {
         check_range(owner, "restitution", self.restitution, 1e-3, 1.0, "")?;
-        check_range(owner, "static_friction", self.static_friction, 0.0, 10.0, "")?;
-        check_range(owner, "rolling_friction", self.rolling_friction, 0.0, 1.0, "")?;
+        check_range(
+            owner,
+            "static_friction",
+            self.static_friction,
+            0.0,
+            10.0,
+            "",
+        )?;
+        check_range(
+            owner,
+            "rolling_friction",
+            self.rolling_friction,
+            0.0,
+            1.0,
+            "",
+        )?;
         Ok(())
     }
 }
@@ -97,7 +125,8 @@ pub enum RollingModel {
 
 impl RollingModel {
     /// Ai et al.'s model C with their damping ratio ηr = 0.3.
-    pub const ELASTIC_PLASTIC_AI: RollingModel = RollingModel::ElasticPlastic { damping_ratio: 0.3 };
+    pub const ELASTIC_PLASTIC_AI: RollingModel =
+        RollingModel::ElasticPlastic { damping_ratio: 0.3 };
 
     /// Checks the damping ratio; the error names it and its allowed range.
     pub fn validate(&self, owner: &str) -> Result<(), ParamError> {
@@ -117,7 +146,9 @@ pub fn rayleigh_time_step(radius_m: f64, material: &Material) -> f64 {
 }
 
 /// Fraction of the Rayleigh step used by default, dimensionless. EDEM advises 20–40 %; with
-/// 0.25 a Hertz collision at 1 m/s spans > 20 steps, enough for the restitution to be met within 1 %.
+/// 0.25 a Hertz collision of two 3 mm grains at 1 m/s spans about 10 steps (longer when
+/// slower, since the contact time ∝ v^−1/5), and the set restitution is met within 1.6 %
+/// (`tests/dem_contact.rs`: −1.2 % at 1 m/s, +1.6 % at 0.05 m/s, −1.4 % on a wall).
 pub const RAYLEIGH_SAFETY: f64 = 0.25;
 
 /// Damping ratio β = ln e/√(ln²e + π²) from the restitution coefficient e (EDEM and

@@ -63,13 +63,6 @@ impl Particles {
         filter(&mut self.torque, keep);
     }
 
-    /// Total kinetic energy (translation and rotation), J.
-    pub fn kinetic_energy(&self) -> f64 {
-        (0..self.len())
-            .map(|i| 0.5 * (self.mass[i] * self.vel[i].norm2() + self.inertia[i] * self.omega[i].norm2()))
-            .sum()
-    }
-
     /// Largest radius, m (0 when empty).
     pub fn max_radius(&self) -> f64 {
         self.radius.iter().fold(0.0, |a, &b| a.max(b))

@@ -10,11 +10,16 @@
 
 use serde::Serialize;
 
-use super::bin::SoilBed;
+use super::bin::{BinSpec, FILL_FRICTION, SoilBed, bulk_density, fill, gross_bulk_density};
 use super::body::{RigidBody, Shape};
+use super::params::CoarseGraining;
 use super::params::Interaction;
 use super::vec3::{Rot3, V3};
+use super::world::DemParams;
 use crate::error::{ParamError, check_range};
+
+/// Grouser thickness of the Table 2 shoes, m (also the grouser base d of the analytic model).
+pub const GROUSER_THICKNESS_M: f64 = 0.01;
 
 /// A track shoe with one grouser, SI units.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -36,15 +41,58 @@ pub struct ShoeSpec {
 }
 
 impl ShoeSpec {
+    /// A Table 2 shoe from the paper's units (mm, degrees, N) with 10 mm plate and grouser
+    /// thickness (the paper gives neither), validated.
+    pub fn from_mm_deg(
+        width_mm: f64,
+        grouser_height_mm: f64,
+        spacing_mm: f64,
+        v_angle_deg: f64,
+        load_n: f64,
+    ) -> Result<Self, ParamError> {
+        let shoe = Self {
+            width_m: width_mm * 1e-3,
+            spacing_m: spacing_mm * 1e-3,
+            grouser_height_m: grouser_height_mm * 1e-3,
+            v_angle_rad: v_angle_deg.to_radians(),
+            grouser_thickness_m: GROUSER_THICKNESS_M,
+            plate_thickness_m: 0.01,
+            load_n,
+        };
+        shoe.validate()?;
+        Ok(shoe)
+    }
+
     /// Checks every field; the error names it and its allowed range.
     pub fn validate(&self) -> Result<(), ParamError> {
         let o = "track shoe";
         check_range(o, "width_m", self.width_m, 1e-3, 5.0, "m")?;
         check_range(o, "spacing_m", self.spacing_m, 1e-3, 2.0, "m")?;
         check_range(o, "grouser_height_m", self.grouser_height_m, 0.0, 0.5, "m")?;
-        check_range(o, "v_angle_rad", self.v_angle_rad, 0.0, 80f64.to_radians(), "rad (0 ..= 80°)")?;
-        check_range(o, "grouser_thickness_m", self.grouser_thickness_m, 1e-4, 0.2, "m")?;
-        check_range(o, "plate_thickness_m", self.plate_thickness_m, 1e-4, 0.2, "m")?;
+        check_range(
+            o,
+            "v_angle_rad",
+            self.v_angle_rad,
+            0.0,
+            80f64.to_radians(),
+            "rad (0 ..= 80°)",
+        )?;
+        check_range(
+            o,
+            "grouser_thickness_m",
+            self.grouser_thickness_m,
+            1e-4,
+            0.2,
+            "m",
+        )?;
+        check_range(
+            o,
+            "plate_thickness_m",
+            self.plate_thickness_m,
+            1e-4,
+            0.2,
+            "m",
+        )?;
         check_range(o, "load_n", self.load_n, 0.0, 1e6, "N")?;
         Ok(())
     }
@@ -61,11 +109,19 @@ impl ShoeSpec {
     /// z up. A V's two ribs meet on the centre line and open towards +x, the drag
     /// direction, so the soil they sweep is enclosed (paper §2.1, Fig. 3).
     pub fn shapes(&self) -> Vec<Shape> {
-        let (b, h, t) = (self.width_m, self.grouser_height_m, self.grouser_thickness_m);
+        let (b, h, t) = (
+            self.width_m,
+            self.grouser_height_m,
+            self.grouser_thickness_m,
+        );
         let mut shapes = vec![Shape::Box {
             center: V3::new(0.0, 0.0, 0.5 * self.plate_thickness_m),
             rot: Rot3::IDENTITY,
-            half: V3::new(0.5 * self.plate_length(), 0.5 * b, 0.5 * self.plate_thickness_m),
+            half: V3::new(
+                0.5 * self.plate_length(),
+                0.5 * b,
+                0.5 * self.plate_thickness_m,
+            ),
         }];
         if h > 0.0 {
             let a = self.v_angle_rad;
@@ -120,6 +176,19 @@ impl Timeline {
         sample_s: 5e-3,
     };
 
+    /// A compressed timeline for tests and `--quick`: settle 0.2 s (the loaded shoe's
+    /// bounce has died out by then), accelerate over 0.05 s, drag to 0.55 s and average
+    /// from 0.35 s (0.065 m of travel; the shoe is still digging in, so this mean is a trend
+    /// indicator, not the paper's converged value).
+    pub const QUICK: Timeline = Timeline {
+        settle_s: 0.2,
+        accel_s: 0.05,
+        speed_m_s: 0.2,
+        end_s: 0.55,
+        steady_from_s: 0.35,
+        sample_s: 5e-3,
+    };
+
     /// Checks every field; the error names it and its allowed range.
     pub fn validate(&self) -> Result<(), ParamError> {
         let o = "drag timeline";
@@ -127,8 +196,22 @@ impl Timeline {
         check_range(o, "accel_s", self.accel_s, 0.0, 100.0, "s")?;
         check_range(o, "speed_m_s", self.speed_m_s, 0.0, 10.0, "m/s")?;
         let moving = self.settle_s + self.accel_s;
-        check_range(o, "steady_from_s", self.steady_from_s, moving, 1000.0, "s (after the acceleration)")?;
-        check_range(o, "end_s", self.end_s, self.steady_from_s, 1000.0, "s (after steady_from_s)")?;
+        check_range(
+            o,
+            "steady_from_s",
+            self.steady_from_s,
+            moving,
+            1000.0,
+            "s (after the acceleration)",
+        )?;
+        check_range(
+            o,
+            "end_s",
+            self.end_s,
+            self.steady_from_s,
+            1000.0,
+            "s (after steady_from_s)",
+        )?;
         check_range(o, "sample_s", self.sample_s, 1e-6, 1.0, "s")?;
         Ok(())
     }
@@ -194,10 +277,21 @@ pub fn drag(
         bed.spec.length_m,
         "m (the bin length)",
     )?;
-    check_range("track shoe", "width_m", shoe.width_m, 0.0, bed.spec.width_m - 2.0 * margin, "m (bin width less 4 diameters)")?;
+    check_range(
+        "track shoe",
+        "width_m",
+        shoe.width_m,
+        0.0,
+        bed.spec.width_m - 2.0 * margin,
+        "m (bin width less 4 diameters)",
+    )?;
     let tip_z = bed.surface_z;
     let z0 = tip_z + shoe.grouser_height_m;
-    let id = world.add_body(RigidBody::new(V3::new(x0, 0.5 * bed.spec.width_m, z0), shoe.shapes(), law));
+    let id = world.add_body(RigidBody::new(
+        V3::new(x0, 0.5 * bed.spec.width_m, z0),
+        shoe.shapes(),
+        law,
+    ));
     let mass = shoe.load_n / crate::GRAVITY;
     let dt = world.dt();
     let per_sample = ((timeline.sample_s / dt).round() as usize).max(1);
@@ -233,12 +327,115 @@ pub fn drag(
         rec.vertical_n.push(fz / k);
         rec.sinkage_m.push(z0 - world.bodies[id].position.z);
     }
-    let steady: Vec<usize> = (0..rec.time_s.len()).filter(|&i| rec.time_s[i] > timeline.steady_from_s).collect();
+    let steady: Vec<usize> = (0..rec.time_s.len())
+        .filter(|&i| rec.time_s[i] > timeline.steady_from_s)
+        .collect();
     let n = steady.len().max(1) as f64;
     let mean = |v: &[f64]| steady.iter().map(|&i| v[i]).sum::<f64>() / n;
     rec.steady_thrust_n = mean(&rec.thrust_n);
     rec.steady_vertical_n = mean(&rec.vertical_n);
     let m = rec.steady_thrust_n;
-    rec.steady_thrust_std_n = (steady.iter().map(|&i| (rec.thrust_n[i] - m).powi(2)).sum::<f64>() / n).sqrt();
+    rec.steady_thrust_std_n = (steady
+        .iter()
+        .map(|&i| (rec.thrust_n[i] - m).powi(2))
+        .sum::<f64>()
+        / n)
+        .sqrt();
     Ok(rec)
+}
+
+/// A soil-bin drag campaign: one bin, one timeline, many shoes.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct DragTest {
+    /// The bin and its filling.
+    pub bin: BinSpec,
+    /// The timeline of every drag.
+    pub timeline: Timeline,
+    /// Particle–shoe coefficients.
+    pub shoe_interaction: Interaction,
+    /// The coarse graining of the particles.
+    pub coarse_graining: CoarseGraining,
+}
+
+impl DragTest {
+    /// The paper's bin (2.5 × 1 × 0.2 m) and timeline with particles `scale` times the
+    /// Table 1 radius (scale 1 is the paper's 3 mm: about 2.7 million particles).
+    pub fn paper(scale: f64) -> Result<Self, ParamError> {
+        let cg = CoarseGraining::table1(scale)?;
+        Ok(Self {
+            bin: BinSpec {
+                length_m: 2.5,
+                width_m: 1.0,
+                depth_m: 0.2,
+                radius_m: cg.radius(),
+                radius_spread: 0.1,
+                settle_s: 0.3,
+                fill_friction: FILL_FRICTION,
+                seed: 1,
+            },
+            timeline: Timeline::PAPER,
+            shoe_interaction: Interaction::TABLE1_PARTICLE_RUBBER,
+            coarse_graining: cg,
+        })
+    }
+
+    /// The quick test: 7.5 mm particles (scale 2.5) in a 0.4 × 0.34 × 0.1 m bin, enough for
+    /// a 280 mm shoe and the widest Table 2 V, on the quick timeline (about 4,600 particles).
+    pub fn quick() -> Self {
+        let cg = CoarseGraining {
+            reference_radius_m: 3e-3,
+            scale: 2.5,
+        };
+        Self {
+            bin: BinSpec {
+                length_m: 0.4,
+                width_m: 0.34,
+                depth_m: 0.1,
+                radius_m: cg.radius(),
+                radius_spread: 0.1,
+                settle_s: 0.2,
+                fill_friction: FILL_FRICTION,
+                seed: 1,
+            },
+            timeline: Timeline::QUICK,
+            shoe_interaction: Interaction::TABLE1_PARTICLE_RUBBER,
+            coarse_graining: cg,
+        }
+    }
+
+    /// Fills the bin once (Table 1 sand at this coarse graining).
+    pub fn prepare(&self) -> Result<SoilBed, ParamError> {
+        fill(&self.bin, DemParams::table1(self.bin.min_radius())?)
+    }
+
+    /// Fills the bin and drags each shoe through a fresh copy of it.
+    pub fn run(&self, shoes: &[ShoeSpec]) -> Result<DragCampaign, ParamError> {
+        let bed = self.prepare()?;
+        let records = shoes
+            .iter()
+            .map(|s| drag(&bed, s, &self.shoe_interaction, &self.timeline))
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(DragCampaign {
+            particles: bed.world.particles.len(),
+            bulk_density_kg_m3: bulk_density(&bed),
+            gross_bulk_density_kg_m3: gross_bulk_density(&bed),
+            time_step_s: bed.world.dt(),
+            records,
+        })
+    }
+}
+
+/// The results of a campaign.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DragCampaign {
+    /// Particles in the bin.
+    pub particles: usize,
+    /// Interior bulk density of the settled bed, kg/m³.
+    pub bulk_density_kg_m3: f64,
+    /// Wall-inclusive bulk density (all sand over bin area × surface height), kg/m³.
+    pub gross_bulk_density_kg_m3: f64,
+    /// DEM time step, s.
+    pub time_step_s: f64,
+    /// One record per shoe, in order.
+    pub records: Vec<DragRecord>,
 }

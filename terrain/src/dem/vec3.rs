@@ -112,20 +112,32 @@ pub struct Rot3 {
 impl Rot3 {
     /// No rotation.
     pub const IDENTITY: Rot3 = Rot3 {
-        rows: [V3::new(1.0, 0.0, 0.0), V3::new(0.0, 1.0, 0.0), V3::new(0.0, 0.0, 1.0)],
+        rows: [
+            V3::new(1.0, 0.0, 0.0),
+            V3::new(0.0, 1.0, 0.0),
+            V3::new(0.0, 0.0, 1.0),
+        ],
     };
 
     /// Rotation by `angle` rad about the world z axis (right-handed).
     pub fn about_z(angle: f64) -> Self {
         let (s, c) = angle.sin_cos();
         Rot3 {
-            rows: [V3::new(c, -s, 0.0), V3::new(s, c, 0.0), V3::new(0.0, 0.0, 1.0)],
+            rows: [
+                V3::new(c, -s, 0.0),
+                V3::new(s, c, 0.0),
+                V3::new(0.0, 0.0, 1.0),
+            ],
         }
     }
 
     /// `self · v` (local to world).
     pub fn apply(&self, v: V3) -> V3 {
-        V3::new(self.rows[0].dot(v), self.rows[1].dot(v), self.rows[2].dot(v))
+        V3::new(
+            self.rows[0].dot(v),
+            self.rows[1].dot(v),
+            self.rows[2].dot(v),
+        )
     }
 
     /// `selfᵀ · v` (world to local).
@@ -136,7 +148,13 @@ impl Rot3 {
 
     /// The product `self · o` (apply `o` first).
     pub fn then(&self, o: &Rot3) -> Rot3 {
-        let col = |k: usize| V3::new(o.rows[0].to_array()[k], o.rows[1].to_array()[k], o.rows[2].to_array()[k]);
+        let col = |k: usize| {
+            V3::new(
+                o.rows[0].to_array()[k],
+                o.rows[1].to_array()[k],
+                o.rows[2].to_array()[k],
+            )
+        };
         let (c0, c1, c2) = (col(0), col(1), col(2));
         let row = |r: V3| V3::new(r.dot(c0), r.dot(c1), r.dot(c2));
         Rot3 {

@@ -3,7 +3,7 @@
 use rayon::prelude::*;
 use serde::Serialize;
 
-use super::body::{RigidBody, surface_geometry};
+use super::body::{Placed, RigidBody, surface_geometry};
 use super::contact::{ContactLaw, Forces, Geometry, History, Kinematics};
 use super::grid::NeighbourList;
 use super::integrate::{drift, half_kick};
@@ -37,7 +37,14 @@ impl DemParams {
     /// Table 1 sand with EDEM's constant-torque rolling friction, standard gravity along −z
     /// and the step `RAYLEIGH_SAFETY`·Δt_R for the smallest radius `min_radius_m`.
     pub fn table1(min_radius_m: f64) -> Result<Self, ParamError> {
-        check_range("DEM parameters", "min_radius_m", min_radius_m, 1e-5, 1.0, "m")?;
+        check_range(
+            "DEM parameters",
+            "min_radius_m",
+            min_radius_m,
+            1e-5,
+            1.0,
+            "m",
+        )?;
         let material = Material::TABLE1_SAND;
         Ok(Self {
             material,
@@ -89,7 +96,6 @@ pub struct DemWorld {
     law: ContactLaw,
     gravity: V3,
     time: f64,
-    steps: u64,
     neighbours: NeighbourList,
     pair_out: Vec<PairOut>,
     surface: Vec<SurfaceContact>,
@@ -120,7 +126,6 @@ impl DemWorld {
             law,
             gravity: V3::new(gx, gy, gz),
             time: 0.0,
-            steps: 0,
             neighbours: NeighbourList::new(params.skin_m),
             pair_out: Vec::new(),
             surface: Vec::new(),
@@ -133,19 +138,9 @@ impl DemWorld {
         &self.params
     }
 
-    /// The particle–particle contact law.
-    pub fn law(&self) -> &ContactLaw {
-        &self.law
-    }
-
     /// Simulated time, s.
     pub fn time(&self) -> f64 {
         self.time
-    }
-
-    /// Steps taken.
-    pub fn steps(&self) -> u64 {
-        self.steps
     }
 
     /// The time step, s.
@@ -170,17 +165,35 @@ impl DemWorld {
 
     /// The contact law between the particles and a surface of material `surface`
     /// (`None`: rigid) with coefficients `interaction`.
-    pub fn surface_law(&self, surface: Option<&Material>, interaction: &Interaction) -> Result<ContactLaw, ParamError> {
-        ContactLaw::new(&self.params.material, surface, interaction, self.params.rolling, "particle–surface contact")
+    pub fn surface_law(
+        &self,
+        surface: Option<&Material>,
+        interaction: &Interaction,
+    ) -> Result<ContactLaw, ParamError> {
+        ContactLaw::new(
+            &self.params.material,
+            surface,
+            interaction,
+            self.params.rolling,
+            "particle–surface contact",
+        )
     }
 
     /// Adds a particle of radius `radius` m at `pos` with velocity `vel`.
     pub fn add_particle(&mut self, pos: V3, vel: V3, radius: f64) -> Result<(), ParamError> {
         check_range("particle", "radius", radius, 1e-6, 1.0, "m")?;
         for c in [pos.x, pos.y, pos.z, vel.x, vel.y, vel.z] {
-            check_range("particle", "position/velocity component", c, -1e6, 1e6, "m or m/s")?;
+            check_range(
+                "particle",
+                "position/velocity component",
+                c,
+                -1e6,
+                1e6,
+                "m or m/s",
+            )?;
         }
-        self.particles.push(pos, vel, radius, self.params.material.density_kg_m3);
+        self.particles
+            .push(pos, vel, radius, self.params.material.density_kg_m3);
         self.forces_valid = false;
         Ok(())
     }
@@ -190,19 +203,6 @@ impl DemWorld {
         self.bodies.push(body);
         self.forces_valid = false;
         self.bodies.len() - 1
-    }
-
-    /// Removes body `id`, its contacts and their history; later ids shift down by one.
-    pub fn remove_body(&mut self, id: usize) {
-        self.bodies.remove(id);
-        let id = id as u32;
-        self.surface.retain(|c| c.key.1 != id);
-        for c in &mut self.surface {
-            if c.key.1 > id {
-                c.key.1 -= 1;
-            }
-        }
-        self.forces_valid = false;
     }
 
     /// Keeps the particles with `keep[i]`, with their contact histories.
@@ -233,7 +233,6 @@ impl DemWorld {
         self.compute_forces();
         half_kick(&mut self.particles, dt);
         self.time += dt;
-        self.steps += 1;
     }
 
     /// Advances `n` steps.
@@ -288,7 +287,9 @@ impl DemWorld {
                     m_star: mi * mj / (mi + mj),
                     arm_i,
                     arm_j,
-                    rolling_inertia: 1.0 / (1.0 / (p.inertia[i] + mi * ri * ri) + 1.0 / (p.inertia[j] + mj * rj * rj)),
+                    rolling_inertia: 1.0
+                        / (1.0 / (p.inertia[i] + mi * ri * ri)
+                            + 1.0 / (p.inertia[j] + mj * rj * rj)),
                 };
                 let kin = Kinematics {
                     v_rel: (p.vel[i] + p.omega[i].cross(ai)) - (p.vel[j] + p.omega[j].cross(aj)),
@@ -337,21 +338,36 @@ impl DemWorld {
         let p = &self.particles;
         let rmax = p.max_radius();
         let margin = rmax + 0.5 * self.neighbours.skin;
+        let placed: Vec<Vec<Placed>> = self.bodies.iter().map(RigidBody::placed).collect();
+        let mut planes = Vec::new();
         let mut keys: Vec<(u32, u32, u32)> = Vec::new();
-        for (b, body) in self.bodies.iter().enumerate() {
-            for s in 0..body.shapes.len() {
-                let key = |i: u32| (i, b as u32, s as u32);
-                match body.bounds(s, margin) {
-                    Some((lo, hi)) => self.neighbours.grid.for_each_in_box(lo, hi, |i| keys.push(key(i))),
-                    None => keys.par_extend(
-                        (0..p.len() as u32)
-                            .into_par_iter()
-                            .filter(|&i| body.touch(s, p.pos[i as usize], p.radius[i as usize]).is_some())
-                            .map(key),
-                    ),
+        for (b, shapes) in placed.iter().enumerate() {
+            for (s, shape) in shapes.iter().enumerate() {
+                let key = (b as u32, s as u32);
+                match shape.bounds(margin) {
+                    Some((lo, hi)) => self
+                        .neighbours
+                        .grid
+                        .for_each_in_box(lo, hi, |i| keys.push((i, key.0, key.1))),
+                    None => planes.push((key, *shape)),
                 }
             }
         }
+        // Unbounded planes: one parallel scan of all particles against all of them.
+        keys.par_extend(
+            (0..p.len() as u32)
+                .into_par_iter()
+                .fold_chunks(256, Vec::new, |mut v, i| {
+                    let (c, r) = (p.pos[i as usize], p.radius[i as usize]);
+                    for &((b, s), shape) in &planes {
+                        if shape.touch(c, r).is_some() {
+                            v.push((i, b, s));
+                        }
+                    }
+                    v
+                })
+                .flatten_iter(),
+        );
         keys.sort_unstable();
         let old = &self.surface;
         let dt = self.params.time_step_s;
@@ -361,7 +377,7 @@ impl DemWorld {
             .filter_map(|&key| {
                 let (i, b) = (key.0 as usize, &bodies[key.1 as usize]);
                 let (c, r) = (p.pos[i], p.radius[i]);
-                let t = b.touch(key.2 as usize, c, r)?;
+                let t = placed[key.1 as usize][key.2 as usize].touch(c, r)?;
                 let g = surface_geometry(&t, r, p.mass[i], p.inertia[i]);
                 let arm = t.normal * -g.arm_i;
                 let kin = Kinematics {

@@ -1,0 +1,111 @@
+//! Real-time factor of the missions, headless on one core.
+
+use std::collections::BTreeMap;
+use std::time::Instant;
+
+use serde::Serialize;
+use sim::Discard;
+use sim::experiment::{Setup, climb_point, drawbar_point};
+
+use super::spec::MissionFile;
+use crate::calibration::Calibration;
+use crate::error::CliError;
+
+/// Simulated seconds per benchmark run.
+pub const RUN_S: f64 = 10.0;
+
+/// What `uatv bench --json` prints.
+#[derive(Debug, Clone, Serialize)]
+pub struct Bench {
+    /// Simulated time / wall time per mission, headless, one thread.
+    pub rtf: BTreeMap<String, f64>,
+    /// Drawbar-pull real-time factor against contact stations per track, [[stations, rtf], ...].
+    pub rtf_drawbar_pull_by_stations: Vec<[f64; 2]>,
+    /// Wall time per step of the drawbar-pull run, µs.
+    pub step_us: f64,
+    /// Fixed step, s.
+    pub dt_s: f64,
+    /// Rapier solver iterations.
+    pub solver_iterations: usize,
+    /// Stations per track in the `rtf` figures.
+    pub stations: usize,
+}
+
+/// Repetitions of each timing; the fastest counts (the machine may be shared).
+const REPEATS: usize = 3;
+
+/// Best wall time of [`REPEATS`] runs of `f`, s (includes the 0.75 s settling, which is not
+/// counted as simulated time, so the factors are slightly conservative).
+fn timed(f: impl Fn() -> Result<(), sim::SimError>) -> Result<f64, CliError> {
+    let mut best = f64::INFINITY;
+    for _ in 0..REPEATS {
+        let t = Instant::now();
+        f().map_err(|e| CliError::Usage(format!("benchmark run failed: {e}")))?;
+        best = best.min(t.elapsed().as_secs_f64());
+    }
+    Ok(best)
+}
+
+/// Times the shipped missions' runs (post vehicle) for [`RUN_S`] of simulated time each.
+pub fn run(
+    drawbar: &MissionFile,
+    grade: &MissionFile,
+    cal: &Calibration,
+) -> Result<Bench, CliError> {
+    let vehicle = super::vehicle("post")?;
+    let setup = |m: &MissionFile, stations: usize| {
+        let config = sim::SimConfig {
+            stations,
+            ..m.sim.config()
+        };
+        Setup::new(
+            vehicle.clone(),
+            cal.soil.clone(),
+            cal.grouser_base_m,
+            config,
+        )
+        .map_err(CliError::from)
+    };
+    let d = drawbar
+        .drawbar_pull
+        .as_ref()
+        .expect("validated drawbar mission");
+    let g = grade.grade_climb.as_ref().expect("validated grade mission");
+    let stations = drawbar.sim.stations;
+    let dp_rtf = |n: usize| -> Result<f64, CliError> {
+        let s = setup(drawbar, n)?;
+        let wall = timed(|| {
+            drawbar_point(
+                &s,
+                d.operating_slip,
+                d.belt_speed_m_s,
+                RUN_S - 1.0,
+                1.0,
+                &mut Discard,
+            )
+            .map(|_| ())
+        })?;
+        Ok(RUN_S / wall)
+    };
+    let s = setup(grade, grade.sim.stations)?;
+    let slope = g.slopes_deg[g.slopes_deg.len() / 2];
+    let grade_wall = timed(|| {
+        climb_point(&s, slope, g.belt_speed_m_s, RUN_S - 1.0, 1.0, &mut Discard).map(|_| ())
+    })?;
+    let dp = dp_rtf(stations)?;
+    let mut by_stations = Vec::new();
+    for n in [5, 10, 20, 40, 80] {
+        by_stations.push([n as f64, dp_rtf(n)?]);
+    }
+    let mut rtf = BTreeMap::new();
+    rtf.insert("drawbar-pull".to_string(), dp);
+    rtf.insert("grade-climb".to_string(), RUN_S / grade_wall);
+    Ok(Bench {
+        rtf,
+        rtf_drawbar_pull_by_stations: by_stations,
+        step_us: drawbar.sim.dt_s / dp * 1e6,
+        dt_s: drawbar.sim.dt_s,
+        solver_iterations: drawbar.sim.solver_iterations,
+        stations,
+    })
+}

@@ -1,0 +1,259 @@
+//! Runs a mission file on a vehicle: the drawbar-pull sweep and the grade-climb search.
+
+use indicatif::ProgressBar;
+use sim::experiment::{Setup, climb_point, drawbar_point};
+use sim::{Recorder, SimError};
+use terrain::performance::{self, Operating};
+use terrain::{Soil, resistance, track};
+use vehicle_models::Vehicle;
+
+use super::results::{DrawbarResults, GradeResults, Header, Results, RunTrace};
+use super::spec::{DrawbarPullSection, GradeClimbSection, Kind, MissionFile, kind_name};
+use crate::calibration::Calibration;
+use crate::error::CliError;
+
+/// Keep one sample in this many steps for the CSV and plots.
+const TRACE_EVERY: usize = 10;
+
+/// A finished (or stopped) mission: its results, traces, and the error that stopped it.
+#[derive(Debug, Clone)]
+pub struct Outcome {
+    /// The results, partial when `error` is set.
+    pub results: Results,
+    /// Recorded samples of each run.
+    pub traces: Vec<RunTrace>,
+    /// Why the run stopped early.
+    pub error: Option<SimError>,
+}
+
+/// Runs `mission` on `vehicle` with the soil and grouser base of `calibration` (the mission's
+/// `soil` replaces the calibrated soil when given), reporting progress on `progress`.
+pub fn run(
+    mission: &MissionFile,
+    vehicle: Vehicle,
+    calibration: &Calibration,
+    progress: &ProgressBar,
+) -> Result<Outcome, CliError> {
+    let soil = match &mission.soil {
+        Some(s) => Soil::resolve(s)?,
+        None => calibration.soil.clone(),
+    };
+    let vehicle_path = vehicle.path.clone();
+    let setup = Setup::new(
+        vehicle,
+        soil,
+        calibration.grouser_base_m,
+        mission.sim.config(),
+    )
+    .map_err(|e| CliError::Input {
+        path: vehicle_path,
+        message: e.to_string(),
+    })?;
+    let header = Header {
+        mission: mission.name.clone(),
+        kind: kind_name(mission.kind).into(),
+        vehicle: setup.vehicle.name.clone(),
+        soil: setup.soil.name().into(),
+        sim: mission.sim,
+        error: None,
+    };
+    let validated = "MissionFile::validate checks the section of its kind";
+    Ok(match mission.kind {
+        Kind::DrawbarPull => drawbar(
+            &setup,
+            mission.drawbar_pull.as_ref().expect(validated),
+            header,
+            progress,
+        ),
+        Kind::GradeClimb => grade(
+            &setup,
+            mission.grade_climb.as_ref().expect(validated),
+            header,
+            progress,
+        ),
+    })
+}
+
+/// The sweep's slips, sorted, with the operating slip included once.
+fn sweep_slips(d: &DrawbarPullSection) -> Vec<f64> {
+    let mut slips = d.slips.clone();
+    if !slips.contains(&d.operating_slip) {
+        slips.push(d.operating_slip);
+    }
+    slips.sort_by(f64::total_cmp);
+    slips.dedup();
+    slips
+}
+
+/// The drawbar-pull sweep: one rig run per slip.
+pub fn drawbar(
+    setup: &Setup,
+    d: &DrawbarPullSection,
+    header: Header,
+    progress: &ProgressBar,
+) -> Outcome {
+    let slips = sweep_slips(d);
+    progress.set_length(slips.len() as u64);
+    let w = setup.track_weight_n();
+    let soil = &setup.soil;
+    let mut r = DrawbarResults {
+        header,
+        operating_slip: d.operating_slip,
+        drawbar_pull_n: None,
+        dp_slip_curve: Vec::new(),
+        model_dp_slip_curve: Vec::new(),
+        measured_slip: Vec::new(),
+        sinkage_m: Vec::new(),
+        model_sinkage_m: resistance::track_sinkage(soil, &setup.geometry, w),
+        ground_pressure_pa: None,
+    };
+    let mut traces = Vec::new();
+    let mut error = None;
+    for &i in &slips {
+        progress.set_message(format!("slip {i:.2}"));
+        let mut rec = Recorder::new(TRACE_EVERY);
+        let point = drawbar_point(
+            setup,
+            i,
+            d.belt_speed_m_s,
+            d.settle_s,
+            d.measure_s,
+            &mut rec,
+        );
+        traces.push(RunTrace {
+            label: i,
+            samples: rec.samples,
+        });
+        let p = match point {
+            Ok(p) => p,
+            Err(e) => {
+                error = Some(e);
+                break;
+            }
+        };
+        let model = performance::drawbar_pull(
+            soil,
+            &setup.geometry,
+            &Operating {
+                weight_n: w,
+                slip: i,
+                slope_rad: 0.0,
+            },
+        );
+        r.dp_slip_curve.push([i, p.drawbar_pull_n]);
+        r.model_dp_slip_curve.push([i, model]);
+        r.measured_slip.push(p.measured_slip);
+        r.sinkage_m.push(p.sinkage_m);
+        if i == d.operating_slip {
+            r.drawbar_pull_n = Some(p.drawbar_pull_n);
+            r.ground_pressure_pa = Some(track::ground_pressure(&setup.geometry, p.normal_n));
+        }
+        progress.inc(1);
+    }
+    r.header.error = error.as_ref().map(ToString::to_string);
+    Outcome {
+        results: Results::DrawbarPull(r),
+        traces,
+        error,
+    }
+}
+
+/// The grade climb: ramps of increasing slope until one needs more than the operating slip,
+/// then bisection of that bracket down to `tolerance_deg`; the gradability is where the
+/// steady slip, interpolated linearly across the final bracket, equals the operating slip.
+///
+/// This is the analytic definition read on the vehicle: at steady speed the net force is zero,
+/// so the slip it settles at is the one where DP(θ, i) = 0; `max_gradability` solves
+/// DP(θ, i_op) = 0 for θ.
+pub fn grade(
+    setup: &Setup,
+    g: &GradeClimbSection,
+    header: Header,
+    progress: &ProgressBar,
+) -> Outcome {
+    let w = setup.track_weight_n();
+    let model = performance::max_gradability(&setup.soil, &setup.geometry, w, g.operating_slip)
+        .map(f64::to_degrees)
+        .unwrap_or(f64::NAN);
+    let mut r = GradeResults {
+        header,
+        operating_slip: g.operating_slip,
+        max_gradability_deg: None,
+        model_max_gradability_deg: model,
+        climbs: Vec::new(),
+        limited_by_ramps: false,
+    };
+    let mut traces = Vec::new();
+    let bisections = ((g
+        .slopes_deg
+        .windows(2)
+        .map(|p| p[1] - p[0])
+        .fold(0.0, f64::max)
+        / g.tolerance_deg)
+        .log2()
+        .ceil()
+        .max(0.0)) as u64;
+    progress.set_length(g.slopes_deg.len() as u64 + bisections);
+    let mut climb = |slope: f64, r: &mut GradeResults| -> Result<f64, SimError> {
+        progress.set_message(format!("{slope:.2} deg"));
+        let mut rec = Recorder::new(TRACE_EVERY);
+        let p = climb_point(
+            setup,
+            slope,
+            g.belt_speed_m_s,
+            g.settle_s,
+            g.measure_s,
+            &mut rec,
+        );
+        traces.push(RunTrace {
+            label: slope,
+            samples: rec.samples,
+        });
+        progress.inc(1);
+        let p = p?;
+        r.climbs.push([slope, p.slip]);
+        Ok(p.slip)
+    };
+    let search = (|| -> Result<Option<f64>, SimError> {
+        let mut ok: Option<(f64, f64)> = None;
+        let mut bad: Option<(f64, f64)> = None;
+        for &a in &g.slopes_deg {
+            let i = climb(a, &mut r)?;
+            if i <= g.operating_slip {
+                ok = Some((a, i));
+            } else {
+                bad = Some((a, i));
+                break;
+            }
+        }
+        let (Some(mut lo), Some(mut hi)) = (ok, bad) else {
+            r.limited_by_ramps = bad.is_none();
+            return Ok(ok.map(|o| o.0).or(Some(0.0)));
+        };
+        while hi.0 - lo.0 > g.tolerance_deg {
+            let mid = 0.5 * (lo.0 + hi.0);
+            let i = climb(mid, &mut r)?;
+            if i <= g.operating_slip {
+                lo = (mid, i)
+            } else {
+                hi = (mid, i)
+            }
+        }
+        let t = ((g.operating_slip - lo.1) / (hi.1 - lo.1)).clamp(0.0, 1.0);
+        Ok(Some(lo.0 + t * (hi.0 - lo.0)))
+    })();
+    let error = match search {
+        Ok(v) => {
+            r.max_gradability_deg = v;
+            None
+        }
+        Err(e) => Some(e),
+    };
+    r.header.error = error.as_ref().map(ToString::to_string);
+    progress.finish_and_clear();
+    Outcome {
+        results: Results::GradeClimb(r),
+        traces,
+        error,
+    }
+}

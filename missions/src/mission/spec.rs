@@ -1,0 +1,244 @@
+//! Mission files (TOML): what to run, validated with errors naming file, field and range.
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+use sim::{ContactParams, SimConfig};
+use terrain::error::check_range;
+
+use crate::error::CliError;
+
+/// Which mission a file describes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Kind {
+    /// Dynamometer rig on flat soil: drawbar pull against imposed slip.
+    DrawbarPull,
+    /// Free climbs of increasing slopes: the steepest climbed at the operating slip.
+    GradeClimb,
+}
+
+/// Numerical settings of the simulation, `[sim]`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SimSection {
+    /// Fixed step, s.
+    pub dt_s: f64,
+    /// Rapier solver iterations per step.
+    pub solver_iterations: usize,
+    /// Contact stations per track.
+    pub stations: usize,
+    /// Passive-thrust mobilisation displacement / grouser height (Clough & Duncan 1991).
+    pub passive_mobilisation_ratio: f64,
+}
+
+impl Default for SimSection {
+    fn default() -> Self {
+        let c = SimConfig::default();
+        Self {
+            dt_s: c.dt_s,
+            solver_iterations: c.solver_iterations,
+            stations: c.stations,
+            passive_mobilisation_ratio: c.contact.passive_mobilisation_ratio,
+        }
+    }
+}
+
+impl SimSection {
+    /// The simulation configuration.
+    pub fn config(&self) -> SimConfig {
+        SimConfig {
+            dt_s: self.dt_s,
+            solver_iterations: self.solver_iterations,
+            stations: self.stations,
+            contact: ContactParams {
+                passive_mobilisation_ratio: self.passive_mobilisation_ratio,
+                ..ContactParams::default()
+            },
+            ..SimConfig::default()
+        }
+    }
+}
+
+/// `[drawbar_pull]`: the dynamometer rig.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DrawbarPullSection {
+    /// Belt speed the motors hold, m/s.
+    pub belt_speed_m_s: f64,
+    /// Slip at which `drawbar_pull_n` is reported.
+    pub operating_slip: f64,
+    /// Slips of the DP–slip sweep (the operating slip is added if missing).
+    pub slips: Vec<f64>,
+    /// Time to reach steady state at each slip, s.
+    pub settle_s: f64,
+    /// Averaging window after settling, s.
+    pub measure_s: f64,
+}
+
+/// `[grade_climb]`: ramps of increasing slope.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GradeClimbSection {
+    /// Belt speed the motors hold, m/s.
+    pub belt_speed_m_s: f64,
+    /// Largest steady slip that still counts as climbing.
+    pub operating_slip: f64,
+    /// Ramp slopes tried in increasing order, degrees.
+    pub slopes_deg: Vec<f64>,
+    /// Bisection stops when the bracket is narrower than this, degrees.
+    pub tolerance_deg: f64,
+    /// Time to reach steady speed on each ramp, s.
+    pub settle_s: f64,
+    /// Averaging window after settling, s.
+    pub measure_s: f64,
+}
+
+/// A whole mission file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MissionFile {
+    /// Mission name, used in reports.
+    pub name: String,
+    /// Which mission.
+    pub kind: Kind,
+    /// Default vehicle (`pre`, `mid`, `post` or a URDF path); `--vehicle` overrides it.
+    pub vehicle: String,
+    /// Soil preset or TOML path; default: the calibrated soil.
+    #[serde(default)]
+    pub soil: Option<String>,
+    /// Numerical settings.
+    #[serde(default)]
+    pub sim: SimSection,
+    /// The rig, for `kind = "drawbar-pull"`.
+    #[serde(default)]
+    pub drawbar_pull: Option<DrawbarPullSection>,
+    /// The ramps, for `kind = "grade-climb"`.
+    #[serde(default)]
+    pub grade_climb: Option<GradeClimbSection>,
+}
+
+fn field(path: &Path, e: terrain::ParamError) -> CliError {
+    CliError::Input {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    }
+}
+
+impl MissionFile {
+    /// Reads, parses and validates a mission file.
+    pub fn load(path: &Path) -> Result<Self, CliError> {
+        let text = std::fs::read_to_string(path).map_err(|e| CliError::io(path, e))?;
+        Self::parse(&text, path)
+    }
+
+    /// Parses and validates mission text; `origin` names it in errors.
+    pub fn parse(text: &str, origin: &Path) -> Result<Self, CliError> {
+        let file: MissionFile = toml::from_str(text).map_err(|e| CliError::Input {
+            path: origin.to_path_buf(),
+            message: e.to_string(),
+        })?;
+        file.validate(origin)?;
+        Ok(file)
+    }
+
+    fn validate(&self, path: &Path) -> Result<(), CliError> {
+        let w = |e| field(path, e);
+        let s = &self.sim;
+        check_range("sim", "dt_s", s.dt_s, 1e-4, 0.01, "s").map_err(w)?;
+        check_range(
+            "sim",
+            "solver_iterations",
+            s.solver_iterations as f64,
+            1.0,
+            50.0,
+            "",
+        )
+        .map_err(w)?;
+        check_range("sim", "stations", s.stations as f64, 2.0, 400.0, "").map_err(w)?;
+        check_range(
+            "sim",
+            "passive_mobilisation_ratio",
+            s.passive_mobilisation_ratio,
+            1e-3,
+            0.1,
+            "",
+        )
+        .map_err(w)?;
+        let missing = |section: &str| CliError::Input {
+            path: path.to_path_buf(),
+            message: format!(
+                "kind = \"{}\" needs a [{section}] section",
+                kind_name(self.kind)
+            ),
+        };
+        let times = |o: &str, settle: f64, measure: f64| -> Result<(), CliError> {
+            check_range(o, "settle_s", settle, 0.1, 600.0, "s").map_err(w)?;
+            check_range(o, "measure_s", measure, 0.01, 600.0, "s").map_err(w)?;
+            Ok(())
+        };
+        match self.kind {
+            Kind::DrawbarPull => {
+                let d = self
+                    .drawbar_pull
+                    .as_ref()
+                    .ok_or_else(|| missing("drawbar_pull"))?;
+                let o = "drawbar_pull";
+                check_range(o, "belt_speed_m_s", d.belt_speed_m_s, 0.05, 5.0, "m/s").map_err(w)?;
+                check_range(o, "operating_slip", d.operating_slip, 0.01, 0.9, "").map_err(w)?;
+                for &i in &d.slips {
+                    check_range(o, "slips", i, 0.0, 0.9, "(each)").map_err(w)?;
+                }
+                times(o, d.settle_s, d.measure_s)?;
+            }
+            Kind::GradeClimb => {
+                let g = self
+                    .grade_climb
+                    .as_ref()
+                    .ok_or_else(|| missing("grade_climb"))?;
+                let o = "grade_climb";
+                check_range(o, "belt_speed_m_s", g.belt_speed_m_s, 0.05, 5.0, "m/s").map_err(w)?;
+                check_range(o, "operating_slip", g.operating_slip, 0.01, 0.9, "").map_err(w)?;
+                check_range(o, "tolerance_deg", g.tolerance_deg, 1e-3, 5.0, "deg").map_err(w)?;
+                check_range(
+                    o,
+                    "slopes_deg (count)",
+                    g.slopes_deg.len() as f64,
+                    2.0,
+                    100.0,
+                    "",
+                )
+                .map_err(w)?;
+                for pair in g.slopes_deg.windows(2) {
+                    if pair[1] <= pair[0] {
+                        return Err(CliError::Input {
+                            path: path.to_path_buf(),
+                            message: format!(
+                                "grade_climb: slopes_deg must increase, got {} then {}",
+                                pair[0], pair[1]
+                            ),
+                        });
+                    }
+                }
+                for &a in &g.slopes_deg {
+                    check_range(o, "slopes_deg", a, 0.0, 60.0, "deg (each)").map_err(w)?;
+                }
+                times(o, g.settle_s, g.measure_s)?;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The file spelling of a kind.
+pub fn kind_name(kind: Kind) -> &'static str {
+    match kind {
+        Kind::DrawbarPull => "drawbar-pull",
+        Kind::GradeClimb => "grade-climb",
+    }
+}
+
+/// The shipped mission files, `assets/missions`.
+pub fn assets_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/missions")
+}

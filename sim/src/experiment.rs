@@ -1,0 +1,204 @@
+//! The two experiments the missions are made of: one steady drawbar-pull point on the rig and
+//! one steady climb of a ramp.
+
+use terrain::heightfield::Heightfield;
+use terrain::{ParamError, Soil, TrackGeometry};
+use vehicle_models::Vehicle;
+
+use crate::drivetrain::TrackCommand;
+use crate::observer::{Observer, Sample};
+use crate::world::{Sim, SimConfig, SimError};
+
+/// Soil-bed cell size along x, m: smaller than a station, so no cell is shared by two
+/// stations of a track; across (y) the ruts need less detail.
+const CELL_X_M: f64 = 0.02;
+/// Soil-bed cell size along y, m (a third of the narrowest track).
+const CELL_Y_M: f64 = 0.1;
+/// Gravity ramp and hold of the initial settling, s.
+const SETTLE_RAMP_S: f64 = 0.5;
+const SETTLE_HOLD_S: f64 = 0.25;
+/// Bed half-width, m.
+const BED_HALF_WIDTH_M: f64 = 3.0;
+
+/// A vehicle, its track geometry, the soil and the numerics: everything a run needs.
+#[derive(Debug, Clone)]
+pub struct Setup {
+    /// The vehicle.
+    pub vehicle: Vehicle,
+    /// Track geometry of every track (sidecar plus the calibration's grouser base).
+    pub geometry: TrackGeometry,
+    /// The soil of the whole bed.
+    pub soil: Soil,
+    /// Numerical settings.
+    pub config: SimConfig,
+}
+
+impl Setup {
+    /// A setup whose grouser base falls back to `grouser_base_m`, m, when the sidecar has none.
+    pub fn new(
+        vehicle: Vehicle,
+        soil: Soil,
+        grouser_base_m: f64,
+        config: SimConfig,
+    ) -> Result<Self, ParamError> {
+        let geometry = vehicle.sidecar.geometry(grouser_base_m)?;
+        Ok(Self {
+            vehicle,
+            geometry,
+            soil,
+            config,
+        })
+    }
+
+    /// Per-track weight W = vehicle weight / 4, N.
+    pub fn track_weight_n(&self) -> f64 {
+        self.vehicle.mass_kg() * terrain::GRAVITY / 4.0
+    }
+
+    /// A fresh flat bed long enough for `length_m` of travel, m.
+    pub fn bed(&self, length_m: f64) -> Heightfield {
+        let nx = ((length_m + 10.0) / CELL_X_M).ceil() as usize;
+        let ny = (2.0 * BED_HALF_WIDTH_M / CELL_Y_M) as usize;
+        Heightfield::new(
+            [-5.0, -BED_HALF_WIDTH_M],
+            [CELL_X_M, CELL_Y_M],
+            nx,
+            ny,
+            0.0,
+            self.soil.clone(),
+        )
+    }
+
+    /// The vehicle settled at rest at the origin on a fresh bed for `length_m` of travel,
+    /// slope `slope_rad` (see [`Sim::settle`]).
+    pub fn sim(&self, length_m: f64, slope_rad: f64) -> Result<Sim, SimError> {
+        let mut sim = Sim::new(
+            &self.vehicle,
+            self.geometry,
+            self.bed(length_m),
+            slope_rad,
+            [0.0, 0.0],
+            self.config,
+        );
+        sim.settle(SETTLE_RAMP_S, SETTLE_HOLD_S)?;
+        Ok(sim)
+    }
+}
+
+/// Forwards samples and averages them over a window starting at `from_s`.
+struct Window<'a> {
+    inner: &'a mut dyn Observer,
+    from_s: f64,
+    n: usize,
+    force_x: f64,
+    speed_x: f64,
+    belt_speed: f64,
+    sinkage: f64,
+    normal: f64,
+}
+
+impl Observer for Window<'_> {
+    fn record(&mut self, s: &Sample) {
+        self.inner.record(s);
+        if s.time_s > self.from_s {
+            self.n += 1;
+            self.force_x += s.terrain_force_x_n;
+            self.speed_x += s.velocity_m_s[0];
+            self.belt_speed += s.tracks.iter().map(|t| t.belt_speed_m_s).sum::<f64>() / 4.0;
+            self.sinkage += s.tracks.iter().map(|t| t.sinkage_m).sum::<f64>() / 4.0;
+            self.normal += s.tracks.iter().map(|t| t.normal_n).sum::<f64>() / 4.0;
+        }
+    }
+}
+
+impl<'a> Window<'a> {
+    fn new(inner: &'a mut dyn Observer, from_s: f64) -> Self {
+        Self {
+            inner,
+            from_s,
+            n: 0,
+            force_x: 0.0,
+            speed_x: 0.0,
+            belt_speed: 0.0,
+            sinkage: 0.0,
+            normal: 0.0,
+        }
+    }
+
+    fn mean(&self, sum: f64) -> f64 {
+        sum / self.n.max(1) as f64
+    }
+}
+
+/// One steady point of the rig.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DrawbarPoint {
+    /// Imposed slip.
+    pub slip: f64,
+    /// Slip measured from the mean belt and hull speeds.
+    pub measured_slip: f64,
+    /// Drawbar pull per track (rig force / 4), N.
+    pub drawbar_pull_n: f64,
+    /// Mean belt sinkage, m.
+    pub sinkage_m: f64,
+    /// Mean normal load the soil carries per track, N.
+    pub normal_n: f64,
+}
+
+/// Runs the rig at slip `slip` with the belts at `belt_speed`, m/s: settles for `settle_s`
+/// and averages the drawbar pull over the next `measure_s`, s. At steady speed the rig's pull
+/// equals the sum of the terrain forces along x, which is what is averaged.
+pub fn drawbar_point(
+    setup: &Setup,
+    slip: f64,
+    belt_speed: f64,
+    settle_s: f64,
+    measure_s: f64,
+    observer: &mut dyn Observer,
+) -> Result<DrawbarPoint, SimError> {
+    let mut sim = setup.sim(belt_speed * (settle_s + measure_s), 0.0)?;
+    sim.command([TrackCommand::Speed(belt_speed); 4]);
+    sim.attach_rig((1.0 - slip) * belt_speed);
+    let mut w = Window::new(observer, settle_s);
+    sim.run(settle_s + measure_s, &mut w)?;
+    Ok(DrawbarPoint {
+        slip,
+        measured_slip: 1.0 - w.mean(w.speed_x) / w.mean(w.belt_speed),
+        drawbar_pull_n: w.mean(w.force_x) / 4.0,
+        sinkage_m: w.mean(w.sinkage),
+        normal_n: w.mean(w.normal),
+    })
+}
+
+/// One steady climb.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ClimbPoint {
+    /// Ramp slope, degrees.
+    pub slope_deg: f64,
+    /// Steady slip 1 − v/u_t (≥ 1 when the vehicle slides back).
+    pub slip: f64,
+    /// Steady speed up the ramp, m/s.
+    pub speed_m_s: f64,
+}
+
+/// Drives the free vehicle up a ramp of `slope_deg` with the belts at `belt_speed`, m/s, and
+/// measures its steady slip over `measure_s` after `settle_s`, s.
+pub fn climb_point(
+    setup: &Setup,
+    slope_deg: f64,
+    belt_speed: f64,
+    settle_s: f64,
+    measure_s: f64,
+    observer: &mut dyn Observer,
+) -> Result<ClimbPoint, SimError> {
+    let mut sim = setup.sim(belt_speed * (settle_s + measure_s), slope_deg.to_radians())?;
+    sim.command([TrackCommand::Speed(belt_speed); 4]);
+    let mut w = Window::new(observer, settle_s);
+    sim.run(settle_s + measure_s, &mut w)?;
+    let speed = w.mean(w.speed_x);
+    Ok(ClimbPoint {
+        slope_deg,
+        slip: 1.0 - speed / w.mean(w.belt_speed),
+        speed_m_s: speed,
+    })
+}

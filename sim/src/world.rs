@@ -1,0 +1,491 @@
+//! The rapier3d world: hull and four pitching track bodies on a deformable soil bed.
+//!
+//! Frame: x forward, y left, z up; the undisturbed soil surface is the bed's plane. A slope θ
+//! (climbing toward +x) is modelled by tilting gravity to g·(−sin θ, 0, −cos θ) over the flat
+//! bed, which is the same problem in the slope's frame and keeps the bed a plain grid.
+//!
+//! Each step the terramechanics runs per station in a tight loop from the bodies' current
+//! poses and velocities (explicit in the soil forces), the forces and torques are summed per
+//! body and handed to rapier, and rapier advances one fixed step with the joints solved
+//! implicitly. Bodies have no colliders: all ground contact is the station model.
+
+use glam::Vec3;
+use rapier3d::prelude::*;
+use terrain::heightfield::Heightfield;
+use terrain::{TrackGeometry, resistance};
+use vehicle_models::Vehicle;
+use vehicle_models::urdf::Inertial;
+
+use crate::belt::{Belt, ContactParams};
+use crate::drivetrain::{Motor, TrackCommand};
+use crate::observer::{Observer, Sample, TrackSample};
+
+/// Numerical settings.
+///
+/// The defaults are chosen for speed at a stated accuracy (measured on the drawbar-pull rig,
+/// pre and post, i = 0.05–0.5, against dt = 1 ms, 4 iterations, 20 stations):
+/// - dt = 4 ms: the soil contact is stiff (Bekker tangent n·W/z ≈ 10–20 MN/m per track at
+///   sub-millimetre sinkage) and the soil forces are explicit. 5 ms still gives the steady
+///   figures but the post vehicle's start on a ramp chatters; 6 ms and more diverge (caught
+///   by the runaway and chatter checks). Cost at 5 ms: steady drawbar pull +0.1 % (pre) to
+///   +0.4 % (post) high, sinkage +0.6 % (post); 4 ms is between that and 1 ms.
+/// - 2 solver iterations: the joints only carry the hull on its four pivots; more iterations
+///   change nothing measurable in steady state.
+/// - 10 stations per track: each station's mobilisation is the exact mean over a linear
+///   shear-displacement profile, so steady drawbar pull does not depend on the station count
+///   (5, 10 and 20 agree within 0.05 %); stations only resolve the pressure distribution.
+/// - The terramechanics runs once per rapier step in a tight loop over the stations; the
+///   pitch damper is a rapier joint motor, so the solver damps the stiff pitch mode implicitly.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SimConfig {
+    /// Fixed step, s.
+    pub dt_s: f64,
+    /// Rapier velocity-solver iterations per step.
+    pub solver_iterations: usize,
+    /// Contact stations per track.
+    pub stations: usize,
+    /// Contact-law constants.
+    pub contact: ContactParams,
+    /// Damping of each module's pitch relative to the hull, N·m·s/rad.
+    pub pitch_damping_nms: f64,
+}
+
+impl Default for SimConfig {
+    fn default() -> Self {
+        Self {
+            dt_s: 0.004,
+            solver_iterations: 2,
+            stations: 10,
+            contact: ContactParams::default(),
+            pitch_damping_nms: 2.0e3,
+        }
+    }
+}
+
+/// Why a run stopped early.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SimError {
+    /// The state became non-finite or ran away.
+    #[error("simulation diverged at t = {time_s:.3} s: {what}")]
+    Diverged {
+        /// Simulated time, s.
+        time_s: f64,
+        /// What went wrong.
+        what: String,
+    },
+}
+
+/// Speed above which the state is taken as runaway, m/s (the vehicle tops out near 2 m/s).
+const RUNAWAY_SPEED_M_S: f32 = 50.0;
+/// Hull vertical speed taken as a numerical bounce, m/s: on millimetres of sinkage a 40 kN
+/// vehicle on the level cannot move vertically this fast; an unstable step makes it jump.
+const BOUNCE_SPEED_M_S: f32 = 0.2;
+/// Weight of the newest step in the moving average of normal-load changes (≈ 1/200 steps,
+/// long enough that start-up transients average out and only sustained chatter remains).
+const CHATTER_SMOOTHING: f64 = 0.005;
+/// Mean step-to-step change of a track's normal load, as a fraction of its weight share, taken
+/// as an unstable step: a stable run changes it by well under 1 % per step, an unstable one by
+/// tens of per cent as the stiff contact pumps energy into the bounce.
+const CHATTER_LIMIT: f64 = 0.05;
+/// Spin rate taken as runaway, rad/s.
+const RUNAWAY_SPIN_RAD_S: f32 = 10.0;
+
+struct TrackBody {
+    handle: RigidBodyHandle,
+    belt: Belt,
+    motor: Motor,
+    belt_depth: f32,
+    command: TrackCommand,
+    sample: TrackSample,
+    v_rel: Vec<[f64; 2]>,
+    /// Normal load of the previous step, N.
+    previous_normal: f64,
+    /// Moving average of |ΔN| per step over the track's weight share (chatter), dimensionless.
+    chatter: f64,
+    contact: Vec<bool>,
+}
+
+/// A vehicle on a soil bed.
+pub struct Sim {
+    world: PhysicsWorld,
+    hull: RigidBodyHandle,
+    tracks: Vec<TrackBody>,
+    bed: Heightfield,
+    config: SimConfig,
+    time_s: f64,
+    ground_depth: f32,
+    /// Weight share of one track, N (the chatter scale).
+    track_weight_n: f64,
+    sample: Sample,
+}
+
+fn mass_properties(i: &Inertial) -> MassProperties {
+    let c = i.com_m;
+    let d = i.inertia_kg_m2;
+    MassProperties::new(
+        Vec3::new(c[0] as f32, c[1] as f32, c[2] as f32),
+        i.mass_kg as f32,
+        Vec3::new(d[0] as f32, d[1] as f32, d[2] as f32),
+    )
+}
+
+fn v64(v: Vec3) -> [f64; 3] {
+    [f64::from(v.x), f64::from(v.y), f64::from(v.z)]
+}
+
+impl Sim {
+    /// The vehicle at rest with its hull origin over (x, y), m, belts touching the surface of
+    /// `bed`, on a slope `slope_rad` (rad, + climbs toward +x), each track with `geometry`.
+    pub fn new(
+        vehicle: &Vehicle,
+        geometry: TrackGeometry,
+        bed: Heightfield,
+        slope_rad: f64,
+        position: [f64; 2],
+        config: SimConfig,
+    ) -> Self {
+        let mut world = PhysicsWorld::default();
+        let g = terrain::GRAVITY as f32;
+        world.gravity = Vec3::new(
+            -g * slope_rad.sin() as f32,
+            0.0,
+            -g * slope_rad.cos() as f32,
+        );
+        world.integration_parameters.dt = config.dt_s as f32;
+        world.integration_parameters.num_solver_iterations = config.solver_iterations.max(1);
+        let depth = vehicle.sidecar.track.belt_depth_m as f32;
+        let ground_depth = -vehicle.tracks[0].pivot_m[2] as f32 + depth;
+        let base = Vec3::new(
+            position[0] as f32,
+            position[1] as f32,
+            bed.original_surface() as f32 + ground_depth,
+        );
+        let hull = world.insert_body(
+            RigidBodyBuilder::dynamic()
+                .translation(base)
+                .additional_mass_properties(mass_properties(&vehicle.hull))
+                .can_sleep(false),
+        );
+        let mut tracks = Vec::new();
+        for t in &vehicle.tracks {
+            let pivot = Vec3::new(
+                t.pivot_m[0] as f32,
+                t.pivot_m[1] as f32,
+                t.pivot_m[2] as f32,
+            );
+            let handle = world.insert_body(
+                RigidBodyBuilder::dynamic()
+                    .translation(base + pivot)
+                    .additional_mass_properties(mass_properties(&t.inertial))
+                    .can_sleep(false),
+            );
+            let (lo, hi) = t.pitch_limits_rad;
+            // The pitch damper is a rapier joint motor at zero target speed, so the solver
+            // treats it implicitly: it damps the stiff soil pitch mode of the light module
+            // at any step, and carries no moment in steady state.
+            let joint = RevoluteJointBuilder::new(Vec3::Y)
+                .local_anchor1(pivot)
+                .local_anchor2(Vec3::ZERO)
+                .limits([lo as f32, hi as f32])
+                .motor_model(MotorModel::ForceBased)
+                .motor_velocity(0.0, config.pitch_damping_nms as f32);
+            world.insert_impulse_joint(hull, handle, joint);
+            tracks.push(TrackBody {
+                handle,
+                belt: Belt::new(geometry, config.stations, &config.contact),
+                motor: Motor::new(vehicle.sidecar.drivetrain),
+                belt_depth: depth,
+                command: TrackCommand::Hold,
+                sample: TrackSample::default(),
+                v_rel: vec![[0.0; 2]; config.stations.max(1)],
+                previous_normal: 0.0,
+                chatter: 0.0,
+                contact: vec![false; config.stations.max(1)],
+            });
+        }
+        Self {
+            world,
+            hull,
+            tracks,
+            bed,
+            config,
+            time_s: 0.0,
+            ground_depth,
+            track_weight_n: vehicle.mass_kg() * terrain::GRAVITY / 4.0,
+            sample: Sample::default(),
+        }
+    }
+
+    /// Sets the four track commands (vehicle order).
+    pub fn command(&mut self, commands: [TrackCommand; 4]) {
+        for (t, c) in self.tracks.iter_mut().zip(commands) {
+            t.command = c;
+        }
+    }
+
+    /// Tows the hull by a dynamometer that holds its ground-level hitch (under the hull
+    /// origin) at forward speed `speed_m_s`, m/s: a joint locking only the x translation to
+    /// a kinematic carriage, so the rig carries no weight and, at ground level, no pitching moment.
+    pub fn attach_rig(&mut self, speed_m_s: f64) {
+        let hitch_local = Vec3::new(0.0, 0.0, -self.ground_depth);
+        let hitch = self.world.bodies[self.hull]
+            .position()
+            .transform_point(hitch_local);
+        let carriage = self.world.insert_body(
+            RigidBodyBuilder::kinematic_velocity_based()
+                .translation(hitch)
+                .linvel(Vec3::new(speed_m_s as f32, 0.0, 0.0)),
+        );
+        let joint = GenericJointBuilder::new(JointAxesMask::LIN_X)
+            .local_anchor1(hitch_local)
+            .local_anchor2(Vec3::ZERO);
+        self.world.insert_impulse_joint(self.hull, carriage, joint);
+        // Start the vehicle at the carriage speed so the run begins near steady state.
+        for h in std::iter::once(self.hull).chain(self.tracks.iter().map(|t| t.handle)) {
+            self.world.bodies[h].set_linvel(Vec3::new(speed_m_s as f32, 0.0, 0.0), true);
+        }
+    }
+
+    /// Simulated time, s.
+    pub fn time(&self) -> f64 {
+        self.time_s
+    }
+
+    /// The soil bed (with the ruts made so far).
+    pub fn bed(&self) -> &Heightfield {
+        &self.bed
+    }
+
+    /// Gives the bed back (for a second pass).
+    pub fn into_bed(self) -> Heightfield {
+        self.bed
+    }
+
+    /// The last step's sample.
+    pub fn sample(&self) -> &Sample {
+        &self.sample
+    }
+
+    /// Advances one step and hands the sample to `observer`.
+    pub fn step(&mut self, observer: &mut dyn Observer) -> Result<(), SimError> {
+        let dt = self.config.dt_s;
+        let contact = self.config.contact;
+        let mut total_x = 0.0;
+        for t in &mut self.tracks {
+            let (f, tq, fx) = terramechanics(t, &mut self.bed, &self.world.bodies, &contact, dt);
+            total_x += fx;
+            let change = (t.sample.normal_n - t.previous_normal).abs() / self.track_weight_n;
+            t.chatter += CHATTER_SMOOTHING * (change - t.chatter);
+            t.previous_normal = t.sample.normal_n;
+            let rb = &mut self.world.bodies[t.handle];
+            rb.reset_forces(true);
+            rb.reset_torques(true);
+            rb.add_force(f, true);
+            rb.add_torque(tq, true);
+        }
+        self.bed.end_step();
+        self.world.step();
+        self.time_s += dt;
+        self.check()?;
+        self.fill_sample(total_x);
+        observer.record(&self.sample);
+        Ok(())
+    }
+
+    /// Lowers the vehicle onto the soil quasi-statically, as a plate-sinkage test loads its
+    /// plate: gravity ramps from 0 to full over `ramp_s` and is then held for `hold_s`, s, with
+    /// the tracks braked. Simulated time is reset to zero afterwards; nothing is recorded.
+    pub fn settle(&mut self, ramp_s: f64, hold_s: f64) -> Result<(), SimError> {
+        let full = self.world.gravity;
+        let commands: Vec<_> = self.tracks.iter().map(|t| t.command).collect();
+        for t in &mut self.tracks {
+            t.command = TrackCommand::Hold;
+        }
+        let ramp = (ramp_s / self.config.dt_s).round().max(1.0);
+        let steps = ramp as usize + (hold_s / self.config.dt_s).round() as usize;
+        for k in 0..steps {
+            self.world.gravity = full * ((k + 1) as f32 / ramp as f32).min(1.0);
+            self.step(&mut crate::observer::Discard)?;
+        }
+        for (t, c) in self.tracks.iter_mut().zip(commands) {
+            t.command = c;
+        }
+        self.time_s = 0.0;
+        Ok(())
+    }
+
+    /// Runs `seconds` of simulated time.
+    pub fn run(&mut self, seconds: f64, observer: &mut dyn Observer) -> Result<(), SimError> {
+        let steps = (seconds / self.config.dt_s).round() as usize;
+        for _ in 0..steps {
+            self.step(observer)?;
+        }
+        Ok(())
+    }
+
+    fn check(&self) -> Result<(), SimError> {
+        for (name, h) in std::iter::once(("hull", self.hull))
+            .chain(self.tracks.iter().map(|t| ("track", t.handle)))
+        {
+            let rb = &self.world.bodies[h];
+            let bad = |what: &str| SimError::Diverged {
+                time_s: self.time_s,
+                what: format!("{name} {what}"),
+            };
+            if !(rb.translation().is_finite() && rb.linvel().is_finite() && rb.angvel().is_finite())
+            {
+                return Err(bad("state is not finite"));
+            }
+            let (v, w) = (rb.linvel(), rb.angvel().length());
+            if v.length() > RUNAWAY_SPEED_M_S
+                || w > RUNAWAY_SPIN_RAD_S
+                || v.z.abs() > BOUNCE_SPEED_M_S
+            {
+                return Err(bad(&format!(
+                    "runs away (speed {:.2} m/s, vertical {:.2} m/s, spin {:.2} rad/s); \
+                     is the step too large for the soil stiffness?",
+                    v.length(),
+                    v.z,
+                    w
+                )));
+            }
+        }
+        for (k, t) in self.tracks.iter().enumerate() {
+            if t.chatter > CHATTER_LIMIT {
+                return Err(SimError::Diverged {
+                    time_s: self.time_s,
+                    what: format!(
+                        "track {k}'s normal load chatters ({:.0} % of its weight per step on \
+                         average); is the step too large for the soil stiffness?",
+                        t.chatter * 100.0
+                    ),
+                });
+            }
+        }
+        Ok(())
+    }
+
+    fn fill_sample(&mut self, total_x: f64) {
+        let rb = &self.world.bodies[self.hull];
+        let (yaw, _, _) = rb.rotation().to_euler(glam::EulerRot::ZYX);
+        self.sample.time_s = self.time_s;
+        self.sample.position_m = v64(rb.translation());
+        self.sample.velocity_m_s = v64(rb.linvel());
+        self.sample.yaw_rad = f64::from(yaw);
+        self.sample.terrain_force_x_n = total_x;
+        for (s, t) in self.sample.tracks.iter_mut().zip(&self.tracks) {
+            *s = t.sample;
+        }
+    }
+}
+
+/// One track's terramechanics for this step: advances its belt and motor, marks the bed, and
+/// returns the world force and torque (about the body's centre of mass) and the force's x, N.
+fn terramechanics(
+    t: &mut TrackBody,
+    bed: &mut Heightfield,
+    bodies: &RigidBodySet,
+    params: &ContactParams,
+    dt: f64,
+) -> (Vec3, Vec3, f64) {
+    let rb = &bodies[t.handle];
+    let pose = *rb.position();
+    let com = rb.center_of_mass();
+    let geometry = *t.belt.geometry();
+    let (b, ds) = (geometry.width_m, t.belt.station_length());
+    // Ground-plane axes along and across the track (the bed is level; gravity carries the slope).
+    let along = pose.rotation * Vec3::X;
+    let ex = Vec3::new(along.x, along.y, 0.0).normalize_or(Vec3::X);
+    let ey = Vec3::Z.cross(ex);
+    let belt_speed = t.motor.belt_speed();
+    let surface = bed.original_surface();
+    let n = t.belt.stations();
+    let mut points = Vec::with_capacity(n);
+    for k in 0..n {
+        let p = pose.transform_point(Vec3::new(t.belt.station_x(k) as f32, 0.0, -t.belt_depth));
+        let v = rb.velocity_at_point(p);
+        t.v_rel[k] = [f64::from(v.dot(ex)) - belt_speed, f64::from(v.dot(ey))];
+        points.push((p, v));
+    }
+    let mut pressures = Vec::with_capacity(n);
+    for (k, (p, _)) in points.iter().enumerate() {
+        let z = surface - f64::from(p.z);
+        let c = bed.pressure(f64::from(p.x), f64::from(p.y), b, z);
+        t.contact[k] = c.pressure_pa > 0.0;
+        pressures.push((z, c));
+    }
+    t.belt.advance(belt_speed, &t.v_rel, &t.contact, dt);
+
+    let (mut force, mut torque) = (Vec3::ZERO, Vec3::ZERO);
+    let mut apply = |f: Vec3, at: Vec3| {
+        force += f;
+        torque += (at - com).cross(f);
+    };
+    let (mut normal, mut belt_x, mut sinkage_sum, mut touching) = (0.0, 0.0, 0.0, 0usize);
+    for k in 0..n {
+        let (p, v) = points[k];
+        let (z, c) = pressures[k];
+        if c.pressure_pa <= 0.0 {
+            continue;
+        }
+        let soil = bed.soil_at(f64::from(p.x), f64::from(p.y));
+        let f = t.belt.station_force(k, soil, c.pressure_pa);
+        let damping = -params.normal_damping_s * c.stiffness_pa_m * b * ds * f64::from(v.z);
+        let fz = (f.normal + damping).max(0.0);
+        apply(ex * f.x as f32 + ey * f.y as f32 + Vec3::Z * fz as f32, p);
+        normal += f.normal;
+        belt_x += f.x;
+        sinkage_sum += z;
+        touching += 1;
+        bed.press(f64::from(p.x), f64::from(p.y), b, z);
+    }
+
+    // Motion resistances oppose the track's ground velocity, regularised as tanh(v/v₀).
+    let v_ground = f64::from(rb.linvel().dot(ex));
+    let direction = (v_ground / params.resistance_speed_m_s).tanh();
+    // Rolling resistance W·f (eq 28) with the soil's normal load for W cos θ, at the contact
+    // centre. It opposes the belt's rolling (a braked track sliding has none), as tanh(u_t/v₀).
+    let rolling = -resistance::ROLLING_COEFFICIENT
+        * normal
+        * (belt_speed / params.resistance_speed_m_s).tanh();
+    let centre = pose.transform_point(Vec3::new(0.0, 0.0, -t.belt_depth));
+    apply(ex * rolling as f32, centre);
+    let mut resist = 0.0;
+    // Bulldozing (eq 26) and compaction (eq 27) where the leading station meets soil that is
+    // less sunk than it. On virgin soil all of eq 27; on a rut of depth z_u the grouser tips
+    // re-enter their own pattern and only the compaction beyond it counts, eq 27(z) − eq 27(z_u).
+    let lead = if v_ground >= 0.0 { 0 } else { n - 1 };
+    let (lead_p, _) = points[lead];
+    let (z, c) = pressures[lead];
+    if c.pressure_pa > 0.0 {
+        let ahead = lead_p + ex * (v_ground.signum() * ds) as f32;
+        let zu = bed
+            .max_sinkage(f64::from(ahead.x), f64::from(ahead.y))
+            .min(z);
+        let soil = bed.soil_at(f64::from(lead_p.x), f64::from(lead_p.y));
+        let compacted = if zu > 0.0 {
+            resistance::compaction(soil, &geometry, zu)
+        } else {
+            0.0
+        };
+        resist += resistance::compaction(soil, &geometry, z) - compacted
+            + resistance::bulldozing(soil, b, z - zu);
+    }
+    apply(ex * (-resist * direction) as f32, lead_p);
+    let resist_x = rolling - resist * direction;
+
+    t.motor.step(t.command, belt_x, dt);
+    t.sample = TrackSample {
+        normal_n: normal,
+        tractive_n: belt_x + resist_x,
+        sinkage_m: if touching > 0 {
+            sinkage_sum / touching as f64
+        } else {
+            0.0
+        },
+        belt_speed_m_s: t.motor.belt_speed(),
+        torque_nm: t.motor.torque(),
+        power_w: t.motor.electrical_power(),
+    };
+    (force, torque, f64::from(force.x))
+}

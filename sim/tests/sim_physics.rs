@@ -1,0 +1,193 @@
+//! Physical checks of the full-vehicle simulation: static sinkage, parking, holding and
+//! sliding on slopes, multi-pass ruts, skid steering, divergence detection.
+
+use sim::experiment::Setup;
+use sim::{Recorder, Sample, Sim, SimConfig, SimError, TrackCommand};
+use terrain::{Soil, resistance, shear, track};
+
+/// The calibrated grouser base d of `assets/calibration/beach-sand.toml`, m.
+const GROUSER_BASE_M: f64 = 0.049991439760705435;
+
+fn setup(name: &str) -> Setup {
+    let soil = Soil::preset("beach-sand").unwrap();
+    let vehicle = vehicle_models::urdf::resolve(name).unwrap();
+    Setup::new(vehicle, soil, GROUSER_BASE_M, SimConfig::default()).unwrap()
+}
+
+fn run(sim: &mut Sim, seconds: f64) -> Vec<Sample> {
+    let mut rec = Recorder::new(10);
+    sim.run(seconds, &mut rec).unwrap();
+    rec.samples
+}
+
+#[test]
+fn static_sinkage_is_bekkers() {
+    for name in ["pre", "post"] {
+        let s = setup(name);
+        let sim = s.sim(2.0, 0.0).unwrap();
+        // Each track against Bekker at the load it carries (front and rear share the weight
+        // to within about 2 %, set by the statically indeterminate four-point support) ...
+        for t in &sim.sample().tracks {
+            let bekker = resistance::track_sinkage(&s.soil, &s.geometry, t.normal_n);
+            let err = t.sinkage_m / bekker - 1.0;
+            assert!(
+                err.abs() < 0.02,
+                "{name}: {:.4} mm vs Bekker {:.4} mm",
+                t.sinkage_m * 1e3,
+                bekker * 1e3
+            );
+        }
+        // ... and the vehicle's mean sinkage against Bekker at W = 10 kN per track.
+        let bekker = resistance::track_sinkage(&s.soil, &s.geometry, s.track_weight_n());
+        let mean = sim.sample().tracks.iter().map(|t| t.sinkage_m).sum::<f64>() / 4.0;
+        assert!(
+            (mean / bekker - 1.0).abs() < 0.02,
+            "{name}: mean {mean} vs {bekker}"
+        );
+        // The soil carries the whole weight.
+        let carried: f64 = sim.sample().tracks.iter().map(|t| t.normal_n).sum();
+        assert!(
+            (carried / (4.0 * s.track_weight_n()) - 1.0).abs() < 0.005,
+            "{name}: {carried} N"
+        );
+    }
+}
+
+#[test]
+fn parked_vehicle_creeps_less_than_a_millimetre_in_ten_seconds() {
+    let s = setup("post");
+    let mut sim = s.sim(2.0, 0.0).unwrap();
+    sim.command([TrackCommand::Hold; 4]);
+    let start = sim.sample().clone();
+    let samples = run(&mut sim, 10.0);
+    let end = samples.last().unwrap();
+    let dx = end.position_m[0] - start.position_m[0];
+    let dy = end.position_m[1] - start.position_m[1];
+    assert!(dx.hypot(dy) < 1e-3, "crept {:.3} mm", dx.hypot(dy) * 1e3);
+    // Nor does it keep sinking: parked, the soil does not ratchet.
+    let sink = |s: &Sample| s.tracks.iter().map(|t| t.sinkage_m).sum::<f64>() / 4.0;
+    assert!((sink(end) / sink(&start) - 1.0).abs() < 0.01);
+}
+
+/// Slope at which the fully mobilised soil thrust of a held track (base shear at full
+/// strength, eq 3 with j → ∞, plus F2 and F3) equals the grade resistance W sin θ, rad.
+fn friction_limit(s: &Setup) -> f64 {
+    let w = s.track_weight_n();
+    let hold = |theta: f64| {
+        let n = w * theta.cos();
+        let area = s.geometry.contact_area();
+        area * shear::strength(&s.soil, n / area)
+            + track::grouser_thrust(&s.soil, &s.geometry, n)
+            + track::flank_shear(&s.geometry, n)
+            - w * theta.sin()
+    };
+    let (mut lo, mut hi) = (0.0, 1.4);
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if hold(mid) > 0.0 { lo = mid } else { hi = mid }
+    }
+    lo
+}
+
+#[test]
+fn held_tracks_hold_below_gradability_and_slide_above_the_friction_limit() {
+    let s = setup("pre");
+    let grade =
+        terrain::performance::max_gradability(&s.soil, &s.geometry, s.track_weight_n(), 0.1)
+            .unwrap();
+    let limit = friction_limit(&s);
+    assert!(limit > grade);
+
+    let mut held = s.sim(2.0, grade - 2f64.to_radians()).unwrap();
+    held.command([TrackCommand::Hold; 4]);
+    let x0 = held.sample().position_m[0];
+    let samples = run(&mut held, 5.0);
+    let end = samples.last().unwrap();
+    assert!(
+        (end.position_m[0] - x0).abs() < 1e-3,
+        "moved {:.4} m",
+        end.position_m[0] - x0
+    );
+    assert!(end.velocity_m_s[0].abs() < 1e-4);
+
+    let mut slide = s.sim(2.0, limit + 3f64.to_radians()).unwrap();
+    slide.command([TrackCommand::Hold; 4]);
+    let x0 = slide.sample().position_m[0];
+    let samples = run(&mut slide, 3.0);
+    let end = samples.last().unwrap();
+    assert!(
+        end.position_m[0] - x0 < -0.05,
+        "slid only {:.4} m",
+        end.position_m[0] - x0
+    );
+    assert!(
+        end.velocity_m_s[0] < -0.01,
+        "not sliding: {} m/s",
+        end.velocity_m_s[0]
+    );
+}
+
+#[test]
+fn second_pass_over_the_ruts_sinks_less() {
+    let s = setup("post");
+    let drive = |sim: &mut Sim| {
+        sim.command([TrackCommand::Speed(1.0); 4]);
+        let samples = run(sim, 3.0);
+        // Front-left track half-way through, well clear of the start.
+        samples.iter().find(|x| x.time_s >= 2.0).unwrap().tracks[0].sinkage_m
+    };
+    let mut first = s.sim(5.0, 0.0).unwrap();
+    let first_sinkage = drive(&mut first);
+    let bed = first.into_bed();
+    // The rut floor the second pass meets at the front-left track's path (x = 2.8 m, y = 0.85 m).
+    let rut_floor = -bed.rut_surface(2.8, 0.85);
+    assert!(rut_floor > 0.5 * first_sinkage, "no rut left: {rut_floor}");
+    let mut second = Sim::new(&s.vehicle, s.geometry, bed, 0.0, [0.0, 0.0], s.config);
+    second.settle(0.5, 0.25).unwrap();
+    let second_sinkage = drive(&mut second) - rut_floor;
+    assert!(
+        second_sinkage < 0.5 * first_sinkage,
+        "second pass {:.4} mm vs first {:.4} mm",
+        second_sinkage * 1e3,
+        first_sinkage * 1e3
+    );
+}
+
+#[test]
+fn skid_steer_turns_in_place() {
+    let s = setup("post");
+    let mut sim = s.sim(2.0, 0.0).unwrap();
+    // Vehicle order fl, fr, rl, rr: left tracks back, right tracks forward turns left (+yaw).
+    sim.command([
+        TrackCommand::Speed(-0.5),
+        TrackCommand::Speed(0.5),
+        TrackCommand::Speed(-0.5),
+        TrackCommand::Speed(0.5),
+    ]);
+    let samples = run(&mut sim, 4.0);
+    let end = samples.last().unwrap();
+    assert!(end.yaw_rad > 0.2, "yaw {:.3} rad", end.yaw_rad);
+    // In place: the hull moves little against the 2 m each belt ran. (The rear modules run
+    // inboard, so the turning centre is not exactly the centre of mass.)
+    let moved = end.position_m[0].hypot(end.position_m[1]);
+    assert!(
+        moved < 0.2,
+        "drifted {moved:.3} m while turning {:.3} rad",
+        end.yaw_rad
+    );
+}
+
+#[test]
+fn a_too_large_step_is_caught_as_divergence() {
+    let mut s = setup("post");
+    // 6 ms is past the stable step of the stiff soil contact (see SimConfig).
+    s.config.dt_s = 0.006;
+    let err =
+        sim::experiment::drawbar_point(&s, 0.2, 1.0, 2.0, 1.0, &mut sim::Discard).unwrap_err();
+    let SimError::Diverged { time_s, what } = &err;
+    assert!(*time_s > 0.0 && *time_s < 5.0, "{err}");
+    assert!(
+        what.contains("runs away") || what.contains("chatters") || what.contains("not finite"),
+        "{err}"
+    );
+}

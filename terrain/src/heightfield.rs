@@ -1,0 +1,281 @@
+//! Deformable soil bed: a regular grid remembering plastic sinkage per cell, with soil zones.
+//!
+//! Loading follows Bekker (paper eq 1, Wong eq 2.1); unloading and reloading follow Wong's
+//! linear repetitive-loading model (Wong §2.4.3, eq 2.47): below the largest sinkage z_u a cell
+//! has already reached, the pressure is p = p_u − k_u·(z_u − z), with p_u = k·z_uⁿ, so a second
+//! pass over a rut first recovers the elastic rebound and then continues on the virgin curve.
+//!
+//! A pass is one loading cycle (as in Wong's multi-pass treatment): while a cell is under a
+//! track it loads along the curve from the state it had when the track arrived, and the
+//! sinkage it reaches is committed as its new plastic state when no contact touched it in a
+//! whole step ([`Heightfield::end_step`]). Without this the stations of one rigid track would
+//! ratchet each other's cells deeper within a single pass.
+//!
+//! Assumption: the unloading stiffness k_u is a single value per zone (Wong's k_u = k₀ + A_u·z_u
+//! with A_u = 0); no measured k_u for the calibrated beach sand exists, so the default
+//! [`DEFAULT_UNLOADING_RATIO`] is a stated assumption, not a fit.
+
+use crate::bekker;
+use crate::soil::Soil;
+
+/// Default unloading stiffness as a multiple of the secant stiffness p_u/z_u (dimensionless):
+/// 5 means the elastic rebound is 20 % of the sinkage reached (assumed; Wong Fig. 2.27 shows
+/// unloading lines several times steeper than the loading curve for sand).
+pub const DEFAULT_UNLOADING_RATIO: f64 = 5.0;
+
+/// A rectangular zone of the bed with its own soil.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Zone {
+    /// Lower corner (x, y), m.
+    pub min: [f64; 2],
+    /// Upper corner (x, y), m.
+    pub max: [f64; 2],
+    /// The zone's soil.
+    pub soil: Soil,
+}
+
+/// Soil state of one grid cell.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct Cell {
+    /// Largest sinkage below the original surface reached in completed passes, z_u, m.
+    max_sinkage_m: f64,
+    /// Largest sinkage in the pass under way, m.
+    pending_m: f64,
+    /// Step in which a contact last pressed this cell.
+    touched: u64,
+}
+
+/// Pressure and state change of one contact patch.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Contact {
+    /// Normal pressure, Pa.
+    pub pressure_pa: f64,
+    /// True when the patch is on the virgin (loading) branch: it is compacting unbroken soil.
+    pub virgin: bool,
+    /// Tangent stiffness dp/dz of the branch it is on, Pa/m.
+    pub stiffness_pa_m: f64,
+}
+
+/// A flat deformable bed of square cells with soil zones; outside every zone the base soil applies.
+#[derive(Debug, Clone)]
+pub struct Heightfield {
+    origin: [f64; 2],
+    cell_m: [f64; 2],
+    nx: usize,
+    ny: usize,
+    surface_z_m: f64,
+    cells: Vec<Cell>,
+    base: Soil,
+    zones: Vec<Zone>,
+    unloading_ratio: f64,
+    step: u64,
+    in_pass: Vec<usize>,
+}
+
+impl Heightfield {
+    /// A bed from `origin` (x, y), m, of `nx × ny` cells of size `cell_m` (along x, along y), m, with its undisturbed
+    /// surface at height `surface_z_m`, m, on soil `base`.
+    pub fn new(
+        origin: [f64; 2],
+        cell_m: [f64; 2],
+        nx: usize,
+        ny: usize,
+        surface_z_m: f64,
+        base: Soil,
+    ) -> Self {
+        Self {
+            origin,
+            cell_m,
+            nx,
+            ny,
+            surface_z_m,
+            cells: vec![Cell::default(); nx * ny],
+            base,
+            zones: Vec::new(),
+            unloading_ratio: DEFAULT_UNLOADING_RATIO,
+            step: 1,
+            in_pass: Vec::new(),
+        }
+    }
+
+    /// Adds a soil zone; later zones take precedence where zones overlap.
+    pub fn with_zone(mut self, zone: Zone) -> Self {
+        self.zones.push(zone);
+        self
+    }
+
+    /// Sets the unloading stiffness ratio k_u/(p_u/z_u) (dimensionless, > 1).
+    pub fn with_unloading_ratio(mut self, ratio: f64) -> Self {
+        self.unloading_ratio = ratio.max(1.0);
+        self
+    }
+
+    /// Height of the undisturbed surface, m.
+    pub fn original_surface(&self) -> f64 {
+        self.surface_z_m
+    }
+
+    /// The soil at (x, y), m.
+    pub fn soil_at(&self, x: f64, y: f64) -> &Soil {
+        self.zones
+            .iter()
+            .rev()
+            .find(|z| x >= z.min[0] && x < z.max[0] && y >= z.min[1] && y < z.max[1])
+            .map_or(&self.base, |z| &z.soil)
+    }
+
+    fn index(&self, x: f64, y: f64) -> Option<usize> {
+        let i = ((x - self.origin[0]) / self.cell_m[0]).floor();
+        let j = ((y - self.origin[1]) / self.cell_m[1]).floor();
+        let inside = i >= 0.0 && j >= 0.0 && (i as usize) < self.nx && (j as usize) < self.ny;
+        inside.then(|| j as usize * self.nx + i as usize)
+    }
+
+    /// Largest sinkage reached at (x, y) so far, m (0 outside the grid or on untouched soil).
+    pub fn max_sinkage(&self, x: f64, y: f64) -> f64 {
+        self.index(x, y)
+            .map_or(0.0, |k| self.cells[k].max_sinkage_m)
+    }
+
+    /// Height of the rut floor at (x, y) after unloading (plastic sinkage minus elastic rebound), m.
+    pub fn rut_surface(&self, x: f64, y: f64) -> f64 {
+        self.surface_z_m - self.max_sinkage(x, y) * (1.0 - 1.0 / self.unloading_ratio)
+    }
+
+    /// Pressure under a plate of width `width_m` whose bottom is at sinkage `sinkage_m` below the
+    /// original surface at (x, y), without changing the bed, Pa.
+    pub fn pressure(&self, x: f64, y: f64, width_m: f64, sinkage_m: f64) -> Contact {
+        let soil = self.soil_at(x, y);
+        let zu = self.max_sinkage(x, y);
+        if sinkage_m >= zu {
+            let p = bekker::pressure(soil, width_m, sinkage_m);
+            return Contact {
+                pressure_pa: p,
+                virgin: sinkage_m > zu,
+                stiffness_pa_m: if sinkage_m > 0.0 {
+                    soil.n() * p / sinkage_m
+                } else {
+                    0.0
+                },
+            };
+        }
+        let pu = bekker::pressure(soil, width_m, zu);
+        let ku = self.unloading_ratio * pu / zu;
+        let p = pu - ku * (zu - sinkage_m);
+        Contact {
+            pressure_pa: p.max(0.0),
+            virgin: false,
+            stiffness_pa_m: if p > 0.0 { ku } else { 0.0 },
+        }
+    }
+
+    /// Records that a plate of width `width_m` centred at (x, y) reached `sinkage_m` in the pass
+    /// under way: every cell across the plate keeps the largest such sinkage until the pass ends.
+    pub fn press(&mut self, x: f64, y: f64, width_m: f64, sinkage_m: f64) {
+        let i = ((x - self.origin[0]) / self.cell_m[0]).floor();
+        if i < 0.0 || i as usize >= self.nx {
+            return;
+        }
+        // Rows whose centres lie under the plate (at least the one under its centre line).
+        let row = |yy: f64| (yy - self.origin[1]) / self.cell_m[1] - 0.5;
+        let half = 0.5 * width_m;
+        let (lo, hi) = (row(y - half).ceil().max(0.0), row(y + half).floor());
+        let centre = row(y).round();
+        let (lo, hi) = (
+            lo.min(centre).max(0.0),
+            hi.max(centre).min(self.ny as f64 - 1.0),
+        );
+        let mut j = lo;
+        while j <= hi {
+            let k = j as usize * self.nx + i as usize;
+            let c = &mut self.cells[k];
+            if c.touched == 0 {
+                self.in_pass.push(k);
+            }
+            c.pending_m = c.pending_m.max(sinkage_m);
+            c.touched = self.step;
+            j += 1.0;
+        }
+    }
+
+    /// Ends a step: cells no contact pressed during it have finished their pass, and the
+    /// sinkage they reached becomes their plastic state.
+    pub fn end_step(&mut self) {
+        let step = self.step;
+        let cells = &mut self.cells;
+        self.in_pass.retain(|&k| {
+            let c = &mut cells[k];
+            if c.touched == step {
+                return true;
+            }
+            c.max_sinkage_m = c.max_sinkage_m.max(c.pending_m);
+            c.pending_m = 0.0;
+            c.touched = 0;
+            false
+        });
+        self.step += 1;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn bed() -> Heightfield {
+        Heightfield::new(
+            [0.0, 0.0],
+            [0.05, 0.05],
+            40,
+            20,
+            0.0,
+            Soil::preset("dry-sand").unwrap(),
+        )
+    }
+
+    #[test]
+    fn virgin_loading_is_bekker() {
+        let hf = bed();
+        let soil = hf.soil_at(0.5, 0.5).clone();
+        let c = hf.pressure(0.5, 0.5, 0.3, 0.02);
+        assert!(c.virgin);
+        assert!((c.pressure_pa - bekker::pressure(&soil, 0.3, 0.02)).abs() < 1e-9);
+    }
+
+    #[test]
+    fn reloading_is_stiffer_and_meets_the_virgin_curve() {
+        let mut hf = bed();
+        let soil = hf.soil_at(0.5, 0.5).clone();
+        hf.press(0.5, 0.5, 0.3, 0.02);
+        // Still under the plate: the pass is not over and the soil is still virgin there.
+        hf.end_step();
+        assert!(hf.pressure(0.5, 0.5, 0.3, 0.01).virgin);
+        hf.end_step();
+        let pu = bekker::pressure(&soil, 0.3, 0.02);
+        let at_zu = hf.pressure(0.5, 0.5, 0.3, 0.02);
+        assert!((at_zu.pressure_pa - pu).abs() < 1e-9 && !at_zu.virgin);
+        // Half-way back up the unloading line the pressure is p_u − k_u·Δz.
+        let rebound = 0.02 / DEFAULT_UNLOADING_RATIO;
+        let mid = hf.pressure(0.5, 0.5, 0.3, 0.02 - 0.5 * rebound);
+        assert!((mid.pressure_pa - 0.5 * pu).abs() < 1e-6 * pu);
+        // Above the rebound the plate carries nothing; the rut floor sits there.
+        assert_eq!(
+            hf.pressure(0.5, 0.5, 0.3, 0.02 - 1.1 * rebound).pressure_pa,
+            0.0
+        );
+        assert!((hf.rut_surface(0.5, 0.5) + 0.02 - rebound).abs() < 1e-12);
+        // Untouched soil elsewhere is still virgin.
+        assert!(hf.pressure(1.5, 0.5, 0.3, 0.001).virgin);
+    }
+
+    #[test]
+    fn zones_pick_their_soil() {
+        let clay = Soil::preset("clay").unwrap();
+        let hf = bed().with_zone(Zone {
+            min: [1.0, 0.0],
+            max: [2.0, 1.0],
+            soil: clay.clone(),
+        });
+        assert_eq!(hf.soil_at(1.5, 0.5), &clay);
+        assert_eq!(hf.soil_at(0.5, 0.5).name(), "dry-sand");
+    }
+}
