@@ -25,7 +25,7 @@ fn json(args: &[&str]) -> Value {
 #[test]
 fn table6_json_has_the_stable_shape() {
     let v = json(&["table6", "--json"]);
-    for side in ["paper", "model"] {
+    for side in ["paper", "model", "sim"] {
         let m = &v[side];
         for k in ["pre", "post"] {
             assert!(
