@@ -94,10 +94,25 @@ pub struct PlotSpec {
     pub series: String,
 }
 
+/// How each case is evaluated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Mode {
+    /// The paper's single-track model (eqs 19–28) and its gradability.
+    #[default]
+    Analytic,
+    /// The full-vehicle drawbar-pull and grade-climb missions on the post vehicle with the
+    /// case's track (`mission::table6::verify_design`); about a second per case.
+    Vehicle,
+}
+
 /// A sweep plan file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Plan {
+    /// Analytic model or full-vehicle missions (default analytic).
+    #[serde(default)]
+    pub mode: Mode,
     /// Soil presets or TOML files.
     pub soils: Vec<String>,
     /// The numeric axes.
@@ -218,6 +233,15 @@ impl Plan {
                 ));
             }
         }
+        if self.mode == Mode::Vehicle && self.axes()[6] != [vehicle_models::TRACK_WEIGHT_N] {
+            return Err(input_error(
+                path,
+                format!(
+                    "field `grid.load_n`: in mode \"vehicle\" the load is the vehicle's, allowed [{}] only",
+                    vehicle_models::TRACK_WEIGHT_N
+                ),
+            ));
+        }
         if let Some(p) = &self.plot {
             for (field, axis) in [("plot.x", &p.x), ("plot.series", &p.series)] {
                 if !AXES.contains(&axis.as_str()) {
@@ -252,12 +276,42 @@ impl Plan {
     }
 }
 
-fn evaluate(soil: &Soil, v: &[f64; 8]) -> Result<(f64, f64, f64, f64), CliError> {
+/// Drawbar pull, thrust (analytic only), sinkage (analytic only) and gradability of one case.
+type Outcome = (f64, Option<f64>, Option<f64>, f64);
+
+fn evaluate(mode: Mode, soil: &Soil, v: &[f64; 8]) -> Result<Outcome, CliError> {
     let g = TrackGeometry::from_mm_deg(v[0], v[1], v[2], v[3], v[4], v[5])?;
     let op = Operating::new(v[6], v[7], 0.0)?;
-    let b = performance::evaluate(soil, &g, &op);
-    let grade = performance::max_gradability(soil, &g, v[6], v[7])?;
-    Ok((b.drawbar_pull_n, b.h_n, b.z_m, grade.to_degrees()))
+    match mode {
+        Mode::Analytic => {
+            let b = performance::evaluate(soil, &g, &op);
+            let grade = performance::max_gradability(soil, &g, v[6], v[7])?;
+            Ok((
+                b.drawbar_pull_n,
+                Some(b.h_n),
+                Some(b.z_m),
+                grade.to_degrees(),
+            ))
+        }
+        Mode::Vehicle => {
+            let design = vehicle_models::TrackDesign {
+                name: "sweep case",
+                width_mm: v[0],
+                length_mm: v[1],
+                grouser_height_mm: v[2],
+                grouser_spacing_mm: v[3],
+                v_angle_deg: v[4],
+            };
+            let cal = crate::calibration::Calibration {
+                soil: soil.clone(),
+                grouser_base_m: g.grouser.base_m,
+                operating_slip: op.slip,
+                fit: None,
+            };
+            let (dp, grade) = crate::mission::table6::verify_design(&design, &cal)?;
+            Ok((dp, None, None, grade))
+        }
+    }
 }
 
 /// Evaluates the cases of `shard` in parallel; `progress` is called once per finished case.
@@ -274,16 +328,16 @@ pub fn run(plan: &Plan, shard: Shard, progress: impl Fn() + Sync) -> Result<Swee
         .map(|index| {
             let (s, inputs) = plan.case(index);
             let soil = &soils[s];
-            let result = evaluate(soil, &inputs);
-            let value = |f: fn(&(f64, f64, f64, f64)) -> f64| result.as_ref().ok().map(f);
+            let result = evaluate(plan.mode, soil, &inputs);
+            let ok = result.as_ref().ok();
             let row = Row {
                 index,
                 soil: soil.name().into(),
                 inputs,
-                drawbar_pull_n: value(|r| r.0),
-                thrust_n: value(|r| r.1),
-                sinkage_m: value(|r| r.2),
-                max_gradability_deg: value(|r| r.3),
+                drawbar_pull_n: ok.map(|r| r.0),
+                thrust_n: ok.and_then(|r| r.1),
+                sinkage_m: ok.and_then(|r| r.2),
+                max_gradability_deg: ok.map(|r| r.3),
                 error: result.as_ref().err().map(ToString::to_string),
             };
             progress();

@@ -53,9 +53,61 @@ pub struct OptimizeArgs {
     /// Output folder for optimize.json and convergence.png.
     #[arg(long, default_value = "out/optimize")]
     out: PathBuf,
+    /// Also run the optimum and Table 5's design through the full-vehicle drawbar-pull and
+    /// grade-climb missions and report sim against model.
+    #[arg(long)]
+    verify: bool,
     /// Print the results JSON.
     #[arg(long)]
     json: bool,
+}
+
+/// Sim against model for one design.
+#[derive(Debug, Serialize)]
+pub struct Verification {
+    /// Drawbar pull per track from the full-vehicle rig at the operating slip, N.
+    pub sim_drawbar_pull_n: f64,
+    /// The analytic drawbar pull, N.
+    pub model_drawbar_pull_n: f64,
+    /// Maximum gradability from the grade-climb mission, degrees.
+    pub sim_max_gradability_deg: f64,
+    /// The analytic gradability, degrees.
+    pub model_max_gradability_deg: f64,
+}
+
+/// `--verify` results.
+#[derive(Debug, Serialize)]
+pub struct VerifyReport {
+    /// The optimum.
+    pub optimum: Verification,
+    /// Table 5's design.
+    pub table5: Verification,
+}
+
+fn verify(
+    problem: &TrackProblem,
+    name: &'static str,
+    x: &Design,
+) -> Result<Verification, CliError> {
+    let design = vehicle_models::TrackDesign {
+        name,
+        width_mm: x[0],
+        length_mm: x[1],
+        grouser_height_mm: x[2],
+        grouser_spacing_mm: x[3],
+        v_angle_deg: x[4],
+    };
+    let cal = &problem.calibration;
+    let (sim_dp, sim_grade) = crate::mission::table6::verify_design(&design, cal)?;
+    let g = problem.geometry(x)?;
+    let grade =
+        terrain::performance::max_gradability(&cal.soil, &g, problem.weight_n, cal.operating_slip)?;
+    Ok(Verification {
+        sim_drawbar_pull_n: sim_dp,
+        model_drawbar_pull_n: problem.evaluate(x).drawbar_pull_n,
+        sim_max_gradability_deg: sim_grade,
+        model_max_gradability_deg: grade.to_degrees(),
+    })
 }
 
 /// Results of `uatv optimize` (stable keys).
@@ -74,6 +126,9 @@ pub struct OptimizeReport {
     pub cross_check: CrossCheck,
     /// How the search ran.
     pub run: RunInfo,
+    /// Full-vehicle verification (with `--verify`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub verify: Option<VerifyReport>,
 }
 
 /// The independent second search.
@@ -117,6 +172,15 @@ pub struct RunInfo {
     /// Eq 29 settings.
     pub power: PowerLimit,
 }
+
+/// Table 5's design (the paper's optimum) in the optimiser's variables.
+const TABLE5: Design = [
+    POST.width_mm,
+    POST.length_mm,
+    POST.grouser_height_mm,
+    POST.grouser_spacing_mm,
+    POST.v_angle_deg,
+];
 
 /// Relative agreement required between the two searches.
 pub const AGREEMENT: f64 = 0.005;
@@ -197,13 +261,7 @@ pub fn optimize(
     let check = search(problem, other, settings, runs);
     let best = problem.evaluate(&primary.best);
     let cross = problem.evaluate(&check.best);
-    let table5 = problem.evaluate(&[
-        POST.width_mm,
-        POST.length_mm,
-        POST.grouser_height_mm,
-        POST.grouser_spacing_mm,
-        POST.v_angle_deg,
-    ]);
+    let table5 = problem.evaluate(&TABLE5);
     let difference_n = best.drawbar_pull_n - cross.drawbar_pull_n;
     let report = OptimizeReport {
         optimum: best.design,
@@ -230,6 +288,7 @@ pub fn optimize(
             grouser_base_m: problem.calibration.grouser_base_m,
             power: problem.power,
         },
+        verify: None,
     };
     Ok((report, primary.histories))
 }
@@ -252,7 +311,21 @@ pub fn run(args: &OptimizeArgs) -> Result<(), CliError> {
         iterations: args.iterations,
         seed: args.seed,
     };
-    let (report, histories) = optimize(&problem, args.algo, &settings, args.runs)?;
+    let (mut report, histories) = optimize(&problem, args.algo, &settings, args.runs)?;
+    if args.verify {
+        let o = report.optimum;
+        let optimum = [
+            o.track_width_mm,
+            o.track_length_mm,
+            o.grouser_height_mm,
+            o.grouser_spacing_mm,
+            o.v_angle_deg,
+        ];
+        report.verify = Some(VerifyReport {
+            optimum: verify(&problem, "optimum", &optimum)?,
+            table5: verify(&problem, "table5", &TABLE5)?,
+        });
+    }
     create_dir(&args.out)?;
     let text = serde_json::to_string_pretty(&report).map_err(|e| CliError::Usage(e.to_string()))?;
     write_file(&args.out.join("optimize.json"), &text)?;
@@ -332,6 +405,19 @@ pub fn run(args: &OptimizeArgs) -> Result<(), CliError> {
             "DISAGREES"
         }
     );
+    if let Some(v) = &report.verify {
+        for (name, r) in [("optimum", &v.optimum), ("Table 5", &v.table5)] {
+            println!(
+                "  full vehicle, {name}: drawbar pull sim {:.1} N / model {:.1} N ({:+.2} %), \
+                 gradability sim {:.2}° / model {:.2}°",
+                r.sim_drawbar_pull_n,
+                r.model_drawbar_pull_n,
+                (r.sim_drawbar_pull_n / r.model_drawbar_pull_n - 1.0) * 100.0,
+                r.sim_max_gradability_deg,
+                r.model_max_gradability_deg
+            );
+        }
+    }
     println!(
         "wrote optimize.json and convergence.png to {}",
         args.out.display()

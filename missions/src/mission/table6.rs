@@ -12,6 +12,7 @@ use super::spec::MissionFile;
 use crate::calibration::Calibration;
 use crate::error::CliError;
 use crate::table6::{PreMidPost, PrePost, Table6};
+use vehicle_models::{TrackDesign, Vehicle};
 
 const DRAWBAR: &str = include_str!("../../../assets/missions/drawbar-pull.toml");
 const GRADE: &str = include_str!("../../../assets/missions/grade-climb.toml");
@@ -35,20 +36,13 @@ enum Metric {
     Grade(f64),
 }
 
-fn one(mission: &MissionFile, vehicle: &str, cal: &Calibration) -> Result<Metric, CliError> {
-    let outcome = runner::run(
-        mission,
-        super::vehicle(vehicle)?,
-        cal,
-        &ProgressBar::hidden(),
-    )?;
+fn one(mission: &MissionFile, vehicle: Vehicle, cal: &Calibration) -> Result<Metric, CliError> {
+    let name = vehicle.name.clone();
+    let outcome = runner::run(mission, vehicle, cal, &ProgressBar::hidden())?;
     if let Some(e) = outcome.error {
-        return Err(CliError::Usage(format!(
-            "{} on {vehicle}: {e}",
-            mission.name
-        )));
+        return Err(CliError::Usage(format!("{} on {name}: {e}", mission.name)));
     }
-    let missing = || CliError::Usage(format!("{} on {vehicle} gave no figure", mission.name));
+    let missing = || CliError::Usage(format!("{} on {name} gave no figure", mission.name));
     match outcome.results {
         Results::DrawbarPull(r) => Ok(Metric::Drawbar(
             r.drawbar_pull_n.ok_or_else(missing)?,
@@ -58,8 +52,8 @@ fn one(mission: &MissionFile, vehicle: &str, cal: &Calibration) -> Result<Metric
     }
 }
 
-/// Table 6 from the simulation, at the calibration's soil, grouser base and operating slip.
-pub fn simulated(cal: &Calibration) -> Result<Table6, CliError> {
+/// The shipped missions set to the calibration's operating slip, the rig at that slip only.
+fn missions_at(cal: &Calibration) -> Result<(MissionFile, MissionFile), CliError> {
     let (mut dp, mut grade) = shipped()?;
     if let Some(d) = dp.drawbar_pull.as_mut() {
         d.operating_slip = cal.operating_slip;
@@ -68,6 +62,37 @@ pub fn simulated(cal: &Calibration) -> Result<Table6, CliError> {
     if let Some(g) = grade.grade_climb.as_mut() {
         g.operating_slip = cal.operating_slip;
     }
+    Ok((dp, grade))
+}
+
+/// Simulated drawbar pull (N, per track) and maximum gradability (degrees) of a track design,
+/// fitted to the shipped post vehicle: its URDF masses and layout, the design's track and
+/// grouser geometry in place of the sidecar's (the belt stations follow the geometry; the
+/// module masses, 10 kN per track, stay).
+pub fn verify_design(design: &TrackDesign, cal: &Calibration) -> Result<(f64, f64), CliError> {
+    let (dp, grade) = missions_at(cal)?;
+    let mut vehicle = super::vehicle("post")?;
+    let t = &mut vehicle.sidecar.track;
+    t.width_mm = design.width_mm;
+    t.length_mm = design.length_mm;
+    t.grouser_height_mm = design.grouser_height_mm;
+    t.grouser_spacing_mm = design.grouser_spacing_mm;
+    t.v_angle_deg = design.v_angle_deg;
+    vehicle.name = format!("post vehicle with the {} track", design.name);
+    let jobs = [(&dp, vehicle.clone()), (&grade, vehicle)];
+    let m: Vec<Metric> = jobs
+        .into_par_iter()
+        .map(|(mission, v)| one(mission, v, cal))
+        .collect::<Result<_, _>>()?;
+    match (&m[0], &m[1]) {
+        (Metric::Drawbar(d, _), Metric::Grade(g)) => Ok((*d, *g)),
+        _ => unreachable!("job 0 is the rig, job 1 the climb"),
+    }
+}
+
+/// Table 6 from the simulation, at the calibration's soil, grouser base and operating slip.
+pub fn simulated(cal: &Calibration) -> Result<Table6, CliError> {
+    let (dp, grade) = missions_at(cal)?;
     let jobs = [
         (&dp, "pre"),
         (&dp, "mid"),
@@ -77,7 +102,7 @@ pub fn simulated(cal: &Calibration) -> Result<Table6, CliError> {
     ];
     let m: Vec<Metric> = jobs
         .par_iter()
-        .map(|(mission, v)| one(mission, v, cal))
+        .map(|(mission, v)| one(mission, super::vehicle(v)?, cal))
         .collect::<Result<_, _>>()?;
     let dp = |k: usize| match m[k] {
         Metric::Drawbar(d, p) => (d, p),
