@@ -49,6 +49,19 @@ fn bench(c: &mut Criterion) {
         b.iter(|| sweep::run(black_box(&plan), Shard { k: 1, n: 1 }, || {}).unwrap())
     });
     g.finish();
+
+    let mut vehicle_plan = Plan::load(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/sweeps/vehicle-grouser.toml"),
+    )
+    .unwrap();
+    vehicle_plan.grid.grouser_height_mm = sweep::Axis::Values(vec![3.864]);
+    let mut g = c.benchmark_group("sweep");
+    g.throughput(Throughput::Elements(1));
+    g.sample_size(10);
+    g.bench_function("vehicle_case", |b| {
+        b.iter(|| sweep::run(black_box(&vehicle_plan), Shard { k: 1, n: 1 }, || {}).unwrap())
+    });
+    g.finish();
 }
 
 criterion_group!(benches, bench);
