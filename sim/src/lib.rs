@@ -7,6 +7,8 @@ pub mod belt;
 pub mod drivetrain;
 pub mod experiment;
 pub mod observer;
+pub mod pipeline;
+pub mod water;
 pub mod world;
 
 pub use belt::ContactParams;

@@ -1,15 +1,18 @@
 //! The rapier3d world: hull and four pitching track bodies on a deformable soil bed.
 //!
-//! Frame: x forward, y left, z up; the undisturbed soil surface is the bed's plane. A slope θ
-//! (climbing toward +x) is modelled by tilting gravity to g·(−sin θ, 0, −cos θ) over the flat
-//! bed, which is the same problem in the slope's frame and keeps the bed a plain grid.
+//! Frame: x forward, y left, z up. A uniform slope θ (climbing toward +x) is modelled by tilting
+//! gravity to g·(−sin θ, 0, −cos θ) over a level bed, which is the same problem in the slope's
+//! frame and keeps the bed a plain grid. A shaped bed (a beach: `Heightfield::with_surface`)
+//! works under vertical gravity: each track's contact plane is the surface's tangent plane
+//! under its centre and sinkage is measured along the surface normal, so both give the same
+//! result on a plane (test `sim/tests/shaped_bed.rs`).
 //!
 //! Each step the terramechanics runs per station in a tight loop from the bodies' current
 //! poses and velocities (explicit in the soil forces), the forces and torques are summed per
 //! body and handed to rapier, and rapier advances one fixed step with the joints solved
 //! implicitly. Bodies have no colliders: all ground contact is the station model.
 
-use glam::Vec3;
+use glam::{Quat, Vec3};
 use rapier3d::prelude::*;
 use terrain::heightfield::Heightfield;
 use terrain::{TrackGeometry, resistance};
@@ -77,8 +80,8 @@ pub enum SimError {
 
 /// Speed above which the state is taken as runaway, m/s (the vehicle tops out near 2 m/s).
 const RUNAWAY_SPEED_M_S: f32 = 50.0;
-/// Hull vertical speed taken as a numerical bounce, m/s: on millimetres of sinkage a 40 kN
-/// vehicle on the level cannot move vertically this fast; an unstable step makes it jump.
+/// Hull speed along the surface normal taken as a numerical bounce, m/s: on millimetres of
+/// sinkage a 40 kN vehicle cannot move off the surface this fast; an unstable step makes it jump.
 const BOUNCE_SPEED_M_S: f32 = 0.2;
 /// Weight of the newest step in the moving average of normal-load changes (≈ 1/200 steps,
 /// long enough that start-up transients average out and only sustained chatter remains).
@@ -155,14 +158,19 @@ impl Sim {
         world.integration_parameters.num_solver_iterations = config.solver_iterations.max(1);
         let depth = vehicle.sidecar.track.belt_depth_m as f32;
         let ground_depth = -vehicle.tracks[0].pivot_m[2] as f32 + depth;
-        let base = Vec3::new(
-            position[0] as f32,
-            position[1] as f32,
-            bed.original_surface() as f32 + ground_depth,
-        );
+        // Spawn aligned with the surface under `position`: on a shaped bed (a beach) the
+        // vehicle starts tilted with it instead of with its tracks cut into the slope.
+        let (z0, [gx, gy]) = bed.surface(position[0], position[1]);
+        let tilt = if gx == 0.0 && gy == 0.0 {
+            Quat::IDENTITY
+        } else {
+            Quat::from_rotation_arc(Vec3::Z, Vec3::new(-gx as f32, -gy as f32, 1.0).normalize())
+        };
+        let base = Vec3::new(position[0] as f32, position[1] as f32, z0 as f32)
+            + tilt * Vec3::new(0.0, 0.0, ground_depth);
         let hull = world.insert_body(
             RigidBodyBuilder::dynamic()
-                .translation(base)
+                .pose(Pose::from_parts(base, tilt))
                 .additional_mass_properties(mass_properties(&vehicle.hull))
                 .can_sleep(false),
         );
@@ -175,7 +183,7 @@ impl Sim {
             );
             let handle = world.insert_body(
                 RigidBodyBuilder::dynamic()
-                    .translation(base + pivot)
+                    .pose(Pose::from_parts(base + tilt * pivot, tilt))
                     .additional_mass_properties(mass_properties(&t.inertial))
                     .can_sleep(false),
             );
@@ -337,15 +345,19 @@ impl Sim {
                 return Err(bad("state is not finite"));
             }
             let (v, w) = (rb.linvel(), rb.angvel().length());
+            // Speed normal to the surface: on a shaped bed, climbing it is not a bounce.
+            let at = rb.translation();
+            let (_, [gx, gy]) = self.bed.surface(f64::from(at.x), f64::from(at.y));
+            let v_normal = v.z - v.x * gx as f32 - v.y * gy as f32;
             if v.length() > RUNAWAY_SPEED_M_S
                 || w > RUNAWAY_SPIN_RAD_S
-                || v.z.abs() > BOUNCE_SPEED_M_S
+                || v_normal.abs() > BOUNCE_SPEED_M_S
             {
                 return Err(bad(&format!(
                     "runs away (speed {:.2} m/s, vertical {:.2} m/s, spin {:.2} rad/s); \
                      is the step too large for the soil stiffness?",
                     v.length(),
-                    v.z,
+                    v_normal,
                     w
                 )));
             }
@@ -393,12 +405,15 @@ fn terramechanics(
     let com = rb.center_of_mass();
     let geometry = *t.belt.geometry();
     let (b, ds) = (geometry.width_m, t.belt.station_length());
-    // Ground-plane axes along and across the track (the bed is level; gravity carries the slope).
+    // Ground-plane axes along and across the track in the tangent plane of the surface under
+    // the track centre (level beds: the horizontal plane, gravity carrying any ramp slope).
     let along = pose.rotation * Vec3::X;
-    let ex = Vec3::new(along.x, along.y, 0.0).normalize_or(Vec3::X);
-    let ey = Vec3::Z.cross(ex);
+    let centre = pose.transform_point(Vec3::new(0.0, 0.0, -t.belt_depth));
+    let (_, [gx, gy]) = bed.surface(f64::from(centre.x), f64::from(centre.y));
+    let up = Vec3::new(-gx as f32, -gy as f32, 1.0).normalize();
+    let ex = (along - up * along.dot(up)).normalize_or(Vec3::X);
+    let ey = up.cross(ex);
     let belt_speed = t.motor.belt_speed();
-    let surface = bed.original_surface();
     let n = t.belt.stations();
     let mut points = Vec::with_capacity(n);
     for k in 0..n {
@@ -409,7 +424,8 @@ fn terramechanics(
     }
     let mut pressures = Vec::with_capacity(n);
     for (k, (p, _)) in points.iter().enumerate() {
-        let z = surface - f64::from(p.z);
+        // Sinkage along the surface normal: vertical depth below the surface times cos(slope).
+        let z = (bed.surface(f64::from(p.x), f64::from(p.y)).0 - f64::from(p.z)) * f64::from(up.z);
         let c = bed.pressure(f64::from(p.x), f64::from(p.y), b, z);
         t.contact[k] = c.pressure_pa > 0.0;
         pressures.push((z, c));
@@ -430,9 +446,9 @@ fn terramechanics(
         }
         let soil = bed.soil_at(f64::from(p.x), f64::from(p.y));
         let f = t.belt.station_force(k, soil, c.pressure_pa);
-        let damping = -params.normal_damping_s * c.stiffness_pa_m * b * ds * f64::from(v.z);
+        let damping = -params.normal_damping_s * c.stiffness_pa_m * b * ds * f64::from(v.dot(up));
         let fz = (f.normal + damping).max(0.0);
-        apply(ex * f.x as f32 + ey * f.y as f32 + Vec3::Z * fz as f32, p);
+        apply(ex * f.x as f32 + ey * f.y as f32 + up * fz as f32, p);
         normal += f.normal;
         belt_x += f.x;
         sinkage_sum += z;
@@ -448,7 +464,6 @@ fn terramechanics(
     let rolling = -resistance::ROLLING_COEFFICIENT
         * normal
         * (belt_speed / params.resistance_speed_m_s).tanh();
-    let centre = pose.transform_point(Vec3::new(0.0, 0.0, -t.belt_depth));
     apply(ex * rolling as f32, centre);
     let mut resist = 0.0;
     // Bulldozing (eq 26) and compaction (eq 27) where the leading station meets soil that is

@@ -64,6 +64,8 @@ pub struct Heightfield {
     nx: usize,
     ny: usize,
     surface_z_m: f64,
+    /// Undisturbed surface heights at the (nx + 1)·(ny + 1) cell corners, m; empty for a level bed.
+    nodes: Vec<f64>,
     cells: Vec<Cell>,
     base: Soil,
     zones: Vec<Zone>,
@@ -89,6 +91,7 @@ impl Heightfield {
             nx,
             ny,
             surface_z_m,
+            nodes: Vec::new(),
             cells: vec![Cell::default(); nx * ny],
             base,
             zones: Vec::new(),
@@ -110,9 +113,82 @@ impl Heightfield {
         self
     }
 
-    /// Height of the undisturbed surface, m.
+    /// Shapes the undisturbed surface as `height(x, y)`, m, sampled at the cell corners and
+    /// interpolated bilinearly between them (a beach profile, a ramp).
+    pub fn with_surface(mut self, height: impl Fn(f64, f64) -> f64) -> Self {
+        let (ox, oy) = (self.origin[0], self.origin[1]);
+        self.nodes = (0..=self.ny)
+            .flat_map(|j| (0..=self.nx).map(move |i| (i, j)))
+            .map(|(i, j)| {
+                height(
+                    ox + i as f64 * self.cell_m[0],
+                    oy + j as f64 * self.cell_m[1],
+                )
+            })
+            .collect();
+        self
+    }
+
+    /// A bed over `beach`: cells of `cell_m` from the beach's first to last profile x and across
+    /// its width, surface from the profile (with undulation), one zone per beach zone.
+    pub fn from_beach(beach: &crate::beach::Beach, cell_m: f64) -> Self {
+        let (x0, x1) = beach.x_range();
+        let w = beach.spec().width_m;
+        let nx = ((x1 - x0) / cell_m).ceil().max(1.0) as usize;
+        let ny = (w / cell_m).ceil().max(1.0) as usize;
+        let zones = &beach.spec().zones;
+        let mut bed = Self::new(
+            [x0, -0.5 * w],
+            [cell_m, cell_m],
+            nx,
+            ny,
+            beach.water_level(),
+            beach.soils()[0].clone(),
+        )
+        .with_surface(|x, y| beach.height(x, y));
+        for (k, z) in zones.iter().enumerate() {
+            let end = zones.get(k + 1).map_or(f64::INFINITY, |n| n.from_x_m);
+            bed = bed.with_zone(Zone {
+                min: [z.from_x_m, f64::NEG_INFINITY],
+                max: [end, f64::INFINITY],
+                soil: beach.soils()[k].clone(),
+            });
+        }
+        bed
+    }
+
+    /// Height of the undisturbed level surface, m (the bed's reference height when shaped).
     pub fn original_surface(&self) -> f64 {
         self.surface_z_m
+    }
+
+    /// Bilinear cell coordinates of (x, y): corner index (i, j) and fractions (fx, fy), clamped to the grid.
+    fn cell_coords(&self, x: f64, y: f64) -> (usize, usize, f64, f64) {
+        let u = ((x - self.origin[0]) / self.cell_m[0]).clamp(0.0, self.nx as f64);
+        let v = ((y - self.origin[1]) / self.cell_m[1]).clamp(0.0, self.ny as f64);
+        let (i, j) = (
+            (u.floor() as usize).min(self.nx - 1),
+            (v.floor() as usize).min(self.ny - 1),
+        );
+        (i, j, u - i as f64, v - j as f64)
+    }
+
+    /// Undisturbed surface height at (x, y), m, and its gradient (∂z/∂x, ∂z/∂y).
+    pub fn surface(&self, x: f64, y: f64) -> (f64, [f64; 2]) {
+        if self.nodes.is_empty() {
+            return (self.surface_z_m, [0.0, 0.0]);
+        }
+        let (i, j, fx, fy) = self.cell_coords(x, y);
+        let w = self.nx + 1;
+        let h = |a: usize, b: usize| self.nodes[(j + b) * w + i + a];
+        let (h00, h10, h01, h11) = (h(0, 0), h(1, 0), h(0, 1), h(1, 1));
+        let z = h00 * (1.0 - fx) * (1.0 - fy)
+            + h10 * fx * (1.0 - fy)
+            + h01 * (1.0 - fx) * fy
+            + h11 * fx * fy;
+        let dzdx = ((h10 - h00) * (1.0 - fy) + (h11 - h01) * fy) / self.cell_m[0];
+        let dzdy = ((h01 - h00) * (1.0 - fx) + (h11 - h10) * fx) / self.cell_m[1];
+        (z, [dzdx, dzdy])
     }
 
     /// The soil at (x, y), m.
@@ -139,11 +215,11 @@ impl Heightfield {
 
     /// Height of the rut floor at (x, y) after unloading (plastic sinkage minus elastic rebound), m.
     pub fn rut_surface(&self, x: f64, y: f64) -> f64 {
-        self.surface_z_m - self.max_sinkage(x, y) * (1.0 - 1.0 / self.unloading_ratio)
+        self.surface(x, y).0 - self.max_sinkage(x, y) * (1.0 - 1.0 / self.unloading_ratio)
     }
 
-    /// Pressure under a plate of width `width_m` whose bottom is at sinkage `sinkage_m` below the
-    /// original surface at (x, y), without changing the bed, Pa.
+    /// Pressure under a plate of width `width_m` whose bottom is at sinkage `sinkage_m` (measured
+    /// along the surface normal) below the original surface at (x, y), without changing the bed, Pa.
     pub fn pressure(&self, x: f64, y: f64, width_m: f64, sinkage_m: f64) -> Contact {
         let soil = self.soil_at(x, y);
         let zu = self.max_sinkage(x, y);

@@ -75,3 +75,24 @@ fn bad_beach_files_name_the_field() {
         );
     }
 }
+
+#[test]
+fn heightfield_over_the_beach_follows_profile_and_zones() {
+    let b = Beach::builtin().unwrap();
+    let bed = terrain::heightfield::Heightfield::from_beach(&b, 0.25);
+    // Bilinear interpolation of a piecewise-linear profile is exact between kinks at grid nodes.
+    for &(x, y) in &[
+        (-30.0, 0.0),
+        (0.0, 1.0),
+        (12.5, -3.0),
+        (40.0, 2.0),
+        (55.0, 0.0),
+    ] {
+        let (z, [gx, _]) = bed.surface(x, y);
+        close(z, b.height(x, y), 2e-3);
+        close(gx.atan().to_degrees(), b.slope(x).to_degrees(), 0.05);
+    }
+    assert_eq!(bed.soil_at(-20.0, 0.0).name(), "saturated-sand");
+    assert_eq!(bed.soil_at(10.0, 0.0).name(), "beach-sand");
+    assert_eq!(bed.soil_at(50.0, 0.0).name(), "sandy-loam");
+}
