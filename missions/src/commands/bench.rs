@@ -36,5 +36,10 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
     for p in &b.rtf_drawbar_pull_by_stations {
         println!("    {:>4} stations {:>8.0}×", p[0], p[1]);
     }
+    println!(
+        "DEM, full contact model, all cores, {} particles: {:.2} M particle-steps/s",
+        crate::mission::bench::DEM_PARTICLES,
+        b.dem_particle_steps_per_s / 1e6
+    );
     Ok(())
 }

@@ -29,7 +29,16 @@ pub struct Bench {
     pub solver_iterations: usize,
     /// Stations per track in the `rtf` figures.
     pub stations: usize,
+    /// DEM throughput with the full contact model on all cores, particle-steps/s
+    /// (`terrain::dem::bench::measure` on a settled bed of [`DEM_PARTICLES`] particles).
+    pub dem_particle_steps_per_s: f64,
 }
+
+/// Particles in the DEM throughput measurement (its bed fills in a few seconds, untimed).
+pub const DEM_PARTICLES: usize = 2000;
+
+/// DEM steps timed.
+const DEM_STEPS: usize = 500;
 
 /// Repetitions of each timing; the fastest counts (the machine may be shared).
 const REPEATS: usize = 3;
@@ -100,6 +109,7 @@ pub fn run(
     let mut rtf = BTreeMap::new();
     rtf.insert("drawbar-pull".to_string(), dp);
     rtf.insert("grade-climb".to_string(), RUN_S / grade_wall);
+    let dem = terrain::dem::bench::measure(DEM_PARTICLES, DEM_STEPS)?;
     Ok(Bench {
         rtf,
         rtf_drawbar_pull_by_stations: by_stations,
@@ -107,5 +117,6 @@ pub fn run(
         dt_s: drawbar.sim.dt_s,
         solver_iterations: drawbar.sim.solver_iterations,
         stations,
+        dem_particle_steps_per_s: dem.particle_steps_per_s,
     })
 }
