@@ -37,150 +37,102 @@ pub fn run(args: &Table6Args) -> Result<(), CliError> {
     if args.json {
         return print_json(&report);
     }
-    let (p, m) = (&report.paper, &report.model);
     println!(
         "Table 6 on {} (slip {:.3}, grouser base d {:.1} mm, W 10 kN per track)",
         cal.soil.name(),
         cal.operating_slip,
         cal.grouser_base_m * 1e3
     );
-    println!(
-        "  {:<34} {:>10} {:>10} {:>8}",
-        "metric", "paper", "model", "error"
-    );
-    let rows = [
-        (
-            "ground pressure pre / Pa",
-            p.ground_pressure_pa.pre,
-            m.ground_pressure_pa.pre,
-        ),
-        (
-            "ground pressure post / Pa",
-            p.ground_pressure_pa.post,
-            m.ground_pressure_pa.post,
-        ),
-        (
-            "drawbar pull pre / N",
-            p.drawbar_pull_n.pre,
-            m.drawbar_pull_n.pre,
-        ),
-        (
-            "drawbar pull mid / N",
-            p.drawbar_pull_n.mid,
-            m.drawbar_pull_n.mid,
-        ),
-        (
-            "drawbar pull post / N",
-            p.drawbar_pull_n.post,
-            m.drawbar_pull_n.post,
-        ),
-        (
-            "max gradability pre / deg",
-            p.max_gradability_deg.pre,
-            m.max_gradability_deg.pre,
-        ),
-        (
-            "max gradability post / deg",
-            p.max_gradability_deg.post,
-            m.max_gradability_deg.post,
-        ),
-    ];
-    for (name, a, b) in rows {
-        println!(
-            "  {name:<34} {a:>10.2} {b:>10.2} {:>+7.2}%",
-            (b / a - 1.0) * 100.0
-        );
-    }
-    let (dp, dm) = (p.deltas(), m.deltas());
-    println!(
-        "  {:<34} {:>10} {:>10} {:>8}",
-        "variation / %", "paper", "model", "diff/pp"
-    );
-    for (name, a, b) in [
-        (
-            "ground pressure pre→post",
-            dp.ground_pressure_pre_post,
-            dm.ground_pressure_pre_post,
-        ),
-        (
-            "drawbar pull pre→post",
-            dp.drawbar_pull_pre_post,
-            dm.drawbar_pull_pre_post,
-        ),
-        (
-            "drawbar pull mid→post",
-            dp.drawbar_pull_mid_post,
-            dm.drawbar_pull_mid_post,
-        ),
-        (
-            "max gradability pre→post",
-            dp.gradability_pre_post,
-            dm.gradability_pre_post,
-        ),
-    ] {
-        println!("  {name:<34} {a:>+10.2} {b:>+10.2} {:>+8.2}", b - a);
-    }
-    sim_rows(m, &report.sim);
+    compare(("paper", &report.paper), ("model", &report.model), true);
+    compare(("model", &report.model), ("sim", &report.sim), false);
     Ok(())
 }
 
-/// The simulated missions beside the model.
-fn sim_rows(m: &Table6, s: &Table6) {
+/// Prints table `b` beside table `a`: each metric with its relative error, then the variation
+/// column with the difference in percentage points. The paper gives pressure directly, so its
+/// rows appear only when `with_pressure`.
+fn compare((name_a, a): (&str, &Table6), (name_b, b): (&str, &Table6), with_pressure: bool) {
     println!(
-        "  {:<34} {:>10} {:>10} {:>8}",
-        "simulated missions", "model", "sim", "error"
+        "  {:<34} {name_a:>10} {name_b:>10} {:>8}",
+        "metric", "error"
     );
-    let rows = [
+    let mut rows = Vec::new();
+    if with_pressure {
+        rows.push((
+            "ground pressure pre / Pa",
+            a.ground_pressure_pa.pre,
+            b.ground_pressure_pa.pre,
+        ));
+        rows.push((
+            "ground pressure post / Pa",
+            a.ground_pressure_pa.post,
+            b.ground_pressure_pa.post,
+        ));
+    }
+    rows.extend([
         (
             "drawbar pull pre / N",
-            m.drawbar_pull_n.pre,
-            s.drawbar_pull_n.pre,
+            a.drawbar_pull_n.pre,
+            b.drawbar_pull_n.pre,
         ),
         (
             "drawbar pull mid / N",
-            m.drawbar_pull_n.mid,
-            s.drawbar_pull_n.mid,
+            a.drawbar_pull_n.mid,
+            b.drawbar_pull_n.mid,
         ),
         (
             "drawbar pull post / N",
-            m.drawbar_pull_n.post,
-            s.drawbar_pull_n.post,
+            a.drawbar_pull_n.post,
+            b.drawbar_pull_n.post,
         ),
         (
             "max gradability pre / deg",
-            m.max_gradability_deg.pre,
-            s.max_gradability_deg.pre,
+            a.max_gradability_deg.pre,
+            b.max_gradability_deg.pre,
         ),
         (
             "max gradability post / deg",
-            m.max_gradability_deg.post,
-            s.max_gradability_deg.post,
+            a.max_gradability_deg.post,
+            b.max_gradability_deg.post,
         ),
-    ];
-    for (name, a, b) in rows {
+    ]);
+    for (name, x, y) in rows {
         println!(
-            "  {name:<34} {a:>10.2} {b:>10.2} {:>+7.2}%",
-            (b / a - 1.0) * 100.0
+            "  {name:<34} {x:>10.2} {y:>10.2} {:>+7.2}%",
+            (y / x - 1.0) * 100.0
         );
     }
-    let (dm, ds) = (m.deltas(), s.deltas());
-    for (name, a, b) in [
+    let (da, db) = (a.deltas(), b.deltas());
+    println!(
+        "  {:<34} {name_a:>10} {name_b:>10} {:>8}",
+        "variation / %", "diff/pp"
+    );
+    let mut deltas = Vec::new();
+    if with_pressure {
+        deltas.push((
+            "ground pressure pre→post",
+            da.ground_pressure_pre_post,
+            db.ground_pressure_pre_post,
+        ));
+    }
+    deltas.extend([
         (
-            "drawbar pull pre→post / %",
-            dm.drawbar_pull_pre_post,
-            ds.drawbar_pull_pre_post,
+            "drawbar pull pre→post",
+            da.drawbar_pull_pre_post,
+            db.drawbar_pull_pre_post,
         ),
         (
-            "drawbar pull mid→post / %",
-            dm.drawbar_pull_mid_post,
-            ds.drawbar_pull_mid_post,
+            "drawbar pull mid→post",
+            da.drawbar_pull_mid_post,
+            db.drawbar_pull_mid_post,
         ),
         (
-            "max gradability pre→post / %",
-            dm.gradability_pre_post,
-            ds.gradability_pre_post,
+            "max gradability pre→post",
+            da.gradability_pre_post,
+            db.gradability_pre_post,
         ),
-    ] {
-        println!("  {name:<34} {a:>+10.2} {b:>+10.2} {:>+7.2}pp", b - a);
+    ]);
+    for (name, x, y) in deltas {
+        println!("  {name:<34} {x:>+10.2} {y:>+10.2} {:>+8.2}", y - x);
     }
 }
