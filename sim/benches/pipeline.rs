@@ -21,10 +21,15 @@ fn flat(_: f64, _: f64) -> f64 {
 
 impl Tow {
     fn new() -> Self {
-        let mut world = PhysicsWorld::default();
-        world.gravity = Vec3::new(0.0, 0.0, -terrain::GRAVITY as f32);
-        world.integration_parameters.dt = 0.004;
-        world.integration_parameters.num_solver_iterations = 2;
+        let mut world = PhysicsWorld {
+            gravity: Vec3::new(0.0, 0.0, -terrain::GRAVITY as f32),
+            integration_parameters: IntegrationParameters {
+                dt: 0.004,
+                num_solver_iterations: 2,
+                ..IntegrationParameters::default()
+            },
+            ..PhysicsWorld::default()
+        };
         let spec = PipelineSpec::default();
         let front = DVec3::new(0.0, 0.0, 0.5 * spec.outer_diameter_m);
         let mut pipe = Pipeline::build(

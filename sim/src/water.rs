@@ -53,7 +53,7 @@ pub struct Submerged {
 pub struct HullDrag {
     /// Pressure-drag coefficients along the hull's x, y, z axes, dimensionless.
     pub drag_coefficients: [f64; 3],
-    /// Linear damping along x, y, z, N·s/m (a surrogate for wave-radiation damping).
+    /// Linear damping along the hull's x, y, z, N·s/m (a surrogate for wave-radiation damping).
     pub linear_n_s_m: [f64; 3],
     /// Linear damping of rotation, N·m·s/rad (a surrogate for roll/pitch/yaw radiation damping).
     pub angular_n_m_s_rad: f64,
@@ -62,15 +62,17 @@ pub struct HullDrag {
 impl Default for HullDrag {
     /// C_d = 1.05 on every axis: a cube face-on in turbulent flow (Hoerner, *Fluid-Dynamic
     /// Drag*, 1965, ch. 3, "cube": 1.05 face-on, 0.8 edge-on); a blunt tracked hull has no
-    /// streamlining to lower it. The linear terms are a chosen surrogate, not a measured
-    /// radiation damping: a fifth of the critical heave damping 2·√(ρ g A_wp · m) ≈ 31 kN·s/m
-    /// of a 4 t hull with a 5.8 m² waterplane, which settles heave and roll in a few periods
-    /// and leaves the floating equilibrium and the quadratic-drag-dominated speeds unchanged.
+    /// streamlining to lower it. Wave-making resistance is left out (Froude number u/√(gL)
+    /// ≈ 0.1 at 1 m/s on 3.2 m, where it is small), so surge and sway have no linear term.
+    /// Heave and rotation get linear surrogates for wave-radiation damping, chosen rather than
+    /// measured, as a fifth of critical for the 4 t UATV hull (3.2 × 1.8 × 1.0 m, 0.69 m
+    /// draft): heave 2·√(ρ g A_wp · m) ≈ 31 kN·s/m, roll 2·√(ρ g ∇ GM · I_xx) ≈ 7.4 kN·m·s/rad
+    /// (GM ≈ 0.24 m). They settle oscillations in a few periods and move no equilibrium.
     fn default() -> Self {
         Self {
             drag_coefficients: [1.05; 3],
-            linear_n_s_m: [6.0e3; 3],
-            angular_n_m_s_rad: 2.0e4,
+            linear_n_s_m: [0.0, 0.0, 6.0e3],
+            angular_n_m_s_rad: 1.5e3,
         }
     }
 }

@@ -11,11 +11,15 @@ use sim::water::Water;
 const DT: f32 = 0.004;
 
 fn world() -> PhysicsWorld {
-    let mut w = PhysicsWorld::default();
-    w.gravity = Vec3::new(0.0, 0.0, -terrain::GRAVITY as f32);
-    w.integration_parameters.dt = DT;
-    w.integration_parameters.num_solver_iterations = 2;
-    w
+    PhysicsWorld {
+        gravity: Vec3::new(0.0, 0.0, -terrain::GRAVITY as f32),
+        integration_parameters: IntegrationParameters {
+            dt: DT,
+            num_solver_iterations: 2,
+            ..IntegrationParameters::default()
+        },
+        ..PhysicsWorld::default()
+    }
 }
 
 fn build(w: &mut PhysicsWorld, spec: PipelineSpec, front: DVec3) -> Pipeline {
@@ -78,7 +82,7 @@ fn floating_pipe_settles_at_archimedes_draft() {
             let z = f64::from(w.bodies[h].translation().z);
             let got = water.level_m - (z - r);
             let err = got / draft - 1.0;
-            println!("draft {got:.5} m vs {draft:.5} m: {:+.4} %", err * 100.0);
+            println!("draft {got:.5} m vs {draft:.5} m: relative error {err:+.2e}");
             assert!(err.abs() < 0.01, "draft {got} vs {draft}");
         }
     }
@@ -138,22 +142,42 @@ enum Tow {
     Vehicle,
 }
 
-/// Tows `spec` up a plane ground rising at `slope_rad` toward +x at 0.5 m/s for 10 s to reach
-/// steady state, then returns the mean hitch tension over 10 s, N, after checking that the
-/// tail moves with the tow.
-fn steady_tension(spec: PipelineSpec, slope_rad: f64, tow: Tow) -> f64 {
+/// Where the pipe is towed.
+#[derive(Clone, Copy)]
+enum Scene {
+    /// Dry sand, a plane rising at this angle toward +x, rad.
+    Sand(f64),
+    /// Sea water at level 0 over a seabed 5 m down; the pipe's axis starts at the surface.
+    Afloat,
+}
+
+/// Tows `spec` in `scene` toward +x at `speed` m/s for 10 s to reach steady state, then
+/// returns the mean hitch tension over 10 s, N, after checking that the tail moves with the tow.
+fn steady_tension(spec: PipelineSpec, scene: Scene, tow: Tow, speed: f64) -> f64 {
     let r = 0.5 * spec.outer_diameter_m;
-    let (up, normal) = (
-        DVec3::new(slope_rad.cos(), 0.0, slope_rad.sin()),
-        DVec3::new(-slope_rad.sin(), 0.0, slope_rad.cos()),
-    );
-    let tan = slope_rad.tan();
-    let ground = move |x: f64, _: f64| x * tan;
+    let (up, front, ground, water): (_, _, Box<dyn Fn(f64, f64) -> f64>, _) = match scene {
+        Scene::Sand(slope) => {
+            let normal = DVec3::new(-slope.sin(), 0.0, slope.cos());
+            // Tow line along the slope: at the axis height of the pipe resting on its ground
+            // spring, sunk by the static g·cos θ/ω² along the normal.
+            let omega = std::f64::consts::TAU * PipelineNumerics::default().contact_frequency_hz;
+            let sink = terrain::GRAVITY * slope.cos() / (omega * omega);
+            let tan = slope.tan();
+            (
+                DVec3::new(slope.cos(), 0.0, slope.sin()),
+                normal * (r - sink),
+                Box::new(move |x, _| x * tan),
+                None,
+            )
+        }
+        Scene::Afloat => (
+            DVec3::X,
+            DVec3::ZERO,
+            Box::new(|_, _| -5.0),
+            Some(Water::sea(0.0)),
+        ),
+    };
     let mut w = world();
-    // Tow line along the slope: at the axis height of the pipe resting on its ground spring,
-    // sunk by the static g·cos θ/ω² along the normal.
-    let omega = std::f64::consts::TAU * PipelineNumerics::default().contact_frequency_hz;
-    let front = normal * (r - terrain::GRAVITY * slope_rad.cos() / (omega * omega));
     let mut pipe = Pipeline::build(
         spec,
         PipelineNumerics::default(),
@@ -163,7 +187,6 @@ fn steady_tension(spec: PipelineSpec, slope_rad: f64, tow: Tow) -> f64 {
         -up,
     )
     .unwrap();
-    let speed = 0.5;
     let body = match tow {
         Tow::Carriage => {
             RigidBodyBuilder::kinematic_velocity_based().linvel((up * speed).as_vec3())
@@ -189,7 +212,7 @@ fn steady_tension(spec: PipelineSpec, slope_rad: f64, tow: Tow) -> f64 {
             rb.add_force(Vec3::new(drive as f32, 0.0, 0.0), true);
         }
         let t = pipe
-            .apply_forces(&mut w.bodies, None, &ground)
+            .apply_forces(&mut w.bodies, water.as_ref(), &ground)
             .hitch_tension_n;
         if k >= settle {
             sum += t;
@@ -235,7 +258,7 @@ fn dry_pipe_on_flat_sand_needs_mu_times_weight() {
         (short, Tow::Carriage, "8 × 3 m, carriage"),
         (long, Tow::Vehicle, "20 × 5 m, 10 t vehicle"),
     ] {
-        let mean = steady_tension(spec, 0.0, tow);
+        let mean = steady_tension(spec, Scene::Sand(0.0), tow, 0.5);
         let expected = spec.friction * spec.mass_kg() * terrain::GRAVITY;
         let err = mean / expected - 1.0;
         println!(
@@ -253,7 +276,7 @@ fn dry_pipe_up_a_slope_needs_friction_plus_grade() {
     let spec = PipelineSpec::default();
     for deg in [5.0f64, 15.0] {
         let theta = deg.to_radians();
-        let mean = steady_tension(spec, theta, Tow::Carriage);
+        let mean = steady_tension(spec, Scene::Sand(theta), Tow::Carriage, 0.5);
         let expected =
             spec.mass_kg() * terrain::GRAVITY * (spec.friction * theta.cos() + theta.sin());
         let err = mean / expected - 1.0;
@@ -262,6 +285,29 @@ fn dry_pipe_up_a_slope_needs_friction_plus_grade() {
             err * 100.0
         );
         assert!(err.abs() < 0.10, "{deg}°: tension {mean} vs {expected}");
+    }
+}
+
+/// Towed along its axis afloat, half submerged, the pipe needs only its axial skin friction:
+/// ½ρ·C_f·(πD·L·½)·u² over the wetted half of its surface.
+#[test]
+fn floating_pipe_towed_axially_needs_its_skin_friction() {
+    let water = Water::sea(0.0);
+    let r = 0.125;
+    let spec = PipelineSpec {
+        mass_per_m_kg_m: water.density_kg_m3 * 0.5 * std::f64::consts::PI * r * r,
+        ..PipelineSpec::default()
+    };
+    for speed in [1.0, 2.0] {
+        let mean = steady_tension(spec, Scene::Afloat, Tow::Carriage, speed);
+        let wetted = std::f64::consts::PI * spec.outer_diameter_m * spec.length_m() * 0.5;
+        let expected = 0.5 * water.density_kg_m3 * spec.axial_drag * wetted * speed * speed;
+        let err = mean / expected - 1.0;
+        println!(
+            "afloat at {speed} m/s: tension {mean:.2} N vs {expected:.2} N: {:+.3} %",
+            err * 100.0
+        );
+        assert!(err.abs() < 0.10, "tension {mean} vs {expected}");
     }
 }
 

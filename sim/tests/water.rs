@@ -10,11 +10,15 @@ const MASS_KG: f64 = 4079.0;
 const SIZE_M: [f64; 3] = [3.2, 1.8, 1.0];
 
 fn world() -> PhysicsWorld {
-    let mut w = PhysicsWorld::default();
-    w.gravity = Vec3::new(0.0, 0.0, -terrain::GRAVITY as f32);
-    w.integration_parameters.dt = 0.004;
-    w.integration_parameters.num_solver_iterations = 2;
-    w
+    PhysicsWorld {
+        gravity: Vec3::new(0.0, 0.0, -terrain::GRAVITY as f32),
+        integration_parameters: IntegrationParameters {
+            dt: 0.004,
+            num_solver_iterations: 2,
+            ..IntegrationParameters::default()
+        },
+        ..PhysicsWorld::default()
+    }
 }
 
 /// A solid box hull body of `MASS_KG` with its centre at `z` and roll `roll_rad`.
@@ -131,8 +135,8 @@ fn floating_hull_settles_at_archimedes_draft() {
     let draft = water.level_m - (f64::from(rb.translation().z) - 0.5 * SIZE_M[2]);
     let err = draft / expected - 1.0;
     println!(
-        "draft {draft:.5} m vs Archimedes {expected:.5} m: {:+.4} %",
-        err * 100.0
+        "draft {draft:.5} m vs Archimedes {expected:.5} m: relative error {:+.2e}",
+        err
     );
     assert!(err.abs() < 0.02, "draft {draft} vs {expected}");
     assert!(
@@ -149,11 +153,14 @@ fn floating_hull_rights_itself_from_a_roll() {
     let draft = MASS_KG / (water.density_kg_m3 * SIZE_M[0] * SIZE_M[1]);
     let mut w = world();
     let h = hull_body(&mut w, 0.5 - draft, 15f64.to_radians());
+    let tilt = |w: &PhysicsWorld| {
+        let up = (w.bodies[h].rotation() * Vec3::Z).as_dvec3();
+        up.truncate().length().atan2(up.z).to_degrees()
+    };
+    assert!((tilt(&w) - 15.0).abs() < 1e-4);
     float(&mut w, h, &hull, &water, None, 40.0);
-    let up = w.bodies[h].rotation() * Vec3::Z;
-    let tilt = up.z.clamp(-1.0, 1.0).acos().to_degrees();
-    println!("tilt after 40 s: {tilt:.4}°");
-    assert!(tilt < 0.5, "tilt {tilt}°");
+    println!("tilt after 40 s: {:.2e}°", tilt(&w));
+    assert!(tilt(&w) < 0.5, "tilt {}°", tilt(&w));
 }
 
 /// A hull held at its Archimedes draft and moving at `velocity`, m/s: its drag, N.
@@ -240,8 +247,8 @@ fn propelled_hull_reaches_the_speed_where_thrust_equals_drag() {
     let expected = (-qb + (qb * qb + 4.0 * qa * p.bollard_pull_n).sqrt()) / (2.0 * qa);
     let err = u / expected - 1.0;
     println!(
-        "steady speed {u:.4} m/s vs {expected:.4} m/s: {:+.3} %",
-        err * 100.0
+        "steady speed {u:.4} m/s vs {expected:.4} m/s: relative error {:+.2e}",
+        err
     );
     assert!(err.abs() < 0.01, "{u} vs {expected}");
 }

@@ -101,21 +101,7 @@ fn table6_from_the_simulation_reproduces_the_model_and_the_paper_deltas() {
         assert!((s / m - 1.0).abs() < 0.03, "sim {s} vs model {m}");
     }
     // The paper's variations, with the terramechanics issue's 5-point tolerance.
-    let d = sim.deltas();
-    for (name, got, paper) in [
-        ("drawbar pull pre→post", d.drawbar_pull_pre_post, 55.86),
-        ("drawbar pull mid→post", d.drawbar_pull_mid_post, 18.76),
-        ("gradability pre→post", d.gradability_pre_post, 57.33),
-    ] {
-        assert!(
-            (got - paper).abs() <= 5.0,
-            "{name}: sim {got:+.2} % vs paper {paper:+.2} %"
-        );
-    }
-    assert!(
-        sim.drawbar_pull_n.post > sim.drawbar_pull_n.mid
-            && sim.drawbar_pull_n.mid > sim.drawbar_pull_n.pre
-    );
+    uatv_tests::assert_paper_deltas(&sim, "sim");
 }
 
 fn cli(args: &[&str]) -> Result<(), missions::CliError> {

@@ -54,20 +54,7 @@ fn gradabilities_within_one_degree() {
 
 #[test]
 fn table6_deltas_within_five_points() {
-    let d = model().deltas();
-    for (name, got, paper) in [
-        ("drawbar pull pre→post", d.drawbar_pull_pre_post, 55.86),
-        ("drawbar pull mid→post", d.drawbar_pull_mid_post, 18.76),
-        ("gradability pre→post", d.gradability_pre_post, 57.33),
-    ] {
-        assert!(
-            (got - paper).abs() <= 5.0,
-            "{name}: model {got:+.2} % vs paper {paper:+.2} %"
-        );
-    }
-    // The ordering the paper reports: post > mid > pre.
-    let dp = model().drawbar_pull_n;
-    assert!(dp.post > dp.mid && dp.mid > dp.pre);
+    uatv_tests::assert_paper_deltas(&model(), "model");
 }
 
 #[test]
