@@ -31,10 +31,20 @@ pub struct Sample {
     pub velocity_m_s: [f64; 3],
     /// Hull heading (yaw about z), rad.
     pub yaw_rad: f64,
+    /// Hull pitch (about the yawed y axis, + nose down), rad.
+    pub pitch_rad: f64,
+    /// Hull roll (about the hull's x axis), rad.
+    pub roll_rad: f64,
     /// Sum of terrain forces on the vehicle along world x, N.
     pub terrain_force_x_n: f64,
     /// The four tracks, in vehicle order.
     pub tracks: [TrackSample; 4],
+    /// Buoyancy on the hull, N (0 without water).
+    pub buoyancy_n: f64,
+    /// Propulsor thrust, N (0 without a propulsor or aground).
+    pub thrust_n: f64,
+    /// Hitch tension of the towed pipeline, N (0 without one).
+    pub hitch_tension_n: f64,
 }
 
 /// A sink for samples.

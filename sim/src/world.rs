@@ -22,6 +22,8 @@ use vehicle_models::urdf::Inertial;
 use crate::belt::{Belt, ContactParams};
 use crate::drivetrain::{Motor, TrackCommand};
 use crate::observer::{Observer, Sample, TrackSample};
+use crate::pipeline::{Pipeline, PipelineError, PipelineNumerics, PipelineSpec};
+use crate::water::{BoxHull, Propulsor, Water};
 
 /// Numerical settings.
 ///
@@ -119,7 +121,19 @@ pub struct Sim {
     ground_depth: f32,
     /// Weight share of one track, N (the chatter scale).
     track_weight_n: f64,
+    /// Whole-vehicle weight, N (the propulsor's afloat share is buoyancy over this).
+    weight_n: f64,
+    afloat: Option<Afloat>,
+    pipeline: Option<Pipeline>,
     sample: Sample,
+}
+
+/// The hull in water: its buoyant box, the water, and an optional propulsor with its command.
+struct Afloat {
+    water: Water,
+    hull: BoxHull,
+    propulsor: Option<Propulsor>,
+    command: f64,
 }
 
 fn mass_properties(i: &Inertial) -> MassProperties {
@@ -220,7 +234,88 @@ impl Sim {
             time_s: 0.0,
             ground_depth,
             track_weight_n: vehicle.mass_kg() * terrain::GRAVITY / 4.0,
+            weight_n: vehicle.mass_kg() * terrain::GRAVITY,
+            afloat: None,
+            pipeline: None,
             sample: Sample::default(),
+        }
+    }
+
+    /// Puts the hull in `water`: each step the box `hull` (centred on the hull body's origin,
+    /// axes along the hull's) carries buoyancy and drag (`BoxHull::apply`). The track modules
+    /// are not buoyant. Water assumes vertical gravity, so use it with `slope_rad` = 0 (a
+    /// shaped bed gives the slope).
+    pub fn with_water(mut self, water: Water, hull: BoxHull) -> Self {
+        self.afloat = Some(Afloat {
+            water,
+            hull,
+            propulsor: None,
+            command: 0.0,
+        });
+        self
+    }
+
+    /// Fits `propulsor` to the hull; it thrusts while the hull is afloat (`Propulsor::apply`
+    /// with buoyancy over the whole vehicle's weight). Without water it never thrusts.
+    pub fn with_propulsor(mut self, propulsor: Propulsor) -> Self {
+        if let Some(a) = &mut self.afloat {
+            a.propulsor = Some(propulsor);
+        }
+        self
+    }
+
+    /// Sets the propulsor command, clamped to [−1, 1] by the propulsor's thrust law.
+    pub fn command_propulsor(&mut self, command: f64) {
+        if let Some(a) = &mut self.afloat {
+            a.command = command;
+        }
+    }
+
+    /// Builds a towed pipeline straight back (−x of the hull) from `hitch_m` (m, hull frame)
+    /// and hitches its front end there.
+    pub fn with_pipeline(
+        mut self,
+        spec: PipelineSpec,
+        numerics: PipelineNumerics,
+        hitch_m: [f64; 3],
+    ) -> Result<Self, PipelineError> {
+        let pose = *self.world.bodies[self.hull].position();
+        let front = pose.transform_point(Vec3::from(hitch_m.map(|v| v as f32)));
+        let trailing = pose.rotation * Vec3::NEG_X;
+        let mut pipeline = Pipeline::build(
+            spec,
+            numerics,
+            &mut self.world.bodies,
+            &mut self.world.impulse_joints,
+            front.as_dvec3(),
+            trailing.as_dvec3(),
+        )?;
+        pipeline.hitch(self.hull, hitch_m);
+        self.pipeline = Some(pipeline);
+        Ok(self)
+    }
+
+    /// The towed pipeline, if any.
+    pub fn pipeline(&self) -> Option<&Pipeline> {
+        self.pipeline.as_ref()
+    }
+
+    /// Raises every body of the vehicle and its pipeline by `dz_m`, m (to start afloat over a
+    /// deep bed: `new` spawns on the bed).
+    pub fn lift(&mut self, dz_m: f64) {
+        let dz = Vec3::new(0.0, 0.0, dz_m as f32);
+        let segments = self
+            .pipeline
+            .iter()
+            .flat_map(|p| p.segments().iter().copied());
+        let handles: Vec<_> = std::iter::once(self.hull)
+            .chain(self.tracks.iter().map(|t| t.handle))
+            .chain(segments)
+            .collect();
+        for h in handles {
+            let rb = &mut self.world.bodies[h];
+            let at = rb.translation();
+            rb.set_translation(at + dz, true);
         }
     }
 
@@ -291,6 +386,7 @@ impl Sim {
             rb.add_force(f, true);
             rb.add_torque(tq, true);
         }
+        self.hull_loads();
         self.bed.end_step();
         self.world.step();
         self.time_s += dt;
@@ -298,6 +394,33 @@ impl Sim {
         self.fill_sample(total_x);
         observer.record(&self.sample);
         Ok(())
+    }
+
+    /// Water and pipeline loads on the hull for this step (nothing without either, so a dry
+    /// untowed run is unchanged). The hull's forces are cleared first: the water and the hitch
+    /// only add to them.
+    fn hull_loads(&mut self) {
+        if self.afloat.is_none() && self.pipeline.is_none() {
+            return;
+        }
+        let rb = &mut self.world.bodies[self.hull];
+        rb.reset_forces(true);
+        rb.reset_torques(true);
+        let (mut buoyancy, mut thrust) = (0.0, 0.0);
+        if let Some(a) = &self.afloat {
+            buoyancy = a.hull.apply(rb, &a.water).buoyancy_n;
+            if let Some(p) = &a.propulsor {
+                thrust = p.apply(rb, a.command, buoyancy / self.weight_n);
+            }
+        }
+        self.sample.buoyancy_n = buoyancy;
+        self.sample.thrust_n = thrust;
+        if let Some(p) = &mut self.pipeline {
+            let bed = &self.bed;
+            let water = self.afloat.as_ref().map(|a| &a.water);
+            let loads = p.apply_forces(&mut self.world.bodies, water, &|x, y| bed.surface(x, y).0);
+            self.sample.hitch_tension_n = loads.hitch_tension_n;
+        }
     }
 
     /// Lowers the vehicle onto the soil quasi-statically, as a plate-sinkage test loads its
@@ -311,8 +434,14 @@ impl Sim {
         }
         let ramp = (ramp_s / self.config.dt_s).round().max(1.0);
         let steps = ramp as usize + (hold_s / self.config.dt_s).round() as usize;
+        // Buoyancy is ρ·g·V: it ramps with gravity, so a hull in water settles as it would on land.
+        let water_g = self.afloat.as_ref().map(|a| a.water.gravity_m_s2);
         for k in 0..steps {
-            self.world.gravity = full * ((k + 1) as f32 / ramp as f32).min(1.0);
+            let share = ((k + 1) as f32 / ramp as f32).min(1.0);
+            self.world.gravity = full * share;
+            if let (Some(a), Some(g)) = (&mut self.afloat, water_g) {
+                a.water.gravity_m_s2 = g * f64::from(share);
+            }
             self.step(&mut crate::observer::Discard)?;
         }
         for (t, c) in self.tracks.iter_mut().zip(commands) {
@@ -379,11 +508,13 @@ impl Sim {
 
     fn fill_sample(&mut self, total_x: f64) {
         let rb = &self.world.bodies[self.hull];
-        let (yaw, _, _) = rb.rotation().to_euler(glam::EulerRot::ZYX);
+        let (yaw, pitch, roll) = rb.rotation().to_euler(glam::EulerRot::ZYX);
         self.sample.time_s = self.time_s;
         self.sample.position_m = v64(rb.translation());
         self.sample.velocity_m_s = v64(rb.linvel());
         self.sample.yaw_rad = f64::from(yaw);
+        self.sample.pitch_rad = f64::from(pitch);
+        self.sample.roll_rad = f64::from(roll);
         self.sample.terrain_force_x_n = total_x;
         for (s, t) in self.sample.tracks.iter_mut().zip(&self.tracks) {
             *s = t.sample;

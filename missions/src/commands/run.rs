@@ -112,5 +112,22 @@ fn summary(results: &Results) {
                 None => println!("  max gradability: not reached"),
             }
         }
+        Results::BeachTow(r) => {
+            let h = &r.header;
+            println!("{} — {} on {}", h.mission, h.vehicle, h.soil);
+            println!(
+                "  {} after {:.2} s, {:.2} m (to x = {:.2} m)",
+                r.outcome, r.time_s, r.distance_m, r.final_x_m
+            );
+            println!(
+                "  hitch tension mean {:.0} N, peak {:.0} N; track energy {:.0} kJ",
+                r.hitch_tension_n.mean,
+                r.hitch_tension_n.peak,
+                r.energy_j / 1e3
+            );
+            if let (Some(x), Some(z)) = (r.stalled_at_x_m, &r.stalled_zone) {
+                println!("  stalled at x = {x:.2} m ({z})");
+            }
+        }
     }
 }

@@ -1,7 +1,8 @@
-//! Simulated missions: mission files, the drawbar-pull rig and the grade climb on the
+//! Simulated missions: mission files, the drawbar-pull rig, the grade climb and the beach tow on the
 //! full-vehicle simulation, their results (JSON, CSV, plots), Table 6 from the simulation and
 //! the real-time-factor benchmark.
 
+pub mod beach_tow;
 pub mod bench;
 pub mod results;
 pub mod runner;

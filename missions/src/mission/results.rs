@@ -70,7 +70,44 @@ pub struct GradeResults {
     pub limited_by_ramps: bool,
 }
 
-/// Either mission's results.
+/// Hitch tension statistics over a run, N.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct TensionStats {
+    /// Mean over every step, N.
+    pub mean: f64,
+    /// Largest, N.
+    pub peak: f64,
+}
+
+/// Results of the beach tow.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BeachTowResults {
+    /// Common header (its soil is the beach's name).
+    #[serde(flatten)]
+    pub header: Header,
+    /// `arrived`, `stalled` or `timeout` (`diverged` when the header's error is set).
+    pub outcome: String,
+    /// Simulated time to the end, s.
+    pub time_s: f64,
+    /// Distance along x from the start, m.
+    pub distance_m: f64,
+    /// Hull x at the end, m.
+    pub final_x_m: f64,
+    /// Hitch tension, N.
+    pub hitch_tension_n: TensionStats,
+    /// Electrical energy of the four track motors, J.
+    pub energy_j: f64,
+    /// Mean slip of each track while aground (vehicle order).
+    pub slip: [f64; 4],
+    /// Mean sinkage of each track while aground (vehicle order), m.
+    pub sinkage_m: [f64; 4],
+    /// Where it stalled, m (null unless stalled).
+    pub stalled_at_x_m: Option<f64>,
+    /// The beach zone it stalled in (null unless stalled).
+    pub stalled_zone: Option<String>,
+}
+
+/// Any mission's results.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(untagged)]
 pub enum Results {
@@ -78,6 +115,8 @@ pub enum Results {
     DrawbarPull(DrawbarResults),
     /// Grade climb.
     GradeClimb(GradeResults),
+    /// Beach tow.
+    BeachTow(BeachTowResults),
 }
 
 /// A labelled run's recorded samples (label: the slip or slope of the run).
@@ -100,7 +139,10 @@ const TRACK_COLUMNS: [&str; 6] = [
 
 /// The CSV time series of every run: one row per kept sample.
 pub fn csv(label: &str, traces: &[RunTrace]) -> String {
-    let mut out = format!("{label},time_s,x_m,y_m,z_m,vx_m_s,yaw_rad,terrain_force_x_n");
+    let mut out = format!(
+        "{label},time_s,x_m,y_m,z_m,vx_m_s,yaw_rad,terrain_force_x_n,\
+         buoyancy_n,thrust_n,hitch_tension_n"
+    );
     for t in ["fl", "fr", "rl", "rr"] {
         for c in TRACK_COLUMNS {
             let _ = write!(out, ",{t}_{c}");
@@ -112,7 +154,7 @@ pub fn csv(label: &str, traces: &[RunTrace]) -> String {
             let p = s.position_m;
             let _ = write!(
                 out,
-                "{},{},{},{},{},{},{},{}",
+                "{},{},{},{},{},{},{},{},{},{},{}",
                 trace.label,
                 s.time_s,
                 p[0],
@@ -120,7 +162,10 @@ pub fn csv(label: &str, traces: &[RunTrace]) -> String {
                 p[2],
                 s.velocity_m_s[0],
                 s.yaw_rad,
-                s.terrain_force_x_n
+                s.terrain_force_x_n,
+                s.buoyancy_n,
+                s.thrust_n,
+                s.hitch_tension_n
             );
             for t in &s.tracks {
                 let _ = write!(
@@ -206,6 +251,7 @@ pub fn write(dir: &Path, results: &Results, traces: &[RunTrace]) -> Result<(), C
                 ],
             )
         }
+        Results::BeachTow(r) => ("run", beach_tow_charts(r, traces)),
     };
     write_file(&dir.join("timeseries.csv"), &csv(label, traces))?;
     for (name, chart) in charts {
@@ -250,4 +296,38 @@ fn speed_chart(traces: &[RunTrace]) -> Chart {
             })
             .collect(),
     }
+}
+
+/// Hitch tension, speed and mean slip along x.
+fn beach_tow_charts(r: &BeachTowResults, traces: &[RunTrace]) -> Vec<(&'static str, Chart)> {
+    let along = |name: &str, y_label: &str, value: &dyn Fn(&Sample) -> f64| Chart {
+        title: format!("{name}, {} on {}", r.header.vehicle, r.header.soil),
+        x_label: "x / m".into(),
+        y_label: y_label.into(),
+        series: traces
+            .iter()
+            .map(|t| Series {
+                name: name.into(),
+                points: t
+                    .samples
+                    .iter()
+                    .map(|s| (s.position_m[0], value(s)))
+                    .collect(),
+            })
+            .collect(),
+    };
+    vec![
+        (
+            "tension-x.png",
+            along("Hitch tension", "tension / N", &|s| s.hitch_tension_n),
+        ),
+        (
+            "speed-x.png",
+            along("Speed", "speed / (m/s)", &|s| s.velocity_m_s[0]),
+        ),
+        (
+            "slip-x.png",
+            along("Mean slip", "slip", &super::beach_tow::mean_slip),
+        ),
+    ]
 }

@@ -1,4 +1,5 @@
-//! Runs a mission file on a vehicle: the drawbar-pull sweep and the grade-climb search.
+//! Runs a mission file on a vehicle: the drawbar-pull sweep, the grade-climb search and the
+//! beach tow (`super::beach_tow`).
 
 use indicatif::ProgressBar;
 use sim::experiment::{Setup, climb_point, drawbar_point};
@@ -13,7 +14,7 @@ use crate::calibration::Calibration;
 use crate::error::CliError;
 
 /// Keep one sample in this many steps for the CSV and plots.
-const TRACE_EVERY: usize = 10;
+pub(super) const TRACE_EVERY: usize = 10;
 
 /// A finished (or stopped) mission: its results, traces, and the error that stopped it.
 #[derive(Debug, Clone)]
@@ -71,6 +72,12 @@ pub fn run(
             header,
             progress,
         ),
+        Kind::BeachTow => super::beach_tow::run(
+            &setup,
+            mission.beach_tow.as_ref().expect(validated),
+            header,
+            progress,
+        )?,
     })
 }
 

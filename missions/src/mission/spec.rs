@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 use sim::{ContactParams, SimConfig};
 use terrain::error::check_range;
 
+use super::beach_tow::BeachTowSection;
 use crate::error::CliError;
 
 /// Which mission a file describes.
@@ -16,6 +17,8 @@ pub enum Kind {
     DrawbarPull,
     /// Free climbs of increasing slopes: the steepest climbed at the operating slip.
     GradeClimb,
+    /// From the water up a beach towing a pipeline.
+    BeachTow,
 }
 
 /// Numerical settings of the simulation, `[sim]`.
@@ -116,6 +119,9 @@ pub struct MissionFile {
     /// The ramps, for `kind = "grade-climb"`.
     #[serde(default)]
     pub grade_climb: Option<GradeClimbSection>,
+    /// The course and tow, for `kind = "beach-tow"`.
+    #[serde(default)]
+    pub beach_tow: Option<BeachTowSection>,
 }
 
 fn field(path: &Path, e: terrain::ParamError) -> CliError {
@@ -225,6 +231,11 @@ impl MissionFile {
                 }
                 times(o, g.settle_s, g.measure_s)?;
             }
+            Kind::BeachTow => self
+                .beach_tow
+                .as_ref()
+                .ok_or_else(|| missing("beach_tow"))?
+                .validate(path)?,
         }
         Ok(())
     }
@@ -235,6 +246,7 @@ pub fn kind_name(kind: Kind) -> &'static str {
     match kind {
         Kind::DrawbarPull => "drawbar-pull",
         Kind::GradeClimb => "grade-climb",
+        Kind::BeachTow => "beach-tow",
     }
 }
 

@@ -49,6 +49,7 @@ fn one(mission: &MissionFile, vehicle: Vehicle, cal: &Calibration) -> Result<Met
             r.ground_pressure_pa.ok_or_else(missing)?,
         )),
         Results::GradeClimb(r) => Ok(Metric::Grade(r.max_gradability_deg.ok_or_else(missing)?)),
+        Results::BeachTow(_) => Err(missing()),
     }
 }
 

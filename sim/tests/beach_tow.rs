@@ -1,0 +1,153 @@
+//! The vehicle simulation with water and a towed pipeline: the whole vehicle floats at the
+//! draft Archimedes' principle predicts, upright; its propulsor drives it to the speed where
+//! thrust equals drag; towing on sand, the hitch carries the pipeline's Coulomb friction.
+
+use sim::experiment::Setup;
+use sim::pipeline::{PipelineNumerics, PipelineSpec};
+use sim::water::{BoxHull, Propulsor, Water};
+use sim::{Recorder, Sim, SimConfig, TrackCommand};
+use terrain::Soil;
+
+/// The calibrated grouser base d of `assets/calibration/beach-sand.toml`, m.
+const GROUSER_BASE_M: f64 = 0.049991439760705435;
+/// Buoyant hull box (length, width, height), m: the URDF's 2.4 × 1.6 × 0.6 m visual box
+/// displaces only 2.3 t of the 4.1 t vehicle, so the floating hull is stated here (as in
+/// `sim/tests/water.rs`).
+const HULL_M: [f64; 3] = [3.2, 1.8, 1.0];
+
+/// The post vehicle in sea water 30 m above a flat bed, its hull lifted to 5 cm above the
+/// Archimedes draft; returns the set-up, the sim and that draft, m.
+fn afloat() -> (Setup, Sim, f64) {
+    let soil = Soil::preset("beach-sand").unwrap();
+    let vehicle = vehicle_models::urdf::resolve("post").unwrap();
+    let s = Setup::new(vehicle, soil, GROUSER_BASE_M, SimConfig::default()).unwrap();
+    let water = Water::sea(30.0);
+    // Archimedes: ρ·L·B·d = M, the track modules carrying no buoyancy.
+    let draft = s.vehicle.mass_kg() / (water.density_kg_m3 * HULL_M[0] * HULL_M[1]);
+    let mut sim = Sim::new(
+        &s.vehicle,
+        s.geometry,
+        s.bed(2.0),
+        0.0,
+        [0.0, 0.0],
+        s.config,
+    )
+    .with_water(water, BoxHull::new(HULL_M));
+    // Spawned on the bed at z = 0 with the hull origin (the box centre) at the track pivot
+    // depth plus the belt depth; lift it 30 m to 5 cm above its floating draft.
+    let spawn_z = -s.vehicle.tracks[0].pivot_m[2] + s.vehicle.sidecar.track.belt_depth_m;
+    let bottom = spawn_z - 0.5 * HULL_M[2];
+    sim.lift(water.level_m - draft - bottom + 0.05);
+    (s, sim, draft)
+}
+
+#[test]
+fn floats_at_the_archimedes_draft_upright() {
+    let (s, mut sim, draft) = afloat();
+    let water = Water::sea(30.0);
+    sim.run(20.0, &mut sim::Discard).unwrap();
+    let mut last = Recorder::new(10);
+    sim.run(5.0, &mut last).unwrap();
+    let n = last.samples.len() as f64;
+    let measured = last
+        .samples
+        .iter()
+        .map(|x| water.level_m - (x.position_m[2] - 0.5 * HULL_M[2]))
+        .sum::<f64>()
+        / n;
+    let error = (measured - draft) / draft;
+    println!(
+        "draft {measured:.4} m, Archimedes {draft:.4} m, error {:.3} %",
+        error * 100.0
+    );
+    assert!(error.abs() < 0.02, "draft {measured} m vs {draft} m");
+    for x in &last.samples {
+        assert!(x.roll_rad.abs() < 1f64.to_radians() && x.pitch_rad.abs() < 1f64.to_radians());
+        // Clear of the bed: no track carries soil load.
+        assert!(x.tracks.iter().all(|t| t.normal_n == 0.0));
+        // Buoyancy carries the whole weight.
+        let weight = s.vehicle.mass_kg() * terrain::GRAVITY;
+        assert!((x.buoyancy_n - weight).abs() < 0.02 * weight);
+    }
+}
+
+/// Driven along flat sand at steady speed, the hull's rear hitch carries the Coulomb friction
+/// of the whole pipeline lying on the sand, μ·m·g (its drag in air is negligible at 0.5 m/s).
+#[test]
+fn towing_a_pipeline_on_flat_sand_needs_mu_times_weight() {
+    let soil = Soil::preset("beach-sand").unwrap();
+    let vehicle = vehicle_models::urdf::resolve("post").unwrap();
+    let s = Setup::new(vehicle, soil, GROUSER_BASE_M, SimConfig::default()).unwrap();
+    let spec = PipelineSpec {
+        segments: 10,
+        segment_length_m: 2.0,
+        ..PipelineSpec::default()
+    };
+    // Hitch at the rear of the URDF hull box (2.4 m long), at the pipe's centre height above
+    // the ground under the hull.
+    let ground_depth = -s.vehicle.tracks[0].pivot_m[2] + s.vehicle.sidecar.track.belt_depth_m;
+    let hitch = [-1.2, 0.0, -ground_depth + 0.5 * spec.outer_diameter_m];
+    let mut sim = Sim::new(
+        &s.vehicle,
+        s.geometry,
+        s.bed(40.0),
+        0.0,
+        [25.0, 0.0],
+        s.config,
+    )
+    .with_pipeline(spec, PipelineNumerics::default(), hitch)
+    .unwrap();
+    sim.settle(0.5, 0.25).unwrap();
+    sim.command([TrackCommand::Speed(0.5); 4]);
+    sim.run(6.0, &mut sim::Discard).unwrap();
+    let mut steady = Recorder::new(1);
+    sim.run(6.0, &mut steady).unwrap();
+    let n = steady.samples.len() as f64;
+    let tension = steady
+        .samples
+        .iter()
+        .map(|x| x.hitch_tension_n)
+        .sum::<f64>()
+        / n;
+    let speed = steady
+        .samples
+        .iter()
+        .map(|x| x.velocity_m_s[0])
+        .sum::<f64>()
+        / n;
+    let expected = spec.friction * spec.mass_kg() * terrain::GRAVITY;
+    println!(
+        "tension {tension:.1} N, mu W {expected:.1} N, ratio {:.4}, speed {speed:.3} m/s",
+        tension / expected
+    );
+    assert!(speed > 0.3, "the vehicle tows at {speed} m/s");
+    assert!((tension / expected - 1.0).abs() < 0.10);
+}
+
+/// Afloat, the propulsor drives the vehicle to the speed where its thrust T₀(1 − u/u_max)
+/// equals the hull's surge drag ½ρC_d·A·u² on the wetted share of the box (sim::water).
+#[test]
+fn propulsor_drives_the_floating_vehicle_to_thrust_equals_drag() {
+    let (_, sim, draft) = afloat();
+    let propulsor = Propulsor {
+        bollard_pull_n: 2000.0,
+        max_speed_m_s: 3.0,
+        point_m: [-0.5 * HULL_M[0], 0.0, 0.0],
+        axis: [1.0, 0.0, 0.0],
+        afloat_share: 0.5,
+    };
+    let mut sim = sim.with_propulsor(propulsor);
+    sim.command_propulsor(1.0);
+    sim.run(60.0, &mut sim::Discard).unwrap();
+    let u = sim.sample().velocity_m_s[0];
+    let water = Water::sea(30.0);
+    let hull = BoxHull::new(HULL_M);
+    let fraction = draft / HULL_M[2];
+    let k = 0.5 * water.density_kg_m3 * hull.drag.drag_coefficients[0] * HULL_M[1] * HULL_M[2];
+    // k·f·u² + (T₀/u_max)·u − T₀ = 0.
+    let (a, b, c) = (k * fraction, 2000.0 / 3.0, -2000.0);
+    let expected = (-b + (b * b - 4.0 * a * c).sqrt()) / (2.0 * a);
+    println!("speed {u:.4} m/s, thrust = drag at {expected:.4} m/s");
+    assert!((u / expected - 1.0).abs() < 0.02);
+    assert!(sim.sample().thrust_n > 0.0);
+}
