@@ -91,10 +91,7 @@ impl Vehicle {
 
     /// Loads and validates a URDF and the sidecar it names.
     pub fn load(path: &Path) -> Result<Self, VehicleError> {
-        let text = std::fs::read_to_string(path).map_err(|source| VehicleError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let text = read(path)?;
         let invalid = |element: &str, message: String| VehicleError::Invalid {
             path: path.to_path_buf(),
             element: element.to_string(),
@@ -245,11 +242,16 @@ fn sidecar_path(urdf: &Path, text: &str) -> Result<PathBuf, String> {
     Ok(dir.join(&rest[attr..attr + end]))
 }
 
-fn load_sidecar(path: &Path) -> Result<Sidecar, VehicleError> {
-    let text = std::fs::read_to_string(path).map_err(|source| VehicleError::Io {
+/// Reads a vehicle file, naming it in the error.
+fn read(path: &Path) -> Result<String, VehicleError> {
+    std::fs::read_to_string(path).map_err(|source| VehicleError::Io {
         path: path.to_path_buf(),
         source,
-    })?;
+    })
+}
+
+fn load_sidecar(path: &Path) -> Result<Sidecar, VehicleError> {
+    let text = read(path)?;
     let invalid = |element: &str, message: String| VehicleError::Invalid {
         path: path.to_path_buf(),
         element: element.into(),
