@@ -173,9 +173,8 @@ fn tangential_spring_stops_at_the_coulomb_limit() {
     );
 }
 
-/// A sphere resting on a rigid floor settles at the Hertz overlap δ = (3mg/(4E*√R))^{2/3}.
-#[test]
-fn resting_sphere_sits_at_the_hertz_static_overlap() {
+/// One Table 1 sphere touching a rigid floor at z = 0, at rest.
+fn sphere_on_floor() -> DemWorld {
     let mut w = DemWorld::new(DemParams::table1(R).unwrap()).unwrap();
     let law = w
         .surface_law(None, &Interaction::TABLE1_PARTICLE_PARTICLE)
@@ -186,6 +185,13 @@ fn resting_sphere_sits_at_the_hertz_static_overlap() {
     };
     w.add_body(RigidBody::new(V3::ZERO, vec![floor], law));
     w.add_particle(V3::new(0.0, 0.0, R), V3::ZERO, R).unwrap();
+    w
+}
+
+/// A sphere resting on a rigid floor settles at the Hertz overlap δ = (3mg/(4E*√R))^{2/3}.
+#[test]
+fn resting_sphere_sits_at_the_hertz_static_overlap() {
+    let mut w = sphere_on_floor();
     w.run((0.2 / w.dt()) as usize);
     let m = w.particles.mass[0];
     // Rigid floor: E* = E/(1−ν²).
@@ -227,16 +233,7 @@ fn constant_rolling_torque_uses_the_particle_radius() {
 /// at (5/7)·μr·g (Newton–Euler with rolling without slip, I = 2/5·m·R²).
 #[test]
 fn rolling_sphere_decelerates_at_five_sevenths_mu_r_g() {
-    let mut w = DemWorld::new(DemParams::table1(R).unwrap()).unwrap();
-    let law = w
-        .surface_law(None, &Interaction::TABLE1_PARTICLE_PARTICLE)
-        .unwrap();
-    let floor = Shape::Plane {
-        point: V3::ZERO,
-        normal: V3::new(0.0, 0.0, 1.0),
-    };
-    w.add_body(RigidBody::new(V3::ZERO, vec![floor], law));
-    w.add_particle(V3::new(0.0, 0.0, R), V3::ZERO, R).unwrap();
+    let mut w = sphere_on_floor();
     w.run((0.05 / w.dt()) as usize);
     let v0 = 0.5;
     w.particles.vel[0] = V3::new(v0, 0.0, 0.0);

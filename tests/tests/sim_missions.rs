@@ -114,26 +114,18 @@ fn same_mission_twice_gives_identical_results_json() {
     let m = missions::mission::spec::assets_dir().join("drawbar-pull.toml");
     let m = m.to_str().unwrap();
     let (a, b) = (dir.path().join("a"), dir.path().join("b"));
-    cli(&[
-        "uatv",
-        "run",
-        m,
-        "--vehicle",
-        "pre",
-        "--out",
-        a.to_str().unwrap(),
-    ])
-    .unwrap();
-    cli(&[
-        "uatv",
-        "run",
-        m,
-        "--vehicle",
-        "pre",
-        "--out",
-        b.to_str().unwrap(),
-    ])
-    .unwrap();
+    for out in [&a, &b] {
+        cli(&[
+            "uatv",
+            "run",
+            m,
+            "--vehicle",
+            "pre",
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .unwrap();
+    }
     let ja = std::fs::read(a.join("results.json")).unwrap();
     assert_eq!(ja, std::fs::read(b.join("results.json")).unwrap());
     let json: serde_json::Value = serde_json::from_slice(&ja).unwrap();
