@@ -30,6 +30,9 @@ pub enum CliError {
     /// Invalid command-line usage not caught by the parser.
     #[error("{0}")]
     Usage(String),
+    /// A recording (.rrd, .mcap) could not be written; the message names the file.
+    #[error("{0}")]
+    Recording(String),
     /// Plot rendering failed.
     #[error("plot {path}: {message}")]
     Plot {

@@ -8,6 +8,7 @@ pub mod fit;
 pub mod mission;
 pub mod optimize;
 pub mod plot;
+pub mod record;
 pub mod soil_bin;
 pub mod sweep;
 pub mod table2;

@@ -308,7 +308,11 @@ fn evaluate(mode: Mode, soil: &Soil, v: &[f64; 8]) -> Result<Outcome, CliError> 
                 operating_slip: op.slip,
                 fit: None,
             };
-            let (dp, grade) = crate::mission::table6::verify_design(&design, &cal)?;
+            let (dp, grade) = crate::mission::table6::verify_design(
+                &design,
+                &cal,
+                &crate::record::RecordArgs::default(),
+            )?;
             Ok((dp, None, None, grade))
         }
     }

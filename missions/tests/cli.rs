@@ -268,3 +268,73 @@ fn optimize_writes_results_and_a_convergence_plot() {
         serde_json::from_str(&std::fs::read_to_string(out.join("optimize.json")).unwrap()).unwrap();
     assert_eq!(saved["optimum"], v["optimum"]);
 }
+
+/// `uatv run` with no mission is the default job: the beach tow on the post vehicle; it
+/// writes results.json with the stable keys, the time series and the plots, and says where.
+#[test]
+fn run_without_a_mission_is_the_beach_tow_default_job() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("beach");
+    let (ok, stdout, err) = uatv(&["run", "--out", out.to_str().unwrap()]);
+    assert!(ok, "{err}");
+    assert!(stdout.contains("default job") && stdout.contains(out.to_str().unwrap()));
+    let v: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).unwrap()).unwrap();
+    assert_eq!(v["outcome"], "arrived");
+    assert_eq!(v["vehicle"], "uatv-post");
+    for k in ["time_s", "distance_m", "energy_j"] {
+        assert!(v[k].as_f64().unwrap() > 0.0, "{k}");
+    }
+    for k in ["mean", "peak", "steady"] {
+        assert!(v["hitch_tension_n"][k].as_f64().unwrap() > 0.0, "{k}");
+    }
+    for k in ["slip", "sinkage_m"] {
+        assert_eq!(v[k].as_array().unwrap().len(), 4, "{k}");
+    }
+    for f in ["tension-x.png", "speed-x.png", "slip-x.png"] {
+        assert_eq!(&std::fs::read(out.join(f)).unwrap()[1..4], b"PNG", "{f}");
+    }
+    assert!(out.join("timeseries.csv").metadata().unwrap().len() > 0);
+}
+
+/// `uatv compare` side by side (without the capacity sweep): JSON, Markdown, plots.
+#[test]
+fn compare_writes_a_side_by_side_table_and_plots() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("cmp");
+    let (ok, stdout, err) = uatv(&[
+        "compare",
+        "--vehicles",
+        "pre,post",
+        "--no-capacity",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    assert!(
+        stdout.contains("| outcome | arrived | arrived |"),
+        "{stdout}"
+    );
+    let v: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("compare.json")).unwrap()).unwrap();
+    let runs = v["runs"].as_array().unwrap();
+    assert_eq!(runs.len(), 2);
+    assert_eq!(runs[0]["name"], "pre");
+    assert_eq!(runs[1]["name"], "post");
+    assert_eq!(runs[1]["vehicle"], "uatv-post");
+    assert!(v["capacity"].is_null());
+    // Post sinks less into the loose dry sand than pre.
+    let sink = |r: &Value| r["sinkage_m"][0].as_f64().unwrap();
+    assert!(sink(&runs[1]) < sink(&runs[0]));
+    let md = std::fs::read_to_string(out.join("compare.md")).unwrap();
+    assert!(md.contains("hitch tension steady"));
+    for f in ["tension-x.png", "speed-x.png", "slip-x.png"] {
+        assert_eq!(&std::fs::read(out.join(f)).unwrap()[1..4], b"PNG", "{f}");
+    }
+    let drawbar = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../assets/missions/drawbar-pull.toml"
+    );
+    let (ok, _, err) = uatv(&["compare", drawbar]);
+    assert!(!ok && err.contains("beach-tow"), "{err}");
+}

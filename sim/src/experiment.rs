@@ -109,6 +109,22 @@ impl Observer for Window<'_> {
             self.normal += s.tracks.iter().map(|t| t.normal_n).sum::<f64>() / 4.0;
         }
     }
+
+    fn scene_due(&self) -> Option<f64> {
+        self.inner.scene_due()
+    }
+
+    fn record_scene(&mut self, scene: &crate::scene::Scene<'_>) {
+        self.inner.record_scene(scene);
+    }
+
+    fn event(&mut self, time_s: f64, text: &str) {
+        self.inner.event(time_s, text);
+    }
+
+    fn stop_requested(&self) -> Option<String> {
+        self.inner.stop_requested()
+    }
 }
 
 impl<'a> Window<'a> {

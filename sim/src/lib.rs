@@ -8,10 +8,13 @@ pub mod drivetrain;
 pub mod experiment;
 pub mod observer;
 pub mod pipeline;
+pub mod scene;
+pub mod track_soil;
 pub mod water;
 pub mod world;
 
 pub use belt::ContactParams;
 pub use drivetrain::TrackCommand;
-pub use observer::{Discard, Observer, Recorder, Sample};
+pub use observer::{Discard, Observer, Recorder, Sample, Tee};
+pub use scene::Scene;
 pub use world::{Sim, SimConfig, SimError};

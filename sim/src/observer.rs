@@ -1,7 +1,10 @@
 //! What the simulation reports each step, and the sink trait that receives it.
 //!
-//! The physics only calls [`Observer::record`]; recording back-ends (CSV here, Rerun and MCAP
-//! later) implement the trait, so the world does not depend on any of them.
+//! The physics only calls [`Observer`]'s methods; recording back-ends (the in-memory
+//! [`Recorder`] here, Rerun and MCAP in the `recording` crate) implement the trait, so the world
+//! does not depend on any of them.
+
+use crate::scene::Scene;
 
 /// Per-track state in one sample.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -47,10 +50,88 @@ pub struct Sample {
     pub hitch_tension_n: f64,
 }
 
-/// A sink for samples.
+/// Belt speed below which a track's slip is reported as 0 (a stopped belt has no slip), m/s.
+const MIN_SLIP_BELT_SPEED_M_S: f64 = 0.05;
+
+impl Sample {
+    /// Hull velocity along its own forward (x) axis, m/s: on a slope this is the speed along
+    /// the surface, which is what a track's slip compares with its belt speed.
+    pub fn forward_speed_m_s(&self) -> f64 {
+        let (y, p) = (self.yaw_rad, self.pitch_rad);
+        let fwd = [p.cos() * y.cos(), p.cos() * y.sin(), -p.sin()];
+        (0..3).map(|k| fwd[k] * self.velocity_m_s[k]).sum()
+    }
+
+    /// Each track's longitudinal slip i = (u_t − v)/u_t (paper eq 5, with v the hull's
+    /// forward speed and u_t the belt speed); 0 while |u_t| < 0.05 m/s.
+    pub fn slips(&self) -> [f64; 4] {
+        let v = self.forward_speed_m_s();
+        self.tracks.map(|t| {
+            if t.belt_speed_m_s.abs() < MIN_SLIP_BELT_SPEED_M_S {
+                0.0
+            } else {
+                1.0 - v / t.belt_speed_m_s
+            }
+        })
+    }
+}
+
+/// A sink for samples, scenes and mission events.
 pub trait Observer {
     /// Receives the state after a step.
     fn record(&mut self, sample: &Sample);
+
+    /// Simulated time from which this observer wants its next [`Scene`], s; `None` (the
+    /// default) for never, so the world builds no scene for observers that draw nothing.
+    fn scene_due(&self) -> Option<f64> {
+        None
+    }
+
+    /// Receives the geometry after a step once `scene_due` has come.
+    fn record_scene(&mut self, _scene: &Scene<'_>) {}
+
+    /// A mission event (start, grounding, arrival, stall, error) at `time_s`, s.
+    fn event(&mut self, _time_s: f64, _text: &str) {}
+
+    /// Why the run should stop after this step (a user interrupt, say), or `None` to go on;
+    /// the world then ends the run with `SimError::Stopped`, its state valid up to there.
+    fn stop_requested(&self) -> Option<String> {
+        None
+    }
+}
+
+/// Feeds two observers (a mission's own recorder and a file sink, say).
+pub struct Tee<'a>(pub &'a mut dyn Observer, pub &'a mut dyn Observer);
+
+impl Observer for Tee<'_> {
+    fn record(&mut self, sample: &Sample) {
+        self.0.record(sample);
+        self.1.record(sample);
+    }
+
+    fn scene_due(&self) -> Option<f64> {
+        match (self.0.scene_due(), self.1.scene_due()) {
+            (Some(a), Some(b)) => Some(a.min(b)),
+            (a, b) => a.or(b),
+        }
+    }
+
+    fn record_scene(&mut self, scene: &Scene<'_>) {
+        for o in [&mut *self.0, &mut *self.1] {
+            if o.scene_due().is_some_and(|t| scene.time_s >= t) {
+                o.record_scene(scene);
+            }
+        }
+    }
+
+    fn event(&mut self, time_s: f64, text: &str) {
+        self.0.event(time_s, text);
+        self.1.event(time_s, text);
+    }
+
+    fn stop_requested(&self) -> Option<String> {
+        self.0.stop_requested().or_else(|| self.1.stop_requested())
+    }
 }
 
 /// Keeps every `every`-th sample in memory.

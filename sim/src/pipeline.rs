@@ -308,6 +308,46 @@ impl Pipeline {
         })
     }
 
+    /// Builds the chain, unhitched and at rest, laid back from its front end at `front_m`
+    /// (world, m) along the horizontal direction `trailing` with every segment's back end on
+    /// the resting height `rest(x, y)` of the pipe's axis, m (on a beach: ground + radius on
+    /// land, the water level afloat), so a pipe trailing down a beach into the sea starts
+    /// lying on it instead of hanging straight in the air. Each back end solves
+    /// z = rest(x, y) on a circle of the segment's length about its front end (fixed-point
+    /// iteration on the segment's inclination, slopes under 45°); the chain is straight
+    /// where `rest` is level.
+    pub fn build_laid(
+        spec: PipelineSpec,
+        numerics: PipelineNumerics,
+        bodies: &mut RigidBodySet,
+        joints: &mut ImpulseJointSet,
+        front_m: DVec3,
+        trailing: DVec3,
+        rest: &dyn Fn(f64, f64) -> f64,
+    ) -> Result<Self, PipelineError> {
+        spec.validate()?;
+        let h = DVec3::new(trailing.x, trailing.y, 0.0).normalize_or(DVec3::NEG_X);
+        let l = spec.segment_length_m;
+        let mut ends = vec![front_m];
+        for _ in 0..spec.segments {
+            let f = *ends.last().expect("starts with the front");
+            let mut sin = 0.0_f64;
+            for _ in 0..8 {
+                let back = f + h * (l * (1.0 - sin * sin).sqrt());
+                sin = ((rest(back.x, back.y) - f.z) / l).clamp(-0.7, 0.7);
+            }
+            ends.push(f + h * (l * (1.0 - sin * sin).sqrt()) + DVec3::Z * (l * sin));
+        }
+        let mut pipe = Self::build(spec, numerics, bodies, joints, front_m, h)?;
+        for (k, &handle) in pipe.segments.iter().enumerate() {
+            let (a, b) = (ends[k], ends[k + 1]);
+            let rotation = DQuat::from_rotation_arc(DVec3::X, (a - b).normalize()).as_quat();
+            bodies[handle].set_position(Pose::from_parts(v32(0.5 * (a + b)), rotation), true);
+        }
+        pipe.loads = PipelineLoads::default();
+        Ok(pipe)
+    }
+
     /// Hitches the front end to `body` at `point_m` (m, in the body's frame). The spring has
     /// zero rest length, so build the chain with its front end at that point.
     pub fn hitch(&mut self, body: RigidBodyHandle, point_m: [f64; 3]) {

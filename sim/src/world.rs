@@ -23,6 +23,7 @@ use crate::belt::{Belt, ContactParams};
 use crate::drivetrain::{Motor, TrackCommand};
 use crate::observer::{Observer, Sample, TrackSample};
 use crate::pipeline::{Pipeline, PipelineError, PipelineNumerics, PipelineSpec};
+use crate::scene::{BodyPose, Load, Scene, StationForce, TrackScene};
 use crate::water::{BoxHull, Propulsor, Water};
 
 /// Numerical settings.
@@ -78,13 +79,29 @@ pub enum SimError {
         /// What went wrong.
         what: String,
     },
+    /// The observer asked the run to stop (a user interrupt): the state is valid up to here.
+    #[error("run stopped at t = {time_s:.3} s: {reason}")]
+    Stopped {
+        /// Simulated time, s.
+        time_s: f64,
+        /// Why.
+        reason: String,
+    },
 }
 
 /// Speed above which the state is taken as runaway, m/s (the vehicle tops out near 2 m/s).
 const RUNAWAY_SPEED_M_S: f32 = 50.0;
-/// Hull speed along the surface normal taken as a numerical bounce, m/s: on millimetres of
-/// sinkage a 40 kN vehicle cannot move off the surface this fast; an unstable step makes it jump.
-const BOUNCE_SPEED_M_S: f32 = 0.2;
+/// Speed of a track in soil contact along the surface normal under it, beyond the free-fall
+/// speed √(2·g·z) over its sinkage z, taken as a numerical bounce, m/s.
+///
+/// A track that sinks legitimately into softer soil (a step from wet to dry sand, 0.5 → 31 mm)
+/// can at most fall through its sinkage, the soil only slowing it, so it moves along the
+/// normal slower than √(2·g·z); the margin covers the geometric part (a track running at
+/// 1 m/s over a 14° crest moves 0.24 m/s off the surface plane under its centre while it
+/// pitches over). An unstable step pumps energy into the stiff contact and throws the track
+/// off the soil much faster. Tracks out of contact (afloat, airborne) are not checked: there
+/// is no soil to bounce on, and the runaway limits still apply.
+const BOUNCE_SPEED_M_S: f64 = 0.2;
 /// Weight of the newest step in the moving average of normal-load changes (≈ 1/200 steps,
 /// long enough that start-up transients average out and only sustained chatter remains).
 const CHATTER_SMOOTHING: f64 = 0.005;
@@ -108,6 +125,10 @@ struct TrackBody {
     /// Moving average of |ΔN| per step over the track's weight share (chatter), dimensionless.
     chatter: f64,
     contact: Vec<bool>,
+    /// Each station's soil force this step (for recorders).
+    forces: Vec<StationForce>,
+    /// Unit normal of the surface under the track's contact centre this step.
+    up: Vec3,
 }
 
 /// A vehicle on a soil bed.
@@ -125,7 +146,11 @@ pub struct Sim {
     weight_n: f64,
     afloat: Option<Afloat>,
     pipeline: Option<Pipeline>,
+    /// The drawbar rig's carriage, if attached.
+    rig: Option<RigidBodyHandle>,
     sample: Sample,
+    /// Soil models replacing a track's terramechanics (`with_track_soil`), by track index.
+    track_soil: Vec<Option<Box<dyn crate::track_soil::TrackSoil + Send>>>,
 }
 
 /// The hull in water: its buoyant box, the water, and an optional propulsor with its command.
@@ -223,6 +248,8 @@ impl Sim {
                 previous_normal: 0.0,
                 chatter: 0.0,
                 contact: vec![false; config.stations.max(1)],
+                forces: vec![StationForce::default(); config.stations.max(1)],
+                up: Vec3::Z,
             });
         }
         Self {
@@ -237,8 +264,25 @@ impl Sim {
             weight_n: vehicle.mass_kg() * terrain::GRAVITY,
             afloat: None,
             pipeline: None,
+            rig: None,
             sample: Sample::default(),
+            track_soil: Vec::new(),
         }
+    }
+
+    /// Replaces track `index`'s terramechanics (vehicle order) with `soil`: each step the
+    /// soil gets the module's state and its load goes to the module and the belt motor
+    /// (`crate::track_soil`). The bed under that track is not marked.
+    pub fn with_track_soil(
+        mut self,
+        index: usize,
+        soil: Box<dyn crate::track_soil::TrackSoil + Send>,
+    ) -> Self {
+        if self.track_soil.len() <= index {
+            self.track_soil.resize_with(index + 1, || None);
+        }
+        self.track_soil[index] = Some(soil);
+        self
     }
 
     /// Puts the hull in `water`: each step the box `hull` (centred on the hull body's origin,
@@ -271,8 +315,10 @@ impl Sim {
         }
     }
 
-    /// Builds a towed pipeline straight back (−x of the hull) from `hitch_m` (m, hull frame)
-    /// and hitches its front end there.
+    /// Builds a towed pipeline back (−x of the hull, horizontally) from `hitch_m` (m, hull
+    /// frame), laid on the bed (its axis a radius above the surface) or, where there is water
+    /// over it, at the water level ([`Pipeline::build_laid`]), and hitches its front end there.
+    /// Call after [`Sim::with_water`] so the pipe is laid afloat where it floats.
     pub fn with_pipeline(
         mut self,
         spec: PipelineSpec,
@@ -282,13 +328,20 @@ impl Sim {
         let pose = *self.world.bodies[self.hull].position();
         let front = pose.transform_point(Vec3::from(hitch_m.map(|v| v as f32)));
         let trailing = pose.rotation * Vec3::NEG_X;
-        let mut pipeline = Pipeline::build(
+        let r = 0.5 * spec.outer_diameter_m;
+        let level = self
+            .afloat
+            .as_ref()
+            .map_or(f64::NEG_INFINITY, |a| a.water.level_m);
+        let bed = &self.bed;
+        let mut pipeline = Pipeline::build_laid(
             spec,
             numerics,
             &mut self.world.bodies,
             &mut self.world.impulse_joints,
             front.as_dvec3(),
             trailing.as_dvec3(),
+            &|x, y| (bed.surface(x, y).0 + r).max(level),
         )?;
         pipeline.hitch(self.hull, hitch_m);
         self.pipeline = Some(pipeline);
@@ -343,6 +396,7 @@ impl Sim {
             .local_anchor1(hitch_local)
             .local_anchor2(Vec3::ZERO);
         self.world.insert_impulse_joint(self.hull, carriage, joint);
+        self.rig = Some(carriage);
         // Start the vehicle at the carriage speed so the run begins near steady state.
         for h in std::iter::once(self.hull).chain(self.tracks.iter().map(|t| t.handle)) {
             self.world.bodies[h].set_linvel(Vec3::new(speed_m_s as f32, 0.0, 0.0), true);
@@ -374,8 +428,20 @@ impl Sim {
         let dt = self.config.dt_s;
         let contact = self.config.contact;
         let mut total_x = 0.0;
-        for t in &mut self.tracks {
-            let (f, tq, fx) = terramechanics(t, &mut self.bed, &self.world.bodies, &contact, dt);
+        for (k, t) in self.tracks.iter_mut().enumerate() {
+            let (f, tq, fx) = match self.track_soil.get_mut(k).and_then(Option::as_mut) {
+                Some(soil) => crate::track_soil::step_override(
+                    soil.as_mut(),
+                    &self.world.bodies[t.handle],
+                    &mut t.motor,
+                    t.command,
+                    t.belt.geometry(),
+                    t.belt_depth,
+                    &mut t.sample,
+                    dt,
+                ),
+                None => terramechanics(t, &mut self.bed, &self.world.bodies, &contact, dt),
+            };
             total_x += fx;
             let change = (t.sample.normal_n - t.previous_normal).abs() / self.track_weight_n;
             t.chatter += CHATTER_SMOOTHING * (change - t.chatter);
@@ -393,7 +459,54 @@ impl Sim {
         self.check()?;
         self.fill_sample(total_x);
         observer.record(&self.sample);
+        if observer.scene_due().is_some_and(|t| self.time_s >= t) {
+            observer.record_scene(&self.scene());
+        }
+        if let Some(reason) = observer.stop_requested() {
+            return Err(SimError::Stopped {
+                time_s: self.time_s,
+                reason,
+            });
+        }
         Ok(())
+    }
+
+    /// The geometry of this instant (what recorders draw).
+    pub fn scene(&self) -> Scene<'_> {
+        let pose = |h: RigidBodyHandle| {
+            let p = self.world.bodies[h].position();
+            let q = p.rotation;
+            BodyPose {
+                translation_m: v64(p.translation),
+                rotation_xyzw: [q.x, q.y, q.z, q.w].map(f64::from),
+            }
+        };
+        let load = match (&self.pipeline, self.rig) {
+            (Some(p), _) => Load::Pipeline {
+                segments: p.segments().iter().map(|&h| pose(h)).collect(),
+                radius_m: 0.5 * p.spec().outer_diameter_m,
+                segment_length_m: p.spec().segment_length_m,
+            },
+            (None, Some(h)) => Load::Rig {
+                hitch_m: pose(h).translation_m,
+            },
+            (None, None) => Load::None,
+        };
+        Scene {
+            time_s: self.time_s,
+            hull: pose(self.hull),
+            tracks: self
+                .tracks
+                .iter()
+                .map(|t| TrackScene {
+                    pose: pose(t.handle),
+                    stations: &t.forces,
+                })
+                .collect(),
+            load,
+            bed: &self.bed,
+            water_level_m: self.afloat.as_ref().map(|a| a.water.level_m),
+        }
     }
 
     /// Water and pipeline loads on the hull for this step (nothing without either, so a dry
@@ -460,6 +573,9 @@ impl Sim {
         Ok(())
     }
 
+    /// Divergence checks after a step: non-finite state, runaway speed or spin of any body, a
+    /// track in soil contact bouncing along the surface normal faster than falling through its
+    /// sinkage allows ([`BOUNCE_SPEED_M_S`]), sustained load chatter ([`CHATTER_LIMIT`]).
     fn check(&self) -> Result<(), SimError> {
         for (name, h) in std::iter::once(("hull", self.hull))
             .chain(self.tracks.iter().map(|t| ("track", t.handle)))
@@ -474,21 +590,31 @@ impl Sim {
                 return Err(bad("state is not finite"));
             }
             let (v, w) = (rb.linvel(), rb.angvel().length());
-            // Speed normal to the surface: on a shaped bed, climbing it is not a bounce.
-            let at = rb.translation();
-            let (_, [gx, gy]) = self.bed.surface(f64::from(at.x), f64::from(at.y));
-            let v_normal = v.z - v.x * gx as f32 - v.y * gy as f32;
-            if v.length() > RUNAWAY_SPEED_M_S
-                || w > RUNAWAY_SPIN_RAD_S
-                || v_normal.abs() > BOUNCE_SPEED_M_S
-            {
+            if v.length() > RUNAWAY_SPEED_M_S || w > RUNAWAY_SPIN_RAD_S {
                 return Err(bad(&format!(
-                    "runs away (speed {:.2} m/s, vertical {:.2} m/s, spin {:.2} rad/s); \
+                    "runs away (speed {:.2} m/s, spin {:.2} rad/s); \
                      is the step too large for the soil stiffness?",
                     v.length(),
-                    v_normal,
                     w
                 )));
+            }
+        }
+        for (k, t) in self.tracks.iter().enumerate() {
+            if t.sample.normal_n <= 0.0 {
+                continue;
+            }
+            let v_normal = f64::from(self.world.bodies[t.handle].linvel().dot(t.up));
+            let fall = (2.0 * terrain::GRAVITY * t.sample.sinkage_m.max(0.0)).sqrt();
+            if v_normal.abs() > BOUNCE_SPEED_M_S + fall {
+                return Err(SimError::Diverged {
+                    time_s: self.time_s,
+                    what: format!(
+                        "track {k} runs away: it bounces at {v_normal:.2} m/s along the surface \
+                         normal, beyond {BOUNCE_SPEED_M_S} m/s + the free-fall speed {fall:.2} m/s \
+                         over its {:.1} mm sinkage; is the step too large for the soil stiffness?",
+                        t.sample.sinkage_m * 1e3
+                    ),
+                });
             }
         }
         for (k, t) in self.tracks.iter().enumerate() {
@@ -542,6 +668,7 @@ fn terramechanics(
     let centre = pose.transform_point(Vec3::new(0.0, 0.0, -t.belt_depth));
     let (_, [gx, gy]) = bed.surface(f64::from(centre.x), f64::from(centre.y));
     let up = Vec3::new(-gx as f32, -gy as f32, 1.0).normalize();
+    t.up = up;
     let ex = (along - up * along.dot(up)).normalize_or(Vec3::X);
     let ey = up.cross(ex);
     let belt_speed = t.motor.belt_speed();
@@ -572,6 +699,10 @@ fn terramechanics(
     for k in 0..n {
         let (p, v) = points[k];
         let (z, c) = pressures[k];
+        t.forces[k] = StationForce {
+            point_m: v64(p),
+            force_n: [0.0; 3],
+        };
         if c.pressure_pa <= 0.0 {
             continue;
         }
@@ -579,7 +710,9 @@ fn terramechanics(
         let f = t.belt.station_force(k, soil, c.pressure_pa);
         let damping = -params.normal_damping_s * c.stiffness_pa_m * b * ds * f64::from(v.dot(up));
         let fz = (f.normal + damping).max(0.0);
-        apply(ex * f.x as f32 + ey * f.y as f32 + up * fz as f32, p);
+        let station = ex * f.x as f32 + ey * f.y as f32 + up * fz as f32;
+        t.forces[k].force_n = v64(station);
+        apply(station, p);
         normal += f.normal;
         belt_x += f.x;
         sinkage_sum += z;

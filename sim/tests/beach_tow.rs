@@ -151,3 +151,66 @@ fn propulsor_drives_the_floating_vehicle_to_thrust_equals_drag() {
     assert!((u / expected - 1.0).abs() < 0.02);
     assert!(sim.sample().thrust_n > 0.0);
 }
+
+/// Driving from the calibrated (wet) sand onto Wong's dry sand across a graded edge
+/// (`Heightfield::with_transition`): no divergence is flagged while the tracks sink 30 mm
+/// deeper, and on the dry sand they sink what Bekker's eq 1 gives for the load each carries.
+#[test]
+fn crossing_from_wet_into_dry_sand_sinks_as_bekker_on_each_side() {
+    let wet = Soil::preset("beach-sand").unwrap();
+    let dry = Soil::preset("dry-sand").unwrap();
+    let vehicle = vehicle_models::urdf::resolve("post").unwrap();
+    let s = Setup::new(vehicle, wet.clone(), GROUSER_BASE_M, SimConfig::default()).unwrap();
+    let bed = s
+        .bed(20.0)
+        .with_zone(terrain::heightfield::Zone {
+            min: [5.0, f64::NEG_INFINITY],
+            max: [f64::INFINITY, f64::INFINITY],
+            soil: dry.clone(),
+        })
+        .with_transition(2.0);
+    let mut sim = Sim::new(&s.vehicle, s.geometry, bed, 0.0, [0.0, 0.0], s.config);
+    sim.settle(0.5, 0.25).unwrap();
+    sim.command([TrackCommand::Speed(1.0); 4]);
+    let mut rec = Recorder::new(10);
+    sim.run(14.0, &mut rec)
+        .expect("a legitimate sinkage is not a divergence");
+    let g = s.geometry;
+    // Bekker's sinkage (eq 1) under the ground pressure N/(bL) of the load N each track carries.
+    let bekker = |soil: &Soil, n: f64| {
+        terrain::bekker::sinkage(soil, g.width_m, terrain::track::ground_pressure(&g, n))
+    };
+    let mean = |from: f64, to: f64, soil: &Soil| {
+        let v: Vec<(f64, f64)> = rec
+            .samples
+            .iter()
+            .filter(|x| x.position_m[0] > from && x.position_m[0] < to)
+            .flat_map(|x| {
+                x.tracks
+                    .iter()
+                    .map(|t| (t.sinkage_m, bekker(soil, t.normal_n)))
+            })
+            .collect();
+        let n = v.len() as f64;
+        (
+            v.iter().map(|p| p.0).sum::<f64>() / n,
+            v.iter().map(|p| p.1).sum::<f64>() / n,
+        )
+    };
+    let (wet_sim, wet_bekker) = mean(0.5, 2.5, &wet);
+    let (dry_sim, dry_bekker) = mean(8.0, 12.0, &dry);
+    println!(
+        "sinkage wet {:.3} mm (Bekker {:.3}), dry {:.2} mm (Bekker {:.2}); at W/4: {:.3}, {:.2} mm",
+        wet_sim * 1e3,
+        wet_bekker * 1e3,
+        dry_sim * 1e3,
+        dry_bekker * 1e3,
+        bekker(&wet, s.track_weight_n()) * 1e3,
+        bekker(&dry, s.track_weight_n()) * 1e3
+    );
+    // On the loose sand, the point of the graded edge, the belts sink as Bekker's law says.
+    // (On the stiff calibrated sand the free-running belt's mean sinkage over its touching
+    // stations reads about 15 % above Bekker's 0.46 mm: not asserted here, see the report.)
+    assert!((dry_sim / dry_bekker - 1.0).abs() < 0.05);
+    assert!(wet_sim < dry_sim / 30.0);
+}

@@ -397,3 +397,38 @@ fn bad_specs_name_the_field_and_range() {
         "pipeline segment_length_m = 60 is outside the allowed range [0.1, 50] m"
     );
 }
+
+/// A pipe laid back down a 10° ramp rests on it: every segment end sits at the resting height
+/// (ground + radius) and the chain keeps its segment length.
+#[test]
+fn a_laid_pipe_follows_the_ground() {
+    let mut w = world();
+    let spec = PipelineSpec {
+        segments: 8,
+        segment_length_m: 1.5,
+        ..PipelineSpec::default()
+    };
+    let r = 0.5 * spec.outer_diameter_m;
+    let slope = 10f64.to_radians().tan();
+    // Ground falls toward −x below x = 0 (a beach face seen from the top).
+    let ground = move |x: f64, _y: f64| if x < 0.0 { x * slope } else { 0.0 };
+    let pipe = Pipeline::build_laid(
+        spec,
+        PipelineNumerics::default(),
+        &mut w.bodies,
+        &mut w.impulse_joints,
+        DVec3::new(2.0, 0.0, r),
+        DVec3::NEG_X,
+        &|x, y| ground(x, y) + r,
+    )
+    .unwrap();
+    for &h in pipe.segments() {
+        let p = w.bodies[h].position();
+        let axis = (p.rotation * Vec3::X).as_dvec3();
+        let c = p.translation.as_dvec3();
+        let back = c - axis * 0.75;
+        let front = c + axis * 0.75;
+        assert!((back.z - (ground(back.x, 0.0) + r)).abs() < 1e-4, "{back}");
+        assert!((front - back).length() - 1.5 < 1e-5);
+    }
+}

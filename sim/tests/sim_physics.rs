@@ -184,7 +184,10 @@ fn a_too_large_step_is_caught_as_divergence() {
     s.config.dt_s = 0.006;
     let err =
         sim::experiment::drawbar_point(&s, 0.2, 1.0, 2.0, 1.0, &mut sim::Discard).unwrap_err();
-    let SimError::Diverged { time_s, what } = &err;
+    println!("{err}");
+    let SimError::Diverged { time_s, what } = &err else {
+        panic!("expected divergence, got {err}");
+    };
     assert!(*time_s > 0.0 && *time_s < 5.0, "{err}");
     assert!(
         what.contains("runs away") || what.contains("chatters") || what.contains("not finite"),

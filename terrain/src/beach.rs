@@ -50,6 +50,19 @@ pub struct BeachSpec {
     /// Optional along-shore undulation.
     #[serde(default)]
     pub undulation: Option<Undulation>,
+    /// Half-length over which each interior profile vertex is rounded, m (default 0: sharp
+    /// kinks). Within |x − x_k| < h of vertex k the two straight segments are replaced by the
+    /// parabola tangent to both at x_k ∓ h (a quadratic blend, slope continuous), so the
+    /// surface has no kink: a dune toe or crest is a curve of radius ≈ 2h/Δs (Δs the change of
+    /// slope), as a real one is, and a rigid track belt rolls over it instead of rocking on a
+    /// kink. Must be under half the shortest profile segment.
+    #[serde(default)]
+    pub rounding_m: f64,
+    /// Width of the band over which the pressure–sinkage law grades from one zone's soil to
+    /// the next, centred on each zone edge, m (default 0: sharp edges; see
+    /// `Heightfield::with_transition` for the assumption).
+    #[serde(default)]
+    pub transition_m: f64,
 }
 
 /// A validated beach with its soils loaded.
@@ -116,6 +129,33 @@ impl Beach {
                     w[1].from_x_m
                 )));
             }
+        }
+        let narrowest = spec
+            .zones
+            .windows(2)
+            .skip(1)
+            .map(|w| w[1].from_x_m - w[0].from_x_m)
+            .fold(f64::INFINITY, f64::min);
+        if !(spec.transition_m >= 0.0 && spec.transition_m <= narrowest.min(10.0)) {
+            return Err(bad(format!(
+                "field `transition_m` = {}: allowed 0 ..= {} m (at most 10 m and no wider than \
+                 the narrowest inner zone)",
+                spec.transition_m,
+                narrowest.min(10.0)
+            )));
+        }
+        let shortest = spec
+            .profile
+            .windows(2)
+            .map(|w| w[1][0] - w[0][0])
+            .fold(f64::INFINITY, f64::min);
+        if !(spec.rounding_m >= 0.0 && spec.rounding_m < 0.5 * shortest) {
+            return Err(bad(format!(
+                "field `rounding_m` = {}: allowed 0 <= rounding_m < {} m (half the shortest \
+                 profile segment)",
+                spec.rounding_m,
+                0.5 * shortest
+            )));
         }
         if let Some(u) = spec.undulation
             && !(u.amplitude_m >= 0.0
@@ -184,8 +224,31 @@ impl Beach {
         (p[0][0], p[p.len() - 1][0])
     }
 
-    /// Profile elevation at cross-shore position `x`, m, without undulation.
+    /// Profile elevation at cross-shore position `x`, m, without undulation, with the
+    /// vertices rounded over `rounding_m` (see [`BeachSpec::rounding_m`]).
     pub fn profile_height(&self, x: f64) -> f64 {
+        let h = self.spec.rounding_m;
+        let p = &self.spec.profile;
+        if h > 0.0 {
+            // Interior vertex within h of x (at most one: h is under half a segment).
+            let k = p.partition_point(|q| q[0] <= x);
+            for v in [k.saturating_sub(1), k] {
+                if v == 0 || v + 1 >= p.len() || (x - p[v][0]).abs() >= h {
+                    continue;
+                }
+                let s1 = (p[v][1] - p[v - 1][1]) / (p[v][0] - p[v - 1][0]);
+                let s2 = (p[v + 1][1] - p[v][1]) / (p[v + 1][0] - p[v][0]);
+                let u = x - p[v][0] + h;
+                // Line 1 through the vertex plus the parabola that turns its slope into s2
+                // over 2h: z = z_v + s1·(x − x_v) + (s2 − s1)·u²/(4h).
+                return p[v][1] + s1 * (x - p[v][0]) + (s2 - s1) * u * u / (4.0 * h);
+            }
+        }
+        self.sharp_profile_height(x)
+    }
+
+    /// Profile elevation at `x` between the straight segments (vertices not rounded), m.
+    fn sharp_profile_height(&self, x: f64) -> f64 {
         let p = &self.spec.profile;
         let k = p.partition_point(|q| q[0] <= x);
         match k {

@@ -14,6 +14,19 @@
 //! Assumption: the unloading stiffness k_u is a single value per zone (Wong's k_u = k₀ + A_u·z_u
 //! with A_u = 0); no measured k_u for the calibrated beach sand exists, so the default
 //! [`DEFAULT_UNLOADING_RATIO`] is a stated assumption, not a fit.
+//!
+//! Zone edges: by default a zone's soil starts sharply at its edge. A bed may instead grade the
+//! pressure–sinkage law across every x edge over a band of width w ([`Heightfield::with_transition`]):
+//! within |x − x_edge| < w/2 the Bekker modulus k = kc/b + kφ is interpolated geometrically
+//! and the exponent n linearly, ln k = (1 − s)·ln k_A + s·ln k_B, n = (1 − s)·n_A + s·n_B with
+//! s = (x − x_edge + w/2)/w. This is a modelling assumption (no source measures the grading): a
+//! real beach grades from saturated to dry sand as the moisture content falls over metres,
+//! and a sharp edge between a sand sinking 0.5 mm and one sinking 30 mm under the same track
+//! makes a station's contact stiffness jump 30-fold within one step. The log-linear blend
+//! makes ln z (the sinkage at a given pressure) vary smoothly across the band, where a linear
+//! blend of pressures would leave the stiff soil in charge until the far end of the band.
+//! Shear strength, grouser thrust and the motion resistances keep the soil of the zone the
+//! point is in ([`Heightfield::soil_at`]): they carry no contact stiffness.
 
 use crate::bekker;
 use crate::soil::Soil;
@@ -72,6 +85,23 @@ pub struct Heightfield {
     unloading_ratio: f64,
     step: u64,
     in_pass: Vec<usize>,
+    /// Count of steps that deepened some cell's plastic sinkage (recorders redraw on change).
+    revision: u64,
+    /// Width of the band graded across each zone's x edges, m (0: sharp edges).
+    transition_m: f64,
+}
+
+/// Layout of a bed's cell grid.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Grid {
+    /// Lower corner (x, y), m.
+    pub origin_m: [f64; 2],
+    /// Cell size (along x, along y), m.
+    pub cell_m: [f64; 2],
+    /// Cells along x.
+    pub nx: usize,
+    /// Cells along y.
+    pub ny: usize,
 }
 
 impl Heightfield {
@@ -98,7 +128,21 @@ impl Heightfield {
             unloading_ratio: DEFAULT_UNLOADING_RATIO,
             step: 1,
             in_pass: Vec::new(),
+            revision: 0,
+            transition_m: 0.0,
         }
+    }
+
+    /// Grades the pressure–sinkage law across each zone's x edges over a band `width_m` wide,
+    /// m (see the module notes; 0 keeps sharp edges). Zones should be wider than the band.
+    pub fn with_transition(mut self, width_m: f64) -> Self {
+        self.transition_m = width_m.max(0.0);
+        self
+    }
+
+    /// Width of the graded band at zone edges, m.
+    pub fn transition(&self) -> f64 {
+        self.transition_m
     }
 
     /// Adds a soil zone; later zones take precedence where zones overlap.
@@ -130,7 +174,8 @@ impl Heightfield {
     }
 
     /// A bed over `beach`: cells of `cell_m` from the beach's first to last profile x and across
-    /// its width, surface from the profile (with undulation), one zone per beach zone.
+    /// its width, surface from the profile (with undulation), one zone per beach zone, graded
+    /// across the zone edges over the beach's `transition_m`.
     pub fn from_beach(beach: &crate::beach::Beach, cell_m: f64) -> Self {
         let (x0, x1) = beach.x_range();
         let w = beach.spec().width_m;
@@ -145,7 +190,8 @@ impl Heightfield {
             beach.water_level(),
             beach.soils()[0].clone(),
         )
-        .with_surface(|x, y| beach.height(x, y));
+        .with_surface(|x, y| beach.height(x, y))
+        .with_transition(beach.spec().transition_m);
         for (k, z) in zones.iter().enumerate() {
             let end = zones.get(k + 1).map_or(f64::INFINITY, |n| n.from_x_m);
             bed = bed.with_zone(Zone {
@@ -155,6 +201,28 @@ impl Heightfield {
             });
         }
         bed
+    }
+
+    /// The cell grid's layout.
+    pub fn grid(&self) -> Grid {
+        Grid {
+            origin_m: self.origin,
+            cell_m: self.cell_m,
+            nx: self.nx,
+            ny: self.ny,
+        }
+    }
+
+    /// Index of the zone whose soil applies at (x, y), m, in the order added; `None` on the base soil.
+    pub fn zone_index(&self, x: f64, y: f64) -> Option<usize> {
+        self.zones
+            .iter()
+            .rposition(|z| x >= z.min[0] && x < z.max[0] && y >= z.min[1] && y < z.max[1])
+    }
+
+    /// Changes when a pass deepens the bed anywhere (a count of such steps).
+    pub fn revision(&self) -> u64 {
+        self.revision
     }
 
     /// Height of the undisturbed level surface, m (the bed's reference height when shaped).
@@ -193,11 +261,35 @@ impl Heightfield {
 
     /// The soil at (x, y), m.
     pub fn soil_at(&self, x: f64, y: f64) -> &Soil {
-        self.zones
-            .iter()
-            .rev()
-            .find(|z| x >= z.min[0] && x < z.max[0] && y >= z.min[1] && y < z.max[1])
-            .map_or(&self.base, |z| &z.soil)
+        self.zone_index(x, y)
+            .map_or(&self.base, |k| &self.zones[k].soil)
+    }
+
+    /// Bekker's modulus k = kc/b + kφ (N/m^(n+2)) and exponent n at (x, y) under a plate of
+    /// width `width_m`, m: the soil's own, or graded across a zone edge (module notes).
+    pub fn bekker_law(&self, x: f64, y: f64, width_m: f64) -> (f64, f64) {
+        let own = |soil: &Soil| (bekker::stiffness(soil, width_m), soil.n());
+        let h = 0.5 * self.transition_m;
+        if h <= 0.0 {
+            return own(self.soil_at(x, y));
+        }
+        let (a, b) = (self.zone_index(x - h, y), self.zone_index(x + h, y));
+        if a == b {
+            return own(self.soil_at(x, y));
+        }
+        // The edge between the two: where zone b starts, or else where zone a ends.
+        let edge = b
+            .map(|k| self.zones[k].min[0])
+            .filter(|&e| e > x - h && e <= x + h)
+            .or_else(|| a.map(|k| self.zones[k].max[0]))
+            .unwrap_or(x);
+        let s = ((x + h - edge) / (2.0 * h)).clamp(0.0, 1.0);
+        let soil = |k: Option<usize>| k.map_or(&self.base, |k| &self.zones[k].soil);
+        let ((ka, na), (kb, nb)) = (own(soil(a)), own(soil(b)));
+        (
+            ((1.0 - s) * ka.ln() + s * kb.ln()).exp(),
+            (1.0 - s) * na + s * nb,
+        )
     }
 
     fn index(&self, x: f64, y: f64) -> Option<usize> {
@@ -221,21 +313,22 @@ impl Heightfield {
     /// Pressure under a plate of width `width_m` whose bottom is at sinkage `sinkage_m` (measured
     /// along the surface normal) below the original surface at (x, y), without changing the bed, Pa.
     pub fn pressure(&self, x: f64, y: f64, width_m: f64, sinkage_m: f64) -> Contact {
-        let soil = self.soil_at(x, y);
+        let (k, n) = self.bekker_law(x, y, width_m);
+        let law = |z: f64| k * z.max(0.0).powf(n);
         let zu = self.max_sinkage(x, y);
         if sinkage_m >= zu {
-            let p = bekker::pressure(soil, width_m, sinkage_m);
+            let p = law(sinkage_m);
             return Contact {
                 pressure_pa: p,
                 virgin: sinkage_m > zu,
                 stiffness_pa_m: if sinkage_m > 0.0 {
-                    soil.n() * p / sinkage_m
+                    n * p / sinkage_m
                 } else {
                     0.0
                 },
             };
         }
-        let pu = bekker::pressure(soil, width_m, zu);
+        let pu = law(zu);
         let ku = self.unloading_ratio * pu / zu;
         let p = pu - ku * (zu - sinkage_m);
         Contact {
@@ -279,16 +372,19 @@ impl Heightfield {
     pub fn end_step(&mut self) {
         let step = self.step;
         let cells = &mut self.cells;
+        let mut deepened = false;
         self.in_pass.retain(|&k| {
             let c = &mut cells[k];
             if c.touched == step {
                 return true;
             }
+            deepened |= c.pending_m > c.max_sinkage_m;
             c.max_sinkage_m = c.max_sinkage_m.max(c.pending_m);
             c.pending_m = 0.0;
             c.touched = 0;
             false
         });
+        self.revision += u64::from(deepened);
         self.step += 1;
     }
 }

@@ -86,7 +86,7 @@ fn simulated_gradability_within_one_degree_of_the_model() {
 #[test]
 fn table6_from_the_simulation_reproduces_the_model_and_the_paper_deltas() {
     let cal = Calibration::builtin().unwrap();
-    let sim = table6::simulated(&cal).unwrap();
+    let sim = table6::simulated(&cal, &Default::default()).unwrap();
     let model = missions::table6::model(&cal).unwrap();
     let pairs = [
         (sim.drawbar_pull_n.pre, model.drawbar_pull_n.pre),
@@ -175,9 +175,14 @@ fn a_diverging_run_stops_with_a_clear_error_and_keeps_partial_results() {
 }
 
 #[test]
-fn run_without_a_mission_says_so() {
-    let err = cli(&["uatv", "run"]).unwrap_err().to_string();
-    assert!(err.contains("needs a mission file"), "{err}");
+fn run_without_a_mission_runs_the_default_beach_tow() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("default");
+    cli(&["uatv", "run", "--out", out.to_str().unwrap()]).unwrap();
+    let json: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("results.json")).unwrap()).unwrap();
+    assert_eq!(json["mission"], "beach-tow");
+    assert_eq!(json["outcome"], "arrived");
 }
 
 fn mission_error(text: &str) -> String {

@@ -44,6 +44,44 @@ pub struct Inertial {
     pub inertia_kg_m2: [f64; 3],
 }
 
+/// A link's visual geometry as a box in the link frame (what recorders draw).
+///
+/// URDF `<box>` is taken as is; `<cylinder>`, `<capsule>` and `<sphere>` become their bounding
+/// boxes (a cylinder's axis is the link's z, per the URDF spec); `<mesh>` files are not read.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VisualBox {
+    /// Box centre in the link frame, m.
+    pub origin_m: [f64; 3],
+    /// Box orientation as roll, pitch, yaw about fixed x, y, z (URDF convention), rad.
+    pub rpy_rad: [f64; 3],
+    /// Full edge lengths (x, y, z), m.
+    pub size_m: [f64; 3],
+}
+
+fn visual_boxes(link: &urdf_rs::Link) -> Vec<VisualBox> {
+    link.visual
+        .iter()
+        .filter_map(|v| {
+            let size_m = match &v.geometry {
+                urdf_rs::Geometry::Box { size } => **size,
+                urdf_rs::Geometry::Cylinder { radius, length } => {
+                    [2.0 * radius, 2.0 * radius, *length]
+                }
+                urdf_rs::Geometry::Capsule { radius, length } => {
+                    [2.0 * radius, 2.0 * radius, length + 2.0 * radius]
+                }
+                urdf_rs::Geometry::Sphere { radius } => [2.0 * radius; 3],
+                urdf_rs::Geometry::Mesh { .. } => return None,
+            };
+            Some(VisualBox {
+                origin_m: *v.origin.xyz,
+                rpy_rad: *v.origin.rpy,
+                size_m,
+            })
+        })
+        .collect()
+}
+
 /// Which side of the hull a track runs on.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Side {
@@ -66,6 +104,8 @@ pub struct TrackModule {
     pub pitch_limits_rad: (f64, f64),
     /// Mass properties in the module frame (origin at the pivot).
     pub inertial: Inertial,
+    /// Visual geometry in the module frame.
+    pub visuals: Vec<VisualBox>,
 }
 
 /// A loaded vehicle: hull, four track modules and the sidecar data.
@@ -77,6 +117,8 @@ pub struct Vehicle {
     pub path: PathBuf,
     /// Hull mass properties in the hull frame.
     pub hull: Inertial,
+    /// Hull visual geometry in the hull frame.
+    pub hull_visuals: Vec<VisualBox>,
     /// The track modules, in URDF order.
     pub tracks: Vec<TrackModule>,
     /// Track, grouser and drivetrain data.
@@ -167,6 +209,7 @@ impl Vehicle {
                 pitch_limits_rad: (lo, hi),
                 inertial: inertial(&link.name, &link.inertial)
                     .map_err(|m| invalid(&link_el(&link.name), m))?,
+                visuals: visual_boxes(link),
             });
         }
         if tracks.len() != 4 || tracks.iter().filter(|t| t.side == Side::Left).count() != 2 {
@@ -184,6 +227,7 @@ impl Vehicle {
             name: robot.name,
             path: path.to_path_buf(),
             hull: hull_inertial,
+            hull_visuals: visual_boxes(hull),
             tracks,
             sidecar,
         })

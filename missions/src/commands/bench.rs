@@ -11,7 +11,7 @@ use crate::mission::{bench, table6};
 pub struct BenchArgs {
     #[command(flatten)]
     soil: SoilArgs,
-    /// Print JSON `{"rtf": {"drawbar-pull": x, "grade-climb": x}, ...}`.
+    /// Print JSON `{"rtf": {"drawbar-pull": x, "grade-climb": x, "beach-tow": x}, ...}`.
     #[arg(long)]
     json: bool,
 }
@@ -20,7 +20,8 @@ pub struct BenchArgs {
 pub fn run(args: &BenchArgs) -> Result<(), CliError> {
     let cal = args.soil.resolve()?;
     let (drawbar, grade) = table6::shipped()?;
-    let b = bench::run(&drawbar, &grade, &cal)?;
+    let beach = crate::mission::spec::default_beach_tow()?;
+    let b = bench::run(&drawbar, &grade, &beach, &cal)?;
     if args.json {
         return print_json(&b);
     }
@@ -30,6 +31,16 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
     );
     for (k, v) in &b.rtf {
         println!("  {k:<14} {v:>8.0}×");
+    }
+    for (k, v) in &b.rtf_recording {
+        let off = b.rtf.get(k).copied().unwrap_or(f64::NAN);
+        println!(
+            "  {k:<14} {v:>8.0}× with .rrd and .mcap on ({:.0} % of headless)",
+            100.0 * v / off
+        );
+    }
+    for (k, v) in &b.recording_bytes_per_sim_minute {
+        println!("  .{k} size: {:.1} MB per simulated minute", v / 1e6);
     }
     println!("  drawbar-pull step: {:.1} µs", b.step_us);
     println!("  drawbar-pull against stations per track:");

@@ -10,6 +10,7 @@ use crate::error::CliError;
 
 pub mod bench;
 pub mod calibrate;
+pub mod compare;
 pub mod dp_curve;
 pub mod model;
 pub mod optimize;
@@ -50,6 +51,8 @@ pub enum Command {
     Run(run::RunArgs),
     /// Real-time factor of the simulated missions on this machine.
     Bench(bench::BenchArgs),
+    /// Vehicles side by side on a beach-tow mission, and their towing capacities.
+    Compare(compare::CompareArgs),
 }
 
 /// Runs one parsed command line.
@@ -65,6 +68,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::SoilBin(a) => crate::soil_bin::run(&a),
         Command::Run(a) => run::run(&a),
         Command::Bench(a) => bench::run(&a),
+        Command::Compare(a) => compare::run(&a),
     }
 }
 

@@ -57,6 +57,9 @@ pub struct OptimizeArgs {
     /// grade-climb missions and report sim against model.
     #[arg(long)]
     verify: bool,
+    /// Recordings of the `--verify` runs (`FILE.<design>-<mission>.rrd`).
+    #[command(flatten)]
+    record: crate::record::RecordArgs,
     /// Print the results JSON.
     #[arg(long)]
     json: bool,
@@ -88,6 +91,7 @@ fn verify(
     problem: &TrackProblem,
     name: &'static str,
     x: &Design,
+    record: &crate::record::RecordArgs,
 ) -> Result<Verification, CliError> {
     let design = vehicle_models::TrackDesign {
         name,
@@ -98,7 +102,7 @@ fn verify(
         v_angle_deg: x[4],
     };
     let cal = &problem.calibration;
-    let (sim_dp, sim_grade) = crate::mission::table6::verify_design(&design, cal)?;
+    let (sim_dp, sim_grade) = crate::mission::table6::verify_design(&design, cal, record)?;
     let g = problem.geometry(x)?;
     let grade =
         terrain::performance::max_gradability(&cal.soil, &g, problem.weight_n, cal.operating_slip)?;
@@ -322,8 +326,8 @@ pub fn run(args: &OptimizeArgs) -> Result<(), CliError> {
             o.v_angle_deg,
         ];
         report.verify = Some(VerifyReport {
-            optimum: verify(&problem, "optimum", &optimum)?,
-            table5: verify(&problem, "table5", &TABLE5)?,
+            optimum: verify(&problem, "optimum", &optimum, &args.record)?,
+            table5: verify(&problem, "table5", &TABLE5, &args.record)?,
         });
     }
     create_dir(&args.out)?;

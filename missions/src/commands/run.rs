@@ -1,4 +1,6 @@
-//! `uatv run MISSION.toml`: runs a simulated mission and writes results, CSV and plots.
+//! `uatv run [MISSION.toml]`: runs a simulated mission and writes results, CSV and plots; with
+//! no mission file, the default job: the beach tow (`assets/missions/beach-tow.toml`) on the
+//! post vehicle into `out/beach-tow`.
 
 use std::path::PathBuf;
 
@@ -8,55 +10,95 @@ use indicatif::{ProgressBar, ProgressStyle};
 use super::SoilArgs;
 use crate::error::CliError;
 use crate::mission::results::Results;
-use crate::mission::spec::MissionFile;
+use crate::mission::spec::{self, MissionFile};
 use crate::mission::{results, runner};
+use crate::record::RecordArgs;
 
 /// Flags of `uatv run`.
 #[derive(Debug, Args)]
 pub struct RunArgs {
-    /// Mission file (TOML), e.g. assets/missions/drawbar-pull.toml.
+    /// Mission file (TOML), e.g. assets/missions/drawbar-pull.toml; default: the beach tow
+    /// (assets/missions/beach-tow.toml).
     pub mission: Option<PathBuf>,
     /// Vehicle: pre, mid, post or a URDF path; default: the mission's.
     #[arg(long)]
     pub vehicle: Option<String>,
-    /// Output folder for results.json, timeseries.csv and the PNG plots.
-    #[arg(long, default_value = "out/run")]
-    pub out: PathBuf,
+    /// Output folder for results.json, timeseries.csv and the PNG plots; default:
+    /// out/<mission name> (out/beach-tow for the default job).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Soil and calibration.
     #[command(flatten)]
-    soil: SoilArgs,
+    pub soil: SoilArgs,
+    /// Recordings; the default job records `<out>/beach-tow.rrd` unless `--rrd` says where.
+    #[command(flatten)]
+    pub record: RecordArgs,
 }
 
-/// Runs `uatv run`.
+impl RunArgs {
+    /// The mission to run: the file given, or the built-in beach tow.
+    pub fn mission(&self) -> Result<MissionFile, CliError> {
+        match &self.mission {
+            Some(p) => MissionFile::load(p),
+            None => spec::default_beach_tow(),
+        }
+    }
+
+    /// The output folder for `mission`.
+    pub fn out_dir(&self, mission: &MissionFile) -> PathBuf {
+        self.out
+            .clone()
+            .unwrap_or_else(|| PathBuf::from("out").join(&mission.name))
+    }
+}
+
+/// Runs `uatv run`, recording to the files `--rrd`/`--mcap` name (and, for the default job,
+/// to `<out>/beach-tow.rrd`). The files are closed, valid, whether the run ends, fails or is
+/// interrupted by Ctrl-C.
 pub fn run(args: &RunArgs) -> Result<(), CliError> {
-    let path = args.mission.as_ref().ok_or_else(|| {
-        CliError::Usage(
-            "uatv run needs a mission file, e.g. `uatv run assets/missions/drawbar-pull.toml` \
-             (a default beach-tow mission comes in a later release)"
-                .into(),
-        )
-    })?;
-    let mission = MissionFile::load(path)?;
+    let mission = args.mission()?;
+    let mut record = args.record.clone();
+    if args.mission.is_none() && record.rrd.is_none() {
+        record.rrd = Some(args.out_dir(&mission).join(format!("{}.rrd", mission.name)));
+    }
+    let vehicle = crate::mission::vehicle(args.vehicle.as_deref().unwrap_or(&mission.vehicle))?;
+    let mut sink = record.open(None, &vehicle, &mission.name)?;
+    let outcome = run_with(args, &mut sink);
+    crate::record::finish(sink)?;
+    outcome
+}
+
+/// Runs `uatv run`, feeding every step and mission event to `sink` (a recording) as well.
+pub fn run_with(args: &RunArgs, sink: &mut dyn sim::Observer) -> Result<(), CliError> {
+    let mission = args.mission()?;
+    let out = args.out_dir(&mission);
     let cal = args.soil.resolve()?;
     let vehicle = crate::mission::vehicle(args.vehicle.as_deref().unwrap_or(&mission.vehicle))?;
     let progress = ProgressBar::new(1);
     progress.set_style(
-        ProgressStyle::with_template("{bar:30} {pos}/{len} runs {msg} [{elapsed}]")
+        ProgressStyle::with_template("{bar:30} {pos}/{len} {msg} [{elapsed}]")
             .expect("the template is valid"),
     );
-    let outcome = runner::run(&mission, vehicle, &cal, &progress)?;
+    if args.mission.is_none() {
+        println!(
+            "default job: {} (assets/missions/beach-tow.toml) on {}",
+            mission.name, vehicle.name
+        );
+    }
+    let outcome = runner::run_observed(&mission, vehicle, &cal, &progress, sink)?;
     progress.finish_and_clear();
-    results::write(&args.out, &outcome.results, &outcome.traces)?;
+    results::write(&out, &outcome.results, &outcome.traces)?;
     summary(&outcome.results);
     println!(
         "wrote {}/results.json, timeseries.csv and plots",
-        args.out.display()
+        out.display()
     );
     match outcome.error {
         Some(e) => Err(CliError::Input {
-            path: path.clone(),
+            path: mission.path.clone(),
             message: format!(
                 "run stopped: {e}; partial results kept in {}",
-                args.out.display()
+                out.display()
             ),
         }),
         None => Ok(()),
@@ -116,14 +158,23 @@ fn summary(results: &Results) {
             let h = &r.header;
             println!("{} — {} on {}", h.mission, h.vehicle, h.soil);
             println!(
-                "  {} after {:.2} s, {:.2} m (to x = {:.2} m)",
+                "  {} after {:.2} s, {:.2} m travelled (to x = {:.2} m)",
                 r.outcome, r.time_s, r.distance_m, r.final_x_m
             );
             println!(
-                "  hitch tension mean {:.0} N, peak {:.0} N; track energy {:.0} kJ",
+                "  hitch tension mean {:.0} N, peak {:.0} N{}; energy {:.0} kJ",
                 r.hitch_tension_n.mean,
                 r.hitch_tension_n.peak,
+                r.hitch_tension_n.steady.map_or(String::new(), |t| format!(
+                    ", steady on level dry sand {t:.0} N (μ·m·g {:.0} N)",
+                    r.pipeline_friction_n
+                )),
                 r.energy_j / 1e3
+            );
+            println!(
+                "  slip {} ; sinkage {} mm (fl, fr, rl, rr, aground)",
+                r.slip.map(|i| format!("{i:.3}")).join(", "),
+                r.sinkage_m.map(|z| format!("{:.1}", z * 1e3)).join(", ")
             );
             if let (Some(x), Some(z)) = (r.stalled_at_x_m, &r.stalled_zone) {
                 println!("  stalled at x = {x:.2} m ({z})");

@@ -16,6 +16,9 @@ pub struct Table6Args {
     /// Print JSON `{"paper": M, "model": M, "sim": M}`.
     #[arg(long)]
     json: bool,
+    /// Recordings of the five simulated runs (`FILE.<vehicle>-<mission>.rrd`).
+    #[command(flatten)]
+    record: crate::record::RecordArgs,
 }
 
 #[derive(Debug, Serialize)]
@@ -32,7 +35,7 @@ pub fn run(args: &Table6Args) -> Result<(), CliError> {
     let report = Table6Report {
         paper: Targets::builtin()?.paper,
         model: table6::model(&cal)?,
-        sim: crate::mission::table6::simulated(&cal)?,
+        sim: crate::mission::table6::simulated(&cal, &args.record)?,
     };
     if args.json {
         return print_json(&report);

@@ -17,8 +17,13 @@ pub const RUN_S: f64 = 10.0;
 /// What `uatv bench --json` prints.
 #[derive(Debug, Clone, Serialize)]
 pub struct Bench {
-    /// Simulated time / wall time per mission, headless, one thread.
+    /// Simulated time / wall time per mission, headless, one thread (`beach-tow`: the whole
+    /// shipped mission, 20-segment pipeline, post vehicle).
     pub rtf: BTreeMap<String, f64>,
+    /// The same with both recordings on (`--rrd` and `--mcap`, default rates), one thread.
+    pub rtf_recording: BTreeMap<String, f64>,
+    /// Recording file sizes per simulated minute of the beach tow, bytes (`rrd`, `mcap`).
+    pub recording_bytes_per_sim_minute: BTreeMap<String, f64>,
     /// Drawbar-pull real-time factor against contact stations per track, [[stations, rtf], ...].
     pub rtf_drawbar_pull_by_stations: Vec<[f64; 2]>,
     /// Wall time per step of the drawbar-pull run, µs.
@@ -55,10 +60,74 @@ fn timed(f: impl Fn() -> Result<(), sim::SimError>) -> Result<f64, CliError> {
     Ok(best)
 }
 
-/// Times the shipped missions' runs (post vehicle) for [`RUN_S`] of simulated time each.
+/// Real-time factor of a whole beach-tow mission on `vehicle`, headless: simulated time to
+/// the mission's end over wall time (the best of [`REPEATS`]; the 0.75 s settling is not
+/// counted as simulated time). Fails if the run diverges.
+pub fn beach_tow_rtf(
+    mission: &MissionFile,
+    vehicle: &str,
+    cal: &Calibration,
+    repeats: usize,
+) -> Result<f64, CliError> {
+    Ok(beach_tow_timed(mission, vehicle, cal, repeats, false)?.0)
+}
+
+/// [`beach_tow_rtf`], with both recordings on when `record` (to temporary files, deleted
+/// after); also returns the file sizes per simulated minute, bytes (.rrd, .mcap).
+fn beach_tow_timed(
+    mission: &MissionFile,
+    vehicle: &str,
+    cal: &Calibration,
+    repeats: usize,
+    record: bool,
+) -> Result<(f64, [f64; 2]), CliError> {
+    let mut best: f64 = 0.0;
+    let mut sizes = [0.0; 2];
+    let dir = std::env::temp_dir().join(format!("uatv-bench-{}", std::process::id()));
+    let args = crate::record::RecordArgs {
+        rrd: record.then(|| dir.join("bench.rrd")),
+        mcap: record.then(|| dir.join("bench.mcap")),
+    };
+    for _ in 0..repeats.max(1) {
+        let v = super::vehicle(vehicle)?;
+        let mut sink = args.open(None, &v, "bench")?;
+        let t = Instant::now();
+        let out = super::runner::run_observed(
+            mission,
+            v,
+            cal,
+            &indicatif::ProgressBar::hidden(),
+            &mut sink,
+        );
+        sink.finish()
+            .map_err(|e| CliError::Recording(e.to_string()))?;
+        let wall = t.elapsed().as_secs_f64();
+        let out = out?;
+        if let Some(e) = out.error {
+            return Err(CliError::Usage(format!("benchmark run failed: {e}")));
+        }
+        let simulated = out.traces[0].samples.last().map_or(0.0, |s| s.time_s);
+        best = best.max(simulated / wall);
+        for (size, path) in sizes.iter_mut().zip([&args.rrd, &args.mcap]) {
+            if let Some(p) = path {
+                let bytes = std::fs::metadata(p).map_err(|e| CliError::io(p, e))?.len();
+                *size = bytes as f64 / (simulated / 60.0);
+            }
+        }
+    }
+    if record {
+        // Best effort: a leftover temporary file is harmless.
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+    Ok((best, sizes))
+}
+
+/// Times the shipped missions' runs (post vehicle) for [`RUN_S`] of simulated time each, and
+/// the whole shipped beach tow.
 pub fn run(
     drawbar: &MissionFile,
     grade: &MissionFile,
+    beach: &MissionFile,
     cal: &Calibration,
 ) -> Result<Bench, CliError> {
     let vehicle = super::vehicle("post")?;
@@ -109,9 +178,21 @@ pub fn run(
     let mut rtf = BTreeMap::new();
     rtf.insert("drawbar-pull".to_string(), dp);
     rtf.insert("grade-climb".to_string(), RUN_S / grade_wall);
+    rtf.insert(
+        "beach-tow".to_string(),
+        beach_tow_rtf(beach, "post", cal, REPEATS)?,
+    );
+    let (recorded, sizes) = beach_tow_timed(beach, "post", cal, REPEATS, true)?;
+    let mut rtf_recording = BTreeMap::new();
+    rtf_recording.insert("beach-tow".to_string(), recorded);
     let dem = terrain::dem::bench::measure(DEM_PARTICLES, DEM_STEPS)?;
     Ok(Bench {
         rtf,
+        rtf_recording,
+        recording_bytes_per_sim_minute: BTreeMap::from([
+            ("rrd".to_string(), sizes[0]),
+            ("mcap".to_string(), sizes[1]),
+        ]),
         rtf_drawbar_pull_by_stations: by_stations,
         step_us: drawbar.sim.dt_s / dp * 1e6,
         dt_s: drawbar.sim.dt_s,

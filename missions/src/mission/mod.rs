@@ -4,6 +4,7 @@
 
 pub mod beach_tow;
 pub mod bench;
+pub mod compare;
 pub mod results;
 pub mod runner;
 pub mod spec;

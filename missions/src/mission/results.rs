@@ -77,6 +77,9 @@ pub struct TensionStats {
     pub mean: f64,
     /// Largest, N.
     pub peak: f64,
+    /// Mean over the mission's steady window (`steady_x_m`: the whole pipeline on level dry
+    /// sand), N; null without a window or if the run did not reach it.
+    pub steady: Option<f64>,
 }
 
 /// Results of the beach tow.
@@ -89,13 +92,22 @@ pub struct BeachTowResults {
     pub outcome: String,
     /// Simulated time to the end, s.
     pub time_s: f64,
-    /// Distance along x from the start, m.
+    /// Distance travelled by the hull over the ground (horizontal path length), m.
     pub distance_m: f64,
     /// Hull x at the end, m.
     pub final_x_m: f64,
+    /// Hull y at the end, m.
+    pub final_y_m: f64,
+    /// Largest distance of the hull from the path's current leg, m.
+    pub max_cross_track_m: f64,
+    /// Pipeline length, m.
+    pub pipeline_length_m: f64,
+    /// The pipeline's Coulomb friction on level ground, μ·m·g, N (what the steady tension
+    /// should equal).
+    pub pipeline_friction_n: f64,
     /// Hitch tension, N.
     pub hitch_tension_n: TensionStats,
-    /// Electrical energy of the four track motors, J.
+    /// Electrical energy of the four track motors and the propulsor, J.
     pub energy_j: f64,
     /// Mean slip of each track while aground (vehicle order).
     pub slip: [f64; 4],

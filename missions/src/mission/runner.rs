@@ -2,8 +2,8 @@
 //! beach tow (`super::beach_tow`).
 
 use indicatif::ProgressBar;
-use sim::experiment::{Setup, climb_point, drawbar_point};
-use sim::{Recorder, SimError};
+use sim::experiment::{Setup, climb_point};
+use sim::{Discard, Observer, Recorder, SimError, Tee};
 use terrain::performance::{self, Operating};
 use terrain::{Soil, resistance, track};
 use vehicle_models::Vehicle;
@@ -28,13 +28,63 @@ pub struct Outcome {
 }
 
 /// Runs `mission` on `vehicle` with the soil and grouser base of `calibration` (the mission's
-/// `soil` replaces the calibrated soil when given), reporting progress on `progress`.
+/// `soil` replaces the calibrated soil when given), reporting progress on `progress`, without
+/// a recording ([`run_observed`] with [`sim::Discard`]).
 pub fn run(
     mission: &MissionFile,
     vehicle: Vehicle,
     calibration: &Calibration,
     progress: &ProgressBar,
 ) -> Result<Outcome, CliError> {
+    run_observed(mission, vehicle, calibration, progress, &mut Discard)
+}
+
+/// [`run`], feeding every step and mission event to `sink` too (a recording).
+pub fn run_observed(
+    mission: &MissionFile,
+    vehicle: Vehicle,
+    calibration: &Calibration,
+    progress: &ProgressBar,
+    sink: &mut dyn Observer,
+) -> Result<Outcome, CliError> {
+    let (setup, header) = prepare(mission, vehicle, calibration)?;
+    let validated = "MissionFile::validate checks the section of its kind";
+    Ok(match mission.kind {
+        Kind::DrawbarPull => drawbar(
+            &setup,
+            mission.drawbar_pull.as_ref().expect(validated),
+            header,
+            progress,
+            sink,
+        ),
+        Kind::GradeClimb => grade(
+            &setup,
+            mission.grade_climb.as_ref().expect(validated),
+            header,
+            progress,
+            sink,
+        ),
+        Kind::BeachTow => super::beach_tow::run(
+            &setup,
+            mission.beach_tow.as_ref().expect(validated),
+            header,
+            progress,
+            &super::beach_tow::RunOptions {
+                mission_path: &mission.path,
+                start_m: None,
+                segments: None,
+            },
+            sink,
+        )?,
+    })
+}
+
+/// The set-up (vehicle, geometry, soil, numerics) and result header of `mission` on `vehicle`.
+pub fn prepare(
+    mission: &MissionFile,
+    vehicle: Vehicle,
+    calibration: &Calibration,
+) -> Result<(Setup, Header), CliError> {
     let soil = match &mission.soil {
         Some(s) => Soil::resolve(s)?,
         None => calibration.soil.clone(),
@@ -58,27 +108,7 @@ pub fn run(
         sim: mission.sim,
         error: None,
     };
-    let validated = "MissionFile::validate checks the section of its kind";
-    Ok(match mission.kind {
-        Kind::DrawbarPull => drawbar(
-            &setup,
-            mission.drawbar_pull.as_ref().expect(validated),
-            header,
-            progress,
-        ),
-        Kind::GradeClimb => grade(
-            &setup,
-            mission.grade_climb.as_ref().expect(validated),
-            header,
-            progress,
-        ),
-        Kind::BeachTow => super::beach_tow::run(
-            &setup,
-            mission.beach_tow.as_ref().expect(validated),
-            header,
-            progress,
-        )?,
-    })
+    Ok((setup, header))
 }
 
 /// The sweep's slips, sorted, with the operating slip included once.
@@ -98,6 +128,7 @@ pub fn drawbar(
     d: &DrawbarPullSection,
     header: Header,
     progress: &ProgressBar,
+    sink: &mut dyn Observer,
 ) -> Outcome {
     let slips = sweep_slips(d);
     progress.set_length(slips.len() as u64);
@@ -119,14 +150,24 @@ pub fn drawbar(
     for &i in &slips {
         progress.set_message(format!("slip {i:.2}"));
         let mut rec = Recorder::new(TRACE_EVERY);
-        let point = drawbar_point(
+        sink.event(0.0, &format!("drawbar-pull rig at slip {i}: start"));
+        let point = sim::track_soil::drawbar_point_with(
             setup,
             i,
             d.belt_speed_m_s,
             d.settle_s,
             d.measure_s,
-            &mut rec,
+            d.dem_patch.as_ref(),
+            &mut Tee(&mut rec, sink),
         );
+        let end = rec.samples.last().map_or(0.0, |s| s.time_s);
+        match &point {
+            Ok(p) => sink.event(
+                end,
+                &format!("slip {i}: drawbar pull {:.1} N per track", p.drawbar_pull_n),
+            ),
+            Err(e) => sink.event(end, &format!("slip {i}: {e}")),
+        }
         traces.push(RunTrace {
             label: i,
             samples: rec.samples,
@@ -177,6 +218,7 @@ pub fn grade(
     g: &GradeClimbSection,
     header: Header,
     progress: &ProgressBar,
+    sink: &mut dyn Observer,
 ) -> Outcome {
     let w = setup.track_weight_n();
     let model = performance::max_gradability(&setup.soil, &setup.geometry, w, g.operating_slip)
@@ -204,14 +246,20 @@ pub fn grade(
     let mut climb = |slope: f64, r: &mut GradeResults| -> Result<f64, SimError> {
         progress.set_message(format!("{slope:.2} deg"));
         let mut rec = Recorder::new(TRACE_EVERY);
+        sink.event(0.0, &format!("grade climb of {slope} deg: start"));
         let p = climb_point(
             setup,
             slope,
             g.belt_speed_m_s,
             g.settle_s,
             g.measure_s,
-            &mut rec,
+            &mut Tee(&mut rec, sink),
         );
+        let end = rec.samples.last().map_or(0.0, |s| s.time_s);
+        match &p {
+            Ok(p) => sink.event(end, &format!("{slope} deg: steady slip {:.4}", p.slip)),
+            Err(e) => sink.event(end, &format!("{slope} deg: {e}")),
+        }
         traces.push(RunTrace {
             label: slope,
             samples: rec.samples,

@@ -77,6 +77,10 @@ pub struct DrawbarPullSection {
     pub settle_s: f64,
     /// Averaging window after settling, s.
     pub measure_s: f64,
+    /// One track on a moving DEM sand patch instead of the analytic model
+    /// (`[drawbar_pull.dem_patch]`, `sim::track_soil`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dem_patch: Option<sim::track_soil::DemPatchOptions>,
 }
 
 /// `[grade_climb]`: ramps of increasing slope.
@@ -122,6 +126,10 @@ pub struct MissionFile {
     /// The course and tow, for `kind = "beach-tow"`.
     #[serde(default)]
     pub beach_tow: Option<BeachTowSection>,
+    /// Where the file was read from (not a key: set on parsing; names it in errors and
+    /// anchors relative paths in it).
+    #[serde(skip)]
+    pub path: PathBuf,
 }
 
 fn field(path: &Path, e: terrain::ParamError) -> CliError {
@@ -140,10 +148,11 @@ impl MissionFile {
 
     /// Parses and validates mission text; `origin` names it in errors.
     pub fn parse(text: &str, origin: &Path) -> Result<Self, CliError> {
-        let file: MissionFile = toml::from_str(text).map_err(|e| CliError::Input {
+        let mut file: MissionFile = toml::from_str(text).map_err(|e| CliError::Input {
             path: origin.to_path_buf(),
             message: e.to_string(),
         })?;
+        file.path = origin.to_path_buf();
         file.validate(origin)?;
         Ok(file)
     }
@@ -248,6 +257,14 @@ pub fn kind_name(kind: Kind) -> &'static str {
         Kind::GradeClimb => "grade-climb",
         Kind::BeachTow => "beach-tow",
     }
+}
+
+/// The default job's mission, `assets/missions/beach-tow.toml` (built in).
+pub fn default_beach_tow() -> Result<MissionFile, CliError> {
+    MissionFile::parse(
+        include_str!("../../../assets/missions/beach-tow.toml"),
+        Path::new("<built-in assets/missions/beach-tow.toml>"),
+    )
 }
 
 /// The shipped mission files, `assets/missions`.

@@ -11,6 +11,7 @@ use super::runner;
 use super::spec::MissionFile;
 use crate::calibration::Calibration;
 use crate::error::CliError;
+use crate::record::RecordArgs;
 use crate::table6::{PreMidPost, PrePost, Table6};
 use vehicle_models::{TrackDesign, Vehicle};
 
@@ -36,9 +37,19 @@ enum Metric {
     Grade(f64),
 }
 
-fn one(mission: &MissionFile, vehicle: Vehicle, cal: &Calibration) -> Result<Metric, CliError> {
+/// One mission run, recorded as `record` asks under the run name `run` (`FILE.<run>.rrd`).
+fn one(
+    mission: &MissionFile,
+    vehicle: Vehicle,
+    cal: &Calibration,
+    record: &RecordArgs,
+    run: &str,
+) -> Result<Metric, CliError> {
     let name = vehicle.name.clone();
-    let outcome = runner::run(mission, vehicle, cal, &ProgressBar::hidden())?;
+    let mut sink = record.open(Some(run), &vehicle, &format!("{} {run}", mission.name))?;
+    let outcome = runner::run_observed(mission, vehicle, cal, &ProgressBar::hidden(), &mut sink);
+    crate::record::finish(sink)?;
+    let outcome = outcome?;
     if let Some(e) = outcome.error {
         return Err(CliError::Usage(format!("{} on {name}: {e}", mission.name)));
     }
@@ -70,7 +81,12 @@ fn missions_at(cal: &Calibration) -> Result<(MissionFile, MissionFile), CliError
 /// fitted to the shipped post vehicle: its URDF masses and layout, the design's track and
 /// grouser geometry in place of the sidecar's (the belt stations follow the geometry; the
 /// module masses, 10 kN per track, stay).
-pub fn verify_design(design: &TrackDesign, cal: &Calibration) -> Result<(f64, f64), CliError> {
+/// `record` records the two runs as `FILE.<design>-drawbar-pull.rrd` and `…-grade-climb.rrd`.
+pub fn verify_design(
+    design: &TrackDesign,
+    cal: &Calibration,
+    record: &RecordArgs,
+) -> Result<(f64, f64), CliError> {
     let (dp, grade) = missions_at(cal)?;
     let mut vehicle = super::vehicle("post")?;
     let t = &mut vehicle.sidecar.track;
@@ -83,7 +99,10 @@ pub fn verify_design(design: &TrackDesign, cal: &Calibration) -> Result<(f64, f6
     let jobs = [(&dp, vehicle.clone()), (&grade, vehicle)];
     let m: Vec<Metric> = jobs
         .into_par_iter()
-        .map(|(mission, v)| one(mission, v, cal))
+        .map(|(mission, v)| {
+            let run = format!("{}-{}", design.name, mission.name);
+            one(mission, v, cal, record, &run)
+        })
         .collect::<Result<_, _>>()?;
     match (&m[0], &m[1]) {
         (Metric::Drawbar(d, _), Metric::Grade(g)) => Ok((*d, *g)),
@@ -91,8 +110,9 @@ pub fn verify_design(design: &TrackDesign, cal: &Calibration) -> Result<(f64, f6
     }
 }
 
-/// Table 6 from the simulation, at the calibration's soil, grouser base and operating slip.
-pub fn simulated(cal: &Calibration) -> Result<Table6, CliError> {
+/// Table 6 from the simulation, at the calibration's soil, grouser base and operating slip;
+/// `record` records each run as `FILE.<vehicle>-<mission>.rrd`.
+pub fn simulated(cal: &Calibration, record: &RecordArgs) -> Result<Table6, CliError> {
     let (dp, grade) = missions_at(cal)?;
     let jobs = [
         (&dp, "pre"),
@@ -103,7 +123,10 @@ pub fn simulated(cal: &Calibration) -> Result<Table6, CliError> {
     ];
     let m: Vec<Metric> = jobs
         .par_iter()
-        .map(|(mission, v)| one(mission, super::vehicle(v)?, cal))
+        .map(|(mission, v)| {
+            let run = format!("{v}-{}", mission.name);
+            one(mission, super::vehicle(v)?, cal, record, &run)
+        })
         .collect::<Result<_, _>>()?;
     let dp = |k: usize| match m[k] {
         Metric::Drawbar(d, p) => (d, p),

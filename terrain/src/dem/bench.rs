@@ -41,6 +41,52 @@ pub fn bed_for(particles: usize) -> Result<super::bin::SoilBed, ParamError> {
     fill(&spec, DemParams::table1(spec.min_radius())?)
 }
 
+/// `base` repeated `nx` × `ny` times side by side (x, y) in one bin `nx`·L × `ny`·W, the
+/// walls moved out to the new sides: a large settled bed without settling it. Each copy's
+/// faces were packed against a wall, so no two particles overlap across a joint (each centre
+/// is at least its radius from the joint plane); the joints are slightly looser planes.
+pub fn tiled(
+    base: &super::bin::SoilBed,
+    nx: usize,
+    ny: usize,
+) -> Result<super::bin::SoilBed, ParamError> {
+    use super::body::Shape;
+    use super::vec3::V3;
+    let mut world = super::world::DemWorld::new(*base.world.params())?;
+    let (l, w) = (base.spec.length_m, base.spec.width_m);
+    let p = &base.world.particles;
+    for ix in 0..nx {
+        for iy in 0..ny {
+            let off = V3::new(ix as f64 * l, iy as f64 * w, 0.0);
+            for i in 0..p.len() {
+                world.add_particle(p.pos[i] + off, p.vel[i], p.radius[i])?;
+            }
+        }
+    }
+    let mut walls = base.world.bodies[0].clone();
+    for s in &mut walls.shapes {
+        if let Shape::Plane { point, normal } = s {
+            if normal.x < 0.0 {
+                point.x = nx as f64 * l;
+            }
+            if normal.y < 0.0 {
+                point.y = ny as f64 * w;
+            }
+        }
+    }
+    world.add_body(walls);
+    let spec = super::bin::BinSpec {
+        length_m: nx as f64 * l,
+        width_m: ny as f64 * w,
+        ..base.spec
+    };
+    Ok(super::bin::SoilBed {
+        world,
+        spec,
+        surface_z: base.surface_z,
+    })
+}
+
 /// Times `steps` steps of a settled bed of about `particles` particles on the current
 /// rayon pool (the bed is filled first, untimed).
 pub fn measure(particles: usize, steps: usize) -> Result<Throughput, ParamError> {

@@ -37,6 +37,11 @@ pub struct RigidBody {
     pub velocity: V3,
     /// Angular velocity, rad/s.
     pub angular_velocity: V3,
+    /// Velocity of the surface material relative to the rigid motion, m/s (world frame):
+    /// a conveyor or track belt whose surface slides along the body (zero for a solid).
+    /// Only its part tangent to a contact acts there: a belt slides over its plate, it does
+    /// not move through the plate's end faces (where it wraps round the idlers).
+    pub surface_velocity: V3,
     /// Its surfaces.
     pub shapes: Vec<Shape>,
     /// Contact law between particles and this body.
@@ -66,6 +71,7 @@ impl RigidBody {
             rotation: Rot3::IDENTITY,
             velocity: V3::ZERO,
             angular_velocity: V3::ZERO,
+            surface_velocity: V3::ZERO,
             shapes,
             law,
             force: V3::ZERO,
@@ -73,9 +79,11 @@ impl RigidBody {
         }
     }
 
-    /// Velocity of the body at world point `p`, m/s.
-    pub fn point_velocity(&self, p: V3) -> V3 {
-        self.velocity + self.angular_velocity.cross(p - self.position)
+    /// Velocity of the body's surface at world point `p` where the contact normal is the
+    /// unit `normal`, m/s: the rigid motion plus the tangential part of `surface_velocity`.
+    pub fn point_velocity(&self, p: V3, normal: V3) -> V3 {
+        let s = self.surface_velocity;
+        self.velocity + self.angular_velocity.cross(p - self.position) + s - normal * s.dot(normal)
     }
 
     /// Its shapes in world coordinates at the current pose.
@@ -117,6 +125,11 @@ impl Placed {
                 Some((center - ext, center + ext))
             }
         }
+    }
+
+    /// True when a sphere of radius `reach` at `c` overlaps the shape.
+    pub(crate) fn within(&self, c: V3, reach: f64) -> bool {
+        self.touch(c, reach).is_some()
     }
 
     /// The contact of a sphere (centre `c`, radius `r`) with the shape, if they overlap.

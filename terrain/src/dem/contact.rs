@@ -42,6 +42,9 @@ pub struct ContactLaw {
     pub mu_r: f64,
     /// Rolling-resistance law.
     pub rolling: RollingModel,
+    /// √(St/Sn) = √(4G*/E*), dimensionless: the tangential dashpot's √(St·m*) from the
+    /// normal one's √(Sn·m*) (both stiffnesses ∝ √(R*δ)).
+    pub sqrt_st_over_sn: f64,
 }
 
 /// Contact history carried from step to step, SI units.
@@ -94,6 +97,17 @@ pub struct Forces {
     pub rolling_j: V3,
 }
 
+/// The unit vector of `w` (zero for the zero vector).
+#[inline]
+pub(crate) fn unit(w: V3) -> V3 {
+    let m2 = w.norm2();
+    if m2 > 0.0 {
+        w * (1.0 / m2.sqrt())
+    } else {
+        V3::ZERO
+    }
+}
+
 /// `v` with its component along unit `n` removed.
 fn tangential_part(v: V3, n: V3) -> V3 {
     v - n * v.dot(n)
@@ -136,9 +150,11 @@ impl ContactLaw {
             }
             None => (0.0, 0.0),
         };
+        let (e_star, g_star) = (1.0 / (inv_e(a) + be), 1.0 / (inv_g(a) + bg));
         Ok(Self {
-            e_star: 1.0 / (inv_e(a) + be),
-            g_star: 1.0 / (inv_g(a) + bg),
+            e_star,
+            g_star,
+            sqrt_st_over_sn: (4.0 * g_star / e_star).sqrt(),
             damping: 2.0 * SQRT_5_6 * damping_ratio(interaction.restitution).abs(),
             mu_s: interaction.static_friction,
             mu_r: interaction.rolling_friction,
@@ -148,12 +164,28 @@ impl ContactLaw {
 
     /// Forces of a contact with `g.overlap > 0`, advancing its `history` over `dt` s.
     pub fn evaluate(&self, g: &Geometry, k: &Kinematics, history: &mut History, dt: f64) -> Forces {
+        self.evaluate_with_units(g, k, unit(k.omega_i), unit(k.omega_j), history, dt)
+    }
+
+    /// [`Self::evaluate`] with the unit vectors of ωᵢ and ωⱼ given (zero for ω = 0), so a
+    /// world computes them once per particle and step instead of once per contact.
+    #[inline]
+    pub fn evaluate_with_units(
+        &self,
+        g: &Geometry,
+        k: &Kinematics,
+        unit_i: V3,
+        unit_j: V3,
+        history: &mut History,
+        dt: f64,
+    ) -> Forces {
         let n = g.normal;
         let root = (g.r_star * g.overlap).sqrt();
         let sn = 2.0 * self.e_star * root;
         let vn = k.v_rel.dot(n);
-        let fn_total =
-            4.0 / 3.0 * self.e_star * root * g.overlap - self.damping * (sn * g.m_star).sqrt() * vn;
+        // √(Sn·m*) once; √(St·m*) = √(St/Sn)·√(Sn·m*) with St/Sn = 4G*/E* (same √(R*δ)).
+        let sqrt_sn_m = (sn * g.m_star).sqrt();
+        let fn_total = 4.0 / 3.0 * self.e_star * root * g.overlap - self.damping * sqrt_sn_m * vn;
         let fn_pos = fn_total.max(0.0);
 
         let vt = k.v_rel - n * vn;
@@ -161,17 +193,27 @@ impl ContactLaw {
         let xi = rotate_into_plane(history.tangential, n) + vt * dt;
         let spring = xi * st;
         let cap = self.mu_s * fn_pos;
-        let ft = if spring.norm() > cap {
+        let s2 = spring.norm2();
+        let ft = if s2 > cap * cap {
             // Sliding: the spring is shortened to the Coulomb limit and the dashpot is off
             // (LIGGGHTS tangential_model_history), so the force is exactly μs·Fn.
-            let s = spring.norm();
+            let s = s2.sqrt();
             history.tangential = xi * (cap / s);
             spring * (-cap / s)
         } else {
             history.tangential = xi;
-            -(spring + vt * (self.damping * (st * g.m_star).sqrt()))
+            let sqrt_st_m = self.sqrt_st_over_sn * sqrt_sn_m;
+            -(spring + vt * (self.damping * sqrt_st_m))
         };
-        let (rolling_i, rolling_j) = self.rolling_torques(g, k, history, sn, fn_pos, dt);
+        let (rolling_i, rolling_j) = match self.rolling {
+            RollingModel::ConstantTorque => {
+                let t = self.mu_r * fn_pos;
+                (unit_i * (-t * g.arm_i), unit_j * (-t * g.arm_j))
+            }
+            RollingModel::ElasticPlastic { .. } => {
+                self.elastic_plastic_rolling(g, k, history, sn, fn_pos, dt)
+            }
+        };
         Forces {
             force_i: n * fn_total + ft,
             rolling_i,
@@ -179,7 +221,7 @@ impl ContactLaw {
         }
     }
 
-    fn rolling_torques(
+    fn elastic_plastic_rolling(
         &self,
         g: &Geometry,
         k: &Kinematics,
@@ -189,17 +231,7 @@ impl ContactLaw {
         dt: f64,
     ) -> (V3, V3) {
         match self.rolling {
-            RollingModel::ConstantTorque => {
-                let unit = |w: V3| {
-                    let m = w.norm();
-                    if m > 0.0 { w * (1.0 / m) } else { V3::ZERO }
-                };
-                let t = self.mu_r * fn_pos;
-                (
-                    unit(k.omega_i) * (-t * g.arm_i),
-                    unit(k.omega_j) * (-t * g.arm_j),
-                )
-            }
+            RollingModel::ConstantTorque => (V3::ZERO, V3::ZERO),
             RollingModel::ElasticPlastic { damping_ratio } => {
                 let n = g.normal;
                 // Rolling only: the twist component along the normal is not resisted.

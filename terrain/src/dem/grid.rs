@@ -121,6 +121,8 @@ pub struct NeighbourList {
     ref_pos: Vec<V3>,
     /// The cell grid of the last build (positions then).
     pub grid: CellGrid,
+    /// Number of builds so far (identifies the build a cache was made against).
+    pub builds: u64,
 }
 
 impl NeighbourList {
@@ -130,6 +132,11 @@ impl NeighbourList {
             skin,
             ..Self::default()
         }
+    }
+
+    /// Particle positions at the last build, m (empty before the first or after `retain`).
+    pub fn ref_pos(&self) -> &[V3] {
+        &self.ref_pos
     }
 
     /// True when the list is stale: particles were added or removed, or one has moved
@@ -183,6 +190,7 @@ impl NeighbourList {
         self.index(pos.len());
         self.ref_pos = pos.to_vec();
         self.grid = grid;
+        self.builds += 1;
     }
 
     /// The stored history of pair (i, j), i < j, or zero if it was not listed.

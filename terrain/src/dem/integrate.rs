@@ -1,6 +1,8 @@
 //! Velocity-Verlet time integration of translation and rotation, as LAMMPS/LIGGGHTS
 //! `fix nve/sphere`: half kick, drift, forces at the new positions (with half-step
 //! velocities in the dashpots), half kick. Second order in Δt for the conservative part.
+//! `DemWorld::step` fuses the same operations into its particle passes (the first half kick
+//! with the drift, the second with the force gather); these are the plain reference versions.
 
 use rayon::prelude::*;
 

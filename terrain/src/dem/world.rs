@@ -4,9 +4,8 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use super::body::{Placed, RigidBody, surface_geometry};
-use super::contact::{ContactLaw, Forces, Geometry, History, Kinematics};
+use super::contact::{ContactLaw, Forces, Geometry, History, Kinematics, unit};
 use super::grid::NeighbourList;
-use super::integrate::{drift, half_kick};
 use super::params::{Interaction, Material, RAYLEIGH_SAFETY, RollingModel, rayleigh_time_step};
 use super::particle::Particles;
 use super::vec3::V3;
@@ -65,17 +64,10 @@ struct PairOut {
     torque_j: V3,
 }
 
-/// A particle–surface contact and its history, keyed (particle, body, shape).
-#[derive(Debug, Clone, Copy)]
-struct SurfaceContact {
-    key: (u32, u32, u32),
-    history: History,
-}
-
-/// A particle–surface contact evaluated this step.
+/// A candidate particle–surface contact evaluated this step (`touching` false: apart).
+#[derive(Debug, Clone, Copy, Default)]
 struct SurfaceHit {
-    key: (u32, u32, u32),
-    history: History,
+    touching: bool,
     forces: Forces,
     point: V3,
     arm: V3,
@@ -98,8 +90,37 @@ pub struct DemWorld {
     time: f64,
     neighbours: NeighbourList,
     pair_out: Vec<PairOut>,
-    surface: Vec<SurfaceContact>,
+    /// Unit vectors of the angular velocities at the current half step.
+    omega_hat: Vec<V3>,
+    /// Per body: its placed shapes and candidate keys against one list build.
+    body_cache: Vec<BodyCache>,
+    /// All candidate (particle, body, shape) keys, sorted, and the build they were merged for.
+    keys: Vec<(u32, u32, u32)>,
+    keys_build: u64,
+    /// The contact history of each key.
+    surface_history: Vec<History>,
+    /// This evaluation's surface contacts, one per key.
+    hits: Vec<SurfaceHit>,
     forces_valid: bool,
+}
+
+/// One body's surface-candidate list and the placed shapes and list build it was made for.
+#[derive(Debug, Clone, Default)]
+struct BodyCache {
+    build: u64,
+    placed: Vec<Placed>,
+    keys: Vec<(u32, u32, u32)>,
+}
+
+/// Positions, radii and speeds of all particles in f32, for recorders (SI units).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ParticleSnapshot {
+    /// Centre positions, m (world frame).
+    pub positions_m: Vec<[f32; 3]>,
+    /// Radii, m.
+    pub radii_m: Vec<f32>,
+    /// Speeds |v|, m/s.
+    pub speeds_m_s: Vec<f32>,
 }
 
 impl DemWorld {
@@ -128,7 +149,12 @@ impl DemWorld {
             time: 0.0,
             neighbours: NeighbourList::new(params.skin_m),
             pair_out: Vec::new(),
-            surface: Vec::new(),
+            omega_hat: Vec::new(),
+            body_cache: Vec::new(),
+            keys: Vec::new(),
+            keys_build: u64::MAX,
+            surface_history: Vec::new(),
+            hits: Vec::new(),
             forces_valid: false,
         })
     }
@@ -215,23 +241,38 @@ impl DemWorld {
             new_id.push(next);
             next += u32::from(k);
         }
-        self.surface.retain(|c| keep[c.key.0 as usize]);
-        for c in &mut self.surface {
-            c.key.0 = new_id[c.key.0 as usize];
+        // Surface histories survive with renumbered keys; the candidates are searched
+        // again after the list rebuild this forces.
+        let mut w = 0;
+        for k in 0..self.keys.len() {
+            let key = self.keys[k];
+            if keep[key.0 as usize] {
+                self.keys[w] = (new_id[key.0 as usize], key.1, key.2);
+                self.surface_history[w] = self.surface_history[k];
+                w += 1;
+            }
         }
+        self.keys.truncate(w);
+        self.surface_history.truncate(w);
+        self.keys_build = u64::MAX;
+        self.body_cache.clear();
         self.forces_valid = false;
     }
 
-    /// Advances one time step.
+    /// Advances one time step (velocity Verlet, see `integrate`).
     pub fn step(&mut self) {
         if !self.forces_valid {
-            self.compute_forces();
+            unit_vectors(&self.particles.omega, &mut self.omega_hat);
+            self.compute_forces(None, None);
         }
         let dt = self.dt();
-        half_kick(&mut self.particles, dt);
-        drift(&mut self.particles, dt);
-        self.compute_forces();
-        half_kick(&mut self.particles, dt);
+        let moved2 = kick_drift(
+            &mut self.particles,
+            &mut self.omega_hat,
+            dt,
+            self.neighbours.ref_pos(),
+        );
+        self.compute_forces(Some(moved2), Some(0.5 * dt));
         self.time += dt;
     }
 
@@ -240,184 +281,355 @@ impl DemWorld {
         (0..n).for_each(|_| self.step());
     }
 
-    /// Evaluates all contact forces and gravity at the current state.
-    fn compute_forces(&mut self) {
+    /// Evaluates all contact forces and gravity at the current state; with `kick` (½Δt, s)
+    /// also applies the closing half kick. `moved2` is the largest squared displacement
+    /// since the last list build when the caller already knows it, m².
+    fn compute_forces(&mut self, moved2: Option<f64>, kick: Option<f64>) {
         let p = &self.particles;
-        if self.neighbours.needs_rebuild(&p.pos) {
+        let stale = match moved2 {
+            Some(d2) => {
+                self.neighbours.ref_pos().len() != p.len()
+                    || d2 > 0.25 * self.neighbours.skin * self.neighbours.skin
+            }
+            None => self.neighbours.needs_rebuild(&p.pos),
+        };
+        if stale {
             self.neighbours.rebuild(&p.pos, &p.radius);
         }
         self.pair_forces();
-        self.gather();
         self.surface_forces();
+        self.gather(kick);
         self.forces_valid = true;
     }
 
-    /// Each listed pair's force and torques, in parallel over pairs (disjoint writes).
+    /// Positions (m), radii (m) and speeds (m/s) of every particle, in f32 for recorders,
+    /// written into `out` (its buffers are reused, so a recorder allocates once).
+    pub fn snapshot_into(&self, out: &mut ParticleSnapshot) {
+        let p = &self.particles;
+        out.positions_m.clear();
+        out.radii_m.clear();
+        out.speeds_m_s.clear();
+        out.positions_m
+            .extend(p.pos.iter().map(|q| [q.x as f32, q.y as f32, q.z as f32]));
+        out.radii_m.extend(p.radius.iter().map(|&r| r as f32));
+        out.speeds_m_s.extend(p.vel.iter().map(|v| v.norm() as f32));
+    }
+
+    /// [`Self::snapshot_into`] into fresh buffers.
+    pub fn snapshot(&self) -> ParticleSnapshot {
+        let mut s = ParticleSnapshot::default();
+        self.snapshot_into(&mut s);
+        s
+    }
+
+    /// Each listed pair's force and torques, in parallel over chunks of pairs (disjoint writes).
     fn pair_forces(&mut self) {
         let p = &self.particles;
+        let w_hat = &self.omega_hat;
         let nl = &mut self.neighbours;
         let law = &self.law;
         let dt = self.params.time_step_s;
+        let elastic_rolling = matches!(law.rolling, RollingModel::ElasticPlastic { .. });
         self.pair_out.resize(nl.first.len(), PairOut::default());
         let (first, second) = (&nl.first, &nl.second);
         nl.history
-            .par_iter_mut()
-            .zip(self.pair_out.par_iter_mut())
+            .par_chunks_mut(PAIR_CHUNK)
+            .zip(self.pair_out.par_chunks_mut(PAIR_CHUNK))
             .enumerate()
-            .for_each(|(k, (h, out))| {
-                let (i, j) = (first[k] as usize, second[k] as usize);
-                let d = p.pos[i] - p.pos[j];
-                let (ri, rj) = (p.radius[i], p.radius[j]);
-                let dist2 = d.norm2();
-                if dist2 >= (ri + rj) * (ri + rj) {
-                    *h = History::default();
-                    *out = PairOut::default();
-                    return;
+            .for_each(|(c, (hs, outs))| {
+                let base = c * PAIR_CHUNK;
+                for (o, (h, out)) in hs.iter_mut().zip(outs.iter_mut()).enumerate() {
+                    let k = base + o;
+                    let (i, j) = (first[k] as usize, second[k] as usize);
+                    let d = p.pos[i] - p.pos[j];
+                    let (ri, rj) = (p.radius[i], p.radius[j]);
+                    let dist2 = d.norm2();
+                    let sum = ri + rj;
+                    if dist2 >= sum * sum {
+                        *h = History::default();
+                        *out = PairOut::default();
+                        continue;
+                    }
+                    let dist = dist2.sqrt();
+                    let n = d * (1.0 / dist);
+                    let overlap = sum - dist;
+                    let (arm_i, arm_j) = (ri - 0.5 * overlap, rj - 0.5 * overlap);
+                    let (ai, aj) = (n * -arm_i, n * arm_j);
+                    let (mi, mj) = (p.mass[i], p.mass[j]);
+                    let rolling_inertia = if elastic_rolling {
+                        1.0 / (1.0 / (p.inertia[i] + mi * ri * ri)
+                            + 1.0 / (p.inertia[j] + mj * rj * rj))
+                    } else {
+                        0.0
+                    };
+                    let g = Geometry {
+                        normal: n,
+                        overlap,
+                        r_star: ri * rj / sum,
+                        m_star: mi * mj / (mi + mj),
+                        arm_i,
+                        arm_j,
+                        rolling_inertia,
+                    };
+                    let (wi, wj) = (p.omega[i], p.omega[j]);
+                    let kin = Kinematics {
+                        v_rel: (p.vel[i] + wi.cross(ai)) - (p.vel[j] + wj.cross(aj)),
+                        omega_i: wi,
+                        omega_j: wj,
+                    };
+                    let f = law.evaluate_with_units(&g, &kin, w_hat[i], w_hat[j], h, dt);
+                    *out = PairOut {
+                        force_i: f.force_i,
+                        torque_i: ai.cross(f.force_i) + f.rolling_i,
+                        torque_j: aj.cross(-f.force_i) + f.rolling_j,
+                    };
                 }
-                let dist = dist2.sqrt();
-                let n = d * (1.0 / dist);
-                let overlap = ri + rj - dist;
-                let (arm_i, arm_j) = (ri - 0.5 * overlap, rj - 0.5 * overlap);
-                let (ai, aj) = (n * -arm_i, n * arm_j);
-                let (mi, mj) = (p.mass[i], p.mass[j]);
-                let g = Geometry {
-                    normal: n,
-                    overlap,
-                    r_star: ri * rj / (ri + rj),
-                    m_star: mi * mj / (mi + mj),
-                    arm_i,
-                    arm_j,
-                    rolling_inertia: 1.0
-                        / (1.0 / (p.inertia[i] + mi * ri * ri)
-                            + 1.0 / (p.inertia[j] + mj * rj * rj)),
-                };
-                let kin = Kinematics {
-                    v_rel: (p.vel[i] + p.omega[i].cross(ai)) - (p.vel[j] + p.omega[j].cross(aj)),
-                    omega_i: p.omega[i],
-                    omega_j: p.omega[j],
-                };
-                let f = law.evaluate(&g, &kin, h, dt);
-                *out = PairOut {
-                    force_i: f.force_i,
-                    torque_i: ai.cross(f.force_i) + f.rolling_i,
-                    torque_j: aj.cross(-f.force_i) + f.rolling_j,
-                };
             });
     }
 
-    /// Per particle: gravity plus its pair contributions, summed in pair order.
-    fn gather(&mut self) {
+    /// Per particle: gravity, its pair contributions in pair order and its surface contacts
+    /// in key order; then, with `kick` = ½Δt, the closing half kick.
+    fn gather(&mut self, kick: Option<f64>) {
         let nl = &self.neighbours;
         let out = &self.pair_out;
+        let hits = &self.hits;
+        let keys = &self.keys;
         let g = self.gravity;
         let p = &mut self.particles;
+        let (mass, inertia) = (&p.mass, &p.inertia);
         p.force
-            .par_iter_mut()
-            .zip(p.torque.par_iter_mut())
-            .zip(p.mass.par_iter())
+            .par_chunks_mut(PARTICLE_CHUNK)
+            .zip(p.torque.par_chunks_mut(PARTICLE_CHUNK))
+            .zip(p.vel.par_chunks_mut(PARTICLE_CHUNK))
+            .zip(p.omega.par_chunks_mut(PARTICLE_CHUNK))
             .enumerate()
-            .for_each(|(i, ((f, t), &m))| {
-                let mut fs = g * m;
-                let mut ts = V3::ZERO;
-                for k in nl.row(i) {
-                    fs += out[k].force_i;
-                    ts += out[k].torque_i;
+            .for_each(|(c, (((fs, ts), vs), ws))| {
+                let base = c * PARTICLE_CHUNK;
+                let mut hit = keys.partition_point(|k| (k.0 as usize) < base);
+                for (o, (((f, t), v), w)) in fs
+                    .iter_mut()
+                    .zip(ts.iter_mut())
+                    .zip(vs.iter_mut())
+                    .zip(ws.iter_mut())
+                    .enumerate()
+                {
+                    let i = base + o;
+                    let m = mass[i];
+                    let mut fsum = g * m;
+                    let mut tsum = V3::ZERO;
+                    for k in nl.row(i) {
+                        fsum += out[k].force_i;
+                        tsum += out[k].torque_i;
+                    }
+                    for &k in nl.column(i) {
+                        fsum -= out[k as usize].force_i;
+                        tsum += out[k as usize].torque_j;
+                    }
+                    while hit < keys.len() && keys[hit].0 as usize == i {
+                        let h = &hits[hit];
+                        if h.touching {
+                            fsum += h.forces.force_i;
+                            tsum += h.arm.cross(h.forces.force_i) + h.forces.rolling_i;
+                        }
+                        hit += 1;
+                    }
+                    *f = fsum;
+                    *t = tsum;
+                    if let Some(half) = kick {
+                        *v += fsum * (half / m);
+                        *w += tsum * (half / inertia[i]);
+                    }
                 }
-                for &k in nl.column(i) {
-                    fs -= out[k as usize].force_i;
-                    ts += out[k as usize].torque_j;
-                }
-                *f = fs;
-                *t = ts;
             });
     }
 
-    /// Particle–surface contacts: candidates from the cell grid (boxes) or a scan (planes),
-    /// evaluated in parallel, applied in key order.
-    fn surface_forces(&mut self) {
+    /// The candidate (particle, body, shape) keys of this step, sorted: particles that may
+    /// touch a shape, from the positions of the last list build (each particle is within
+    /// skin/2 of it). A body whose placed shapes have not changed since its list was made
+    /// against the current build keeps that list; others are searched again (boxes through
+    /// the cell grid, planes by a scan). When the keys change, each surviving key keeps
+    /// its contact history.
+    fn surface_candidates(&mut self) {
         let p = &self.particles;
+        let nl = &self.neighbours;
+        let half_skin = 0.5 * nl.skin;
         let rmax = p.max_radius();
-        let margin = rmax + 0.5 * self.neighbours.skin;
-        let placed: Vec<Vec<Placed>> = self.bodies.iter().map(RigidBody::placed).collect();
-        let mut planes = Vec::new();
-        let mut keys: Vec<(u32, u32, u32)> = Vec::new();
-        for (b, shapes) in placed.iter().enumerate() {
-            for (s, shape) in shapes.iter().enumerate() {
+        let ref_pos = nl.ref_pos();
+        self.body_cache
+            .resize_with(self.bodies.len(), BodyCache::default);
+        let mut changed = self.keys_build != nl.builds;
+        for (b, (body, cache)) in self.bodies.iter().zip(&mut self.body_cache).enumerate() {
+            let placed = body.placed();
+            if cache.build == nl.builds && cache.placed == placed {
+                continue;
+            }
+            changed = true;
+            cache.keys.clear();
+            for (s, shape) in placed.iter().enumerate() {
                 let key = (b as u32, s as u32);
-                match shape.bounds(margin) {
-                    Some((lo, hi)) => self
-                        .neighbours
-                        .grid
-                        .for_each_in_box(lo, hi, |i| keys.push((i, key.0, key.1))),
-                    None => planes.push((key, *shape)),
+                let near = |i: u32| {
+                    let iu = i as usize;
+                    shape.within(ref_pos[iu], p.radius[iu] + half_skin)
+                };
+                match shape.bounds(rmax + half_skin) {
+                    Some((lo, hi)) => nl.grid.for_each_in_box(lo, hi, |i| {
+                        if near(i) {
+                            cache.keys.push((i, key.0, key.1));
+                        }
+                    }),
+                    None => cache.keys.par_extend(
+                        (0..ref_pos.len() as u32)
+                            .into_par_iter()
+                            .with_min_len(PARTICLE_CHUNK)
+                            .filter(|&i| near(i))
+                            .map(|i| (i, key.0, key.1)),
+                    ),
                 }
             }
+            cache.build = nl.builds;
+            cache.placed = placed;
         }
-        // Unbounded planes: one parallel scan of all particles against all of them.
-        keys.par_extend(
-            (0..p.len() as u32)
-                .into_par_iter()
-                .fold_chunks(256, Vec::new, |mut v, i| {
-                    let (c, r) = (p.pos[i as usize], p.radius[i as usize]);
-                    for &((b, s), shape) in &planes {
-                        if shape.touch(c, r).is_some() {
-                            v.push((i, b, s));
-                        }
-                    }
-                    v
-                })
-                .flatten_iter(),
-        );
-        keys.sort_unstable();
-        let old = &self.surface;
-        let dt = self.params.time_step_s;
-        let bodies = &self.bodies;
-        let hits: Vec<SurfaceHit> = keys
+        if !changed {
+            return;
+        }
+        let old_keys = std::mem::take(&mut self.keys);
+        let old_hist = std::mem::take(&mut self.surface_history);
+        for c in &self.body_cache {
+            self.keys.extend_from_slice(&c.keys);
+        }
+        self.keys.sort_unstable();
+        self.surface_history = self
+            .keys
             .par_iter()
-            .filter_map(|&key| {
-                let (i, b) = (key.0 as usize, &bodies[key.1 as usize]);
-                let (c, r) = (p.pos[i], p.radius[i]);
-                let t = placed[key.1 as usize][key.2 as usize].touch(c, r)?;
-                let g = surface_geometry(&t, r, p.mass[i], p.inertia[i]);
-                let arm = t.normal * -g.arm_i;
-                let kin = Kinematics {
-                    v_rel: p.vel[i] + p.omega[i].cross(arm) - b.point_velocity(t.point),
-                    omega_i: p.omega[i],
-                    omega_j: b.angular_velocity,
-                };
-                let mut history = old
-                    .binary_search_by(|c| c.key.cmp(&key))
-                    .map_or(History::default(), |k| old[k].history);
-                let forces = b.law.evaluate(&g, &kin, &mut history, dt);
-                Some(SurfaceHit {
-                    key,
-                    history,
-                    forces,
-                    point: t.point,
-                    arm,
-                })
+            .with_min_len(PARTICLE_CHUNK)
+            .map(|k| {
+                old_keys
+                    .binary_search(k)
+                    .map_or(History::default(), |o| old_hist[o])
             })
             .collect();
+        self.keys_build = nl.builds;
+    }
+
+    /// Particle–surface contacts: every candidate key evaluated in parallel (one slot per
+    /// key, so histories stay in place while the keys do); the bodies' totals are summed
+    /// in key order, the particles' in `gather`.
+    fn surface_forces(&mut self) {
+        self.surface_candidates();
+        let p = &self.particles;
+        let w_hat = &self.omega_hat;
+        let placed: Vec<&[Placed]> = self.body_cache.iter().map(|c| &c.placed[..]).collect();
+        let dt = self.params.time_step_s;
+        let bodies = &self.bodies;
+        let keys = &self.keys;
+        self.hits.resize(keys.len(), SurfaceHit::default());
+        self.hits
+            .par_chunks_mut(PARTICLE_CHUNK)
+            .zip(self.surface_history.par_chunks_mut(PARTICLE_CHUNK))
+            .enumerate()
+            .for_each(|(c, (hits, hist))| {
+                let base = c * PARTICLE_CHUNK;
+                for (o, (hit, history)) in hits.iter_mut().zip(hist.iter_mut()).enumerate() {
+                    let key = keys[base + o];
+                    let (i, b) = (key.0 as usize, &bodies[key.1 as usize]);
+                    let (c, r) = (p.pos[i], p.radius[i]);
+                    let Some(t) = placed[key.1 as usize][key.2 as usize].touch(c, r) else {
+                        *history = History::default();
+                        hit.touching = false;
+                        continue;
+                    };
+                    let g = surface_geometry(&t, r, p.mass[i], p.inertia[i]);
+                    let arm = t.normal * -g.arm_i;
+                    let kin = Kinematics {
+                        v_rel: p.vel[i] + p.omega[i].cross(arm)
+                            - b.point_velocity(t.point, t.normal),
+                        omega_i: p.omega[i],
+                        omega_j: b.angular_velocity,
+                    };
+                    let forces = b.law.evaluate_with_units(
+                        &g,
+                        &kin,
+                        w_hat[i],
+                        unit(b.angular_velocity),
+                        history,
+                        dt,
+                    );
+                    *hit = SurfaceHit {
+                        touching: true,
+                        forces,
+                        point: t.point,
+                        arm,
+                    };
+                }
+            });
         for b in &mut self.bodies {
             b.force = V3::ZERO;
             b.torque = V3::ZERO;
         }
-        let p = &mut self.particles;
-        for h in &hits {
-            let i = h.key.0 as usize;
+        for (h, key) in self.hits.iter().zip(keys) {
+            if !h.touching {
+                continue;
+            }
             let f = h.forces.force_i;
-            p.force[i] += f;
-            p.torque[i] += h.arm.cross(f) + h.forces.rolling_i;
-            let b = &mut self.bodies[h.key.1 as usize];
+            let b = &mut self.bodies[key.1 as usize];
             b.force -= f;
             b.torque += (h.point - b.position).cross(-f) + h.forces.rolling_j;
         }
-        self.surface = hits
-            .into_iter()
-            .map(|h| SurfaceContact {
-                key: h.key,
-                history: h.history,
-            })
-            .collect();
     }
+}
+
+/// Particles per parallel work item: large enough that rayon's scheduling is a small
+/// fraction of the work, small enough that two threads balance.
+const PARTICLE_CHUNK: usize = 512;
+/// Pairs per parallel work item.
+const PAIR_CHUNK: usize = 2048;
+
+/// The unit vector of each angular velocity (zero for ω = 0).
+fn unit_vectors(omega: &[V3], out: &mut Vec<V3>) {
+    out.clear();
+    out.par_extend(
+        omega
+            .par_iter()
+            .with_min_len(PARTICLE_CHUNK)
+            .map(|&w| unit(w)),
+    );
+}
+
+/// The opening half kick and the drift of velocity Verlet in one pass (see `integrate`):
+/// v += ½Δt·F/m, ω += ½Δt·T/I, x += Δt·v, and ω̂ = ω/|ω| for the rolling torques; returns
+/// the largest squared displacement from `ref_pos` (∞ when it does not match), m².
+fn kick_drift(p: &mut Particles, omega_hat: &mut Vec<V3>, dt: f64, ref_pos: &[V3]) -> f64 {
+    let h = 0.5 * dt;
+    omega_hat.resize(p.len(), V3::ZERO);
+    let matched = ref_pos.len() == p.len();
+    let (force, torque, mass, inertia) = (&p.force, &p.torque, &p.mass, &p.inertia);
+    p.pos
+        .par_chunks_mut(PARTICLE_CHUNK)
+        .zip(p.vel.par_chunks_mut(PARTICLE_CHUNK))
+        .zip(p.omega.par_chunks_mut(PARTICLE_CHUNK))
+        .zip(omega_hat.par_chunks_mut(PARTICLE_CHUNK))
+        .enumerate()
+        .map(|(c, (((xs, vs), ws), us))| {
+            let base = c * PARTICLE_CHUNK;
+            let mut moved = 0.0f64;
+            for (o, (((x, v), w), u)) in xs
+                .iter_mut()
+                .zip(vs.iter_mut())
+                .zip(ws.iter_mut())
+                .zip(us.iter_mut())
+                .enumerate()
+            {
+                let i = base + o;
+                *v += force[i] * (h / mass[i]);
+                *w += torque[i] * (h / inertia[i]);
+                *x += *v * dt;
+                *u = unit(*w);
+                if matched {
+                    moved = moved.max((*x - ref_pos[i]).norm2());
+                }
+            }
+            moved
+        })
+        .reduce(|| 0.0, f64::max)
+        .max(if matched { 0.0 } else { f64::INFINITY })
 }

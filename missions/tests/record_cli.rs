@@ -1,0 +1,100 @@
+//! `uatv run --rrd --mcap` from the command line, including a run interrupted by SIGINT: the
+//! files must still open in the reference readers (Python `mcap`, `rerun rrd verify`).
+
+use std::path::Path;
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+fn reader(script: &str, file: &Path) -> serde_json::Value {
+    let script = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../recording/tests/readers")
+        .join(script);
+    let out = Command::new("python3")
+        .arg(&script)
+        .arg(file)
+        .output()
+        .expect("python3 runs");
+    assert!(
+        out.status.success(),
+        "{}: {}",
+        script.display(),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+fn verify_rrd(file: &Path) {
+    let out = Command::new("rerun")
+        .args(["rrd", "verify"])
+        .arg(file)
+        .output()
+        .expect("rerun CLI runs");
+    assert!(
+        out.status.success(),
+        "rerun rrd verify {}: {}{}",
+        file.display(),
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+#[test]
+fn a_run_interrupted_by_sigint_leaves_files_both_readers_accept() {
+    let dir = tempfile::tempdir().unwrap();
+    let (rrd, mcap) = (dir.path().join("tow.rrd"), dir.path().join("tow.mcap"));
+    let mission = Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/missions/beach-tow.toml");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_uatv"))
+        .arg("run")
+        .arg(&mission)
+        .arg("--out")
+        .arg(dir.path().join("out"))
+        .arg("--rrd")
+        .arg(&rrd)
+        .arg("--mcap")
+        .arg(&mcap)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Let it record for a while (the MCAP writer has written its header and chunks by then).
+    let start = Instant::now();
+    while std::fs::metadata(&mcap).map_or(0, |m| m.len()) < 200_000 {
+        assert!(
+            start.elapsed() < Duration::from_secs(120),
+            "no data recorded"
+        );
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "run ended before the interrupt"
+        );
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    let pid = child.id().to_string();
+    assert!(
+        Command::new("kill")
+            .args(["-INT", &pid])
+            .status()
+            .unwrap()
+            .success()
+    );
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "an interrupted run reports failure");
+    assert!(stderr.contains("interrupted"), "{stderr}");
+
+    let m = reader("read_mcap.py", &mcap);
+    assert!(
+        m["channels"]["/vehicle/state"]["count"].as_u64().unwrap() > 10,
+        "{m}"
+    );
+    assert!(
+        m["last_event"].as_str().unwrap().contains("interrupted"),
+        "{m}"
+    );
+    verify_rrd(&rrd);
+    let r = reader("read_rrd.py", &rrd);
+    assert!(r["entities"].as_array().unwrap().len() > 10, "{r}");
+    // Results written so far are kept too.
+    let results = std::fs::read_to_string(dir.path().join("out/results.json")).unwrap();
+    assert!(results.contains("\"outcome\""), "{results}");
+}

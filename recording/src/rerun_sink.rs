@@ -1,0 +1,433 @@
+//! Rerun `.rrd` recording: the vehicle on the terrain in 3D, time series and mission events,
+//! on one timeline `sim_time` in simulated seconds, with a blueprint so the viewer opens on
+//! the scene and the main plots.
+//!
+//! Entity paths:
+//! - `world/terrain/tile_III_JJ`: ground meshes ([`crate::terrain_mesh`]); `world/water`: the
+//!   still-water plane;
+//! - `world/vehicle/hull`, `world/vehicle/<track>`: transforms, each with a `shape` child of
+//!   boxes from the URDF's visual geometry;
+//! - `world/contact/<track>`: the soil force at each belt station, 1 m per [`ARROW_N_PER_M`] N;
+//! - `world/load/pipeline` (cylinders) or `world/load/rig` (the dynamometer hitch);
+//! - `plots/force/{drawbar_pull_n,hitch_tension_n}`, `plots/speed_m_s`,
+//!   `plots/{slip,sinkage_mm,torque_nm,power_w}/<track>`, `plots/water/{buoyancy_n,thrust_n}`;
+//! - `events`: mission events as a text log.
+//!
+//! Time series are buffered and sent as columns (`send_columns`), one chunk per series per
+//! [`SERIES_FLUSH`] points: logging them row by row would cost more than the physics at the
+//! beach tow's 50× real time.
+
+use std::path::{Path, PathBuf};
+
+use glam::{EulerRot, Quat};
+use rerun::blueprint::{
+    Blueprint, Horizontal, Spatial3DView, Tabs, TextLogView, TimeSeriesView, Vertical,
+};
+use rerun::{RecordingStream, RecordingStreamBuilder};
+use sim::observer::Sample;
+use sim::scene::{BodyPose, Load, Scene};
+use vehicle_models::Vehicle;
+use vehicle_models::urdf::VisualBox;
+
+use crate::terrain_mesh::{TerrainTiles, TileMesh};
+use crate::{Every, Rates, RecordingError, track_label};
+
+/// Station force drawn as an arrow one metre long, N.
+pub const ARROW_N_PER_M: f32 = 5_000.0;
+/// Points per series buffered before they are sent.
+pub const SERIES_FLUSH: usize = 500;
+/// Timeline name (simulated seconds).
+pub const TIMELINE: &str = "sim_time";
+/// Radius around each track within which rutted tiles are re-sent, m.
+const RUT_RADIUS_M: f64 = 2.0;
+
+/// One buffered time series.
+struct Series {
+    path: String,
+    times: Vec<f64>,
+    values: Vec<f64>,
+}
+
+/// Writes a `.rrd` file.
+pub struct RerunSink {
+    rec: RecordingStream,
+    path: PathBuf,
+    labels: Vec<String>,
+    terrain: Option<TerrainTiles>,
+    scene: Every,
+    series_every: Every,
+    terrain_every: Every,
+    series: Vec<Series>,
+    error: Option<RecordingError>,
+}
+
+fn quat(q: Quat) -> rerun::Quaternion {
+    rerun::Quaternion::from_xyzw(q.to_array())
+}
+
+fn pose_quat(p: &BodyPose) -> Quat {
+    let [x, y, z, w] = p.rotation_xyzw.map(|v| v as f32);
+    Quat::from_xyzw(x, y, z, w)
+}
+
+fn v32(v: [f64; 3]) -> [f32; 3] {
+    v.map(|c| c as f32)
+}
+
+fn boxes(visuals: &[VisualBox], color: [u8; 3]) -> rerun::Boxes3D {
+    rerun::Boxes3D::from_centers_and_sizes(
+        visuals.iter().map(|v| v32(v.origin_m)),
+        visuals.iter().map(|v| v32(v.size_m)),
+    )
+    .with_quaternions(visuals.iter().map(|v| {
+        let [r, p, y] = v.rpy_rad.map(|a| a as f32);
+        quat(Quat::from_euler(EulerRot::ZYX, y, p, r))
+    }))
+    .with_colors([rerun::Color::from_rgb(color[0], color[1], color[2])])
+    .with_fill_mode(rerun::FillMode::Solid)
+}
+
+fn blueprint() -> Blueprint {
+    let per_track = |name: &str, quantity: &str| {
+        TimeSeriesView::new(name).with_origin(format!("/plots/{quantity}"))
+    };
+    Blueprint::new(Horizontal::new([
+        Vertical::new([
+            Spatial3DView::new("Vehicle on the terrain")
+                .with_origin("/world")
+                .into(),
+            // In the hull's frame, so the camera rides with the vehicle; without the terrain
+            // and the pipeline, whose extent would zoom the camera out to the whole beach.
+            Spatial3DView::new("Vehicle close-up: soil force at each belt station")
+                .with_origin("/world/vehicle/hull")
+                .with_contents(["/world/vehicle/**", "/world/contact/**"])
+                .into(),
+            TextLogView::new("Mission events")
+                .with_origin("/events")
+                .into(),
+        ])
+        .with_row_shares([3.0, 2.0, 1.0])
+        .into(),
+        Vertical::new([
+            TimeSeriesView::new("Drawbar pull and hitch tension (N)")
+                .with_origin("/plots/force")
+                .into(),
+            TimeSeriesView::new("Forward speed (m/s)")
+                .with_origin("/plots/speed_m_s")
+                .into(),
+            per_track("Slip per track", "slip").into(),
+            Tabs::new([
+                per_track("Sinkage per track (mm)", "sinkage_mm").into(),
+                per_track("Motor torque per track (N·m)", "torque_nm").into(),
+                per_track("Motor power per track (W)", "power_w").into(),
+                TimeSeriesView::new("Buoyancy and propulsor thrust (N)")
+                    .with_origin("/plots/water")
+                    .into(),
+            ])
+            .into(),
+        ])
+        .into(),
+    ]))
+}
+
+impl RerunSink {
+    /// Opens `path` for a recording of `vehicle`, named `title` in the viewer.
+    pub fn create(
+        path: &Path,
+        vehicle: &Vehicle,
+        title: &str,
+        rates: Rates,
+    ) -> Result<Self, RecordingError> {
+        let labels: Vec<String> = vehicle
+            .tracks
+            .iter()
+            .map(|t| track_label(&t.name))
+            .collect();
+        let rec = RecordingStreamBuilder::new("uatv")
+            .recording_name(title)
+            .with_blueprint(blueprint())
+            .save(path)
+            .map_err(|e| RecordingError::open(path, e))?;
+        let mut sink = Self {
+            rec,
+            path: path.to_path_buf(),
+            labels,
+            terrain: None,
+            scene: Every::new(rates.scene_hz),
+            series_every: Every::new(rates.series_hz),
+            terrain_every: Every::new(rates.terrain_hz),
+            series: Vec::new(),
+            error: None,
+        };
+        sink.static_layout(vehicle)?;
+        Ok(sink)
+    }
+
+    fn static_layout(&mut self, vehicle: &Vehicle) -> Result<(), RecordingError> {
+        let rec = &self.rec;
+        let wrap = |e| RecordingError::write(&self.path, e);
+        rec.log_static("world", &rerun::ViewCoordinates::RIGHT_HAND_Z_UP())
+            .map_err(wrap)?;
+        rec.log_static(
+            "world/vehicle/hull/shape",
+            &boxes(&vehicle.hull_visuals, [70, 90, 110]),
+        )
+        .map_err(wrap)?;
+        for (t, label) in vehicle.tracks.iter().zip(&self.labels) {
+            rec.log_static(
+                format!("world/vehicle/{label}/shape"),
+                &boxes(&t.visuals, [40, 40, 40]),
+            )
+            .map_err(wrap)?;
+        }
+        let line = |path: String, name: &str| {
+            rec.log_static(path, &rerun::SeriesLines::new().with_names([name]))
+        };
+        line("plots/force/drawbar_pull_n".into(), "drawbar pull").map_err(wrap)?;
+        line("plots/force/hitch_tension_n".into(), "hitch tension").map_err(wrap)?;
+        line("plots/speed_m_s".into(), "forward speed").map_err(wrap)?;
+        line("plots/water/buoyancy_n".into(), "buoyancy").map_err(wrap)?;
+        line("plots/water/thrust_n".into(), "propulsor thrust").map_err(wrap)?;
+        for q in ["slip", "sinkage_mm", "torque_nm", "power_w"] {
+            for label in &self.labels {
+                line(format!("plots/{q}/{label}"), label).map_err(wrap)?;
+            }
+        }
+        Ok(())
+    }
+
+    fn keep(&mut self, result: Result<(), rerun::RecordingStreamError>) {
+        if let (Err(e), None) = (result, &self.error) {
+            self.error = Some(RecordingError::write(&self.path, e));
+        }
+    }
+
+    fn push(&mut self, k: usize, path: impl FnOnce() -> String, t: f64, value: f64) {
+        if k == self.series.len() {
+            self.series.push(Series {
+                path: path(),
+                times: Vec::with_capacity(SERIES_FLUSH),
+                values: Vec::with_capacity(SERIES_FLUSH),
+            });
+        }
+        let s = &mut self.series[k];
+        s.times.push(t);
+        s.values.push(value);
+        if s.times.len() >= SERIES_FLUSH {
+            self.flush_series(k);
+        }
+    }
+
+    fn flush_series(&mut self, k: usize) {
+        let s = &mut self.series[k];
+        if s.times.is_empty() {
+            return;
+        }
+        let times = rerun::TimeColumn::new_duration_secs(TIMELINE, s.times.drain(..));
+        let values = std::mem::take(&mut s.values);
+        let path = s.path.clone();
+        let result = rerun::Scalars::new(values)
+            .columns_of_unit_batches()
+            .map_err(rerun::RecordingStreamError::from)
+            .and_then(|cols| self.rec.send_columns(path, [times], cols));
+        self.keep(result);
+    }
+
+    fn log_tiles(&mut self, tiles: Vec<TileMesh>) {
+        for t in tiles {
+            let mesh = rerun::Mesh3D::new(t.positions)
+                .with_vertex_normals(t.normals)
+                .with_vertex_colors(
+                    t.colors
+                        .into_iter()
+                        .map(|[r, g, b, a]| rerun::Color::from_unmultiplied_rgba(r, g, b, a)),
+                )
+                .with_triangle_indices(t.triangles);
+            let result = self.rec.log(
+                format!("world/terrain/tile_{:03}_{:02}", t.key.0, t.key.1),
+                &mesh,
+            );
+            self.keep(result);
+        }
+    }
+
+    fn first_scene(&mut self, scene: &Scene<'_>) {
+        self.rec.set_duration_secs(TIMELINE, 0.0);
+        let tiles = TerrainTiles::new(scene.bed);
+        self.log_tiles(tiles.all(scene.bed));
+        self.terrain = Some(tiles);
+        if let Some(level) = scene.water_level_m {
+            let g = scene.bed.grid();
+            // The water plane spans the bed where its undisturbed surface lies below the level.
+            let x0 = g.origin_m[0];
+            let wet = (0..g.nx)
+                .map(|i| x0 + (i as f64 + 0.5) * g.cell_m[0])
+                .take_while(|&x| scene.bed.surface(x, 0.0).0 < level)
+                .last();
+            if let Some(x1) = wet {
+                let width = g.cell_m[1] * g.ny as f64 + 20.0;
+                let water = rerun::Boxes3D::from_mins_and_sizes(
+                    [[
+                        x0 as f32 - 10.0,
+                        g.origin_m[1] as f32 - 10.0,
+                        level as f32 - 0.01,
+                    ]],
+                    [[(x1 - x0) as f32 + 10.0, width as f32, 0.01]],
+                )
+                .with_colors([rerun::Color::from_unmultiplied_rgba(40, 110, 190, 90)])
+                .with_fill_mode(rerun::FillMode::Solid);
+                let result = self.rec.log_static("world/water", &water);
+                self.keep(result);
+            }
+        }
+    }
+
+    fn log_scene(&mut self, scene: &Scene<'_>) {
+        self.rec.set_duration_secs(TIMELINE, scene.time_s);
+        let transform = |p: &BodyPose| {
+            rerun::Transform3D::from_translation_rotation(v32(p.translation_m), quat(pose_quat(p)))
+        };
+        let result = self.rec.log("world/vehicle/hull", &transform(&scene.hull));
+        self.keep(result);
+        for (k, t) in scene.tracks.iter().enumerate() {
+            let label = self.labels[k].clone();
+            let result = self
+                .rec
+                .log(format!("world/vehicle/{label}"), &transform(&t.pose));
+            self.keep(result);
+            let arrows = rerun::Arrows3D::from_vectors(
+                t.stations
+                    .iter()
+                    .map(|s| v32(s.force_n).map(|f| f / ARROW_N_PER_M)),
+            )
+            .with_origins(t.stations.iter().map(|s| v32(s.point_m)))
+            .with_colors([rerun::Color::from_rgb(220, 60, 40)]);
+            let result = self.rec.log(format!("world/contact/{label}"), &arrows);
+            self.keep(result);
+        }
+        let result = match &scene.load {
+            Load::Pipeline {
+                segments,
+                radius_m,
+                segment_length_m,
+            } => {
+                // Cylinders run along their local z; segments along their body x.
+                let to_x = Quat::from_rotation_y(std::f32::consts::FRAC_PI_2);
+                let n = segments.len();
+                self.rec.log(
+                    "world/load/pipeline",
+                    &rerun::Cylinders3D::from_lengths_and_radii(
+                        vec![*segment_length_m as f32; n],
+                        vec![*radius_m as f32; n],
+                    )
+                    .with_centers(segments.iter().map(|s| v32(s.translation_m)))
+                    .with_quaternions(segments.iter().map(|s| quat(pose_quat(s) * to_x)))
+                    .with_colors([rerun::Color::from_rgb(230, 120, 20)]),
+                )
+            }
+            Load::Rig { hitch_m } => self.rec.log(
+                "world/load/rig",
+                &rerun::Points3D::new([v32(*hitch_m)])
+                    .with_radii([0.08])
+                    .with_colors([rerun::Color::from_rgb(230, 120, 20)]),
+            ),
+            Load::None => Ok(()),
+        };
+        self.keep(result);
+    }
+
+    fn log_ruts(&mut self, scene: &Scene<'_>) {
+        let points: Vec<[f64; 2]> = scene
+            .tracks
+            .iter()
+            .map(|t| [t.pose.translation_m[0], t.pose.translation_m[1]])
+            .collect();
+        if let Some(tiles) = &mut self.terrain {
+            let changed = tiles.changed(scene.bed, &points, RUT_RADIUS_M);
+            self.rec.set_duration_secs(TIMELINE, scene.time_s);
+            self.log_tiles(changed);
+        }
+    }
+
+    fn record_series(&mut self, s: &Sample) {
+        let t = s.time_s;
+        let fixed = [
+            ("plots/force/drawbar_pull_n", s.terrain_force_x_n),
+            ("plots/force/hitch_tension_n", s.hitch_tension_n),
+            ("plots/speed_m_s", s.forward_speed_m_s()),
+            ("plots/water/buoyancy_n", s.buoyancy_n),
+            ("plots/water/thrust_n", s.thrust_n),
+        ];
+        let mut k = 0;
+        for (path, v) in fixed {
+            self.push(k, || path.to_string(), t, v);
+            k += 1;
+        }
+        let slips = s.slips();
+        for (j, tr) in s.tracks.iter().enumerate() {
+            let quantities = [
+                ("slip", slips[j]),
+                ("sinkage_mm", tr.sinkage_m * 1e3),
+                ("torque_nm", tr.torque_nm),
+                ("power_w", tr.power_w),
+            ];
+            for (q, v) in quantities {
+                let label = &self.labels[j];
+                let path = format!("plots/{q}/{label}");
+                self.push(k, || path, t, v);
+                k += 1;
+            }
+        }
+    }
+
+    /// Logs a mission event to `events`.
+    pub fn event(&mut self, time_s: f64, text: &str) {
+        self.rec.set_duration_secs(TIMELINE, time_s);
+        let result = self.rec.log("events", &rerun::TextLog::new(text));
+        self.keep(result);
+    }
+
+    /// When the next scene is due, s.
+    pub fn scene_due(&self) -> f64 {
+        self.scene.next_s().min(self.terrain_every.next_s())
+    }
+
+    /// Sends what is buffered and closes the file; reports the first error met while logging.
+    pub fn finish(mut self) -> Result<PathBuf, RecordingError> {
+        for k in 0..self.series.len() {
+            self.flush_series(k);
+        }
+        let flushed = self.rec.flush_blocking();
+        if let (Err(e), None) = (flushed, &self.error) {
+            self.error = Some(RecordingError::Flush {
+                path: self.path.clone(),
+                message: e.to_string(),
+            });
+        }
+        self.rec.disconnect();
+        match self.error {
+            Some(e) => Err(e),
+            None => Ok(self.path),
+        }
+    }
+
+    /// Takes a sample (time series at the series rate).
+    pub fn record(&mut self, sample: &Sample) {
+        if self.series_every.due(sample.time_s) {
+            self.record_series(sample);
+        }
+    }
+
+    /// Takes a scene (geometry at the scene rate, ruts at the terrain rate).
+    pub fn record_scene(&mut self, scene: &Scene<'_>) {
+        if self.terrain.is_none() {
+            self.first_scene(scene);
+        }
+        if self.scene.due(scene.time_s) {
+            self.log_scene(scene);
+        }
+        if self.terrain_every.due(scene.time_s) {
+            self.log_ruts(scene);
+        }
+    }
+}

@@ -1,0 +1,259 @@
+//! The soil bed as tiled triangle meshes, coloured by soil zone and darkened where rutted.
+//!
+//! One mesh of a whole beach at the bed's 0.1 m cells is ~1 M vertices; recorders instead cut
+//! the bed into square tiles of [`TILE_CELLS`] cells, send every tile once at a coarse stride,
+//! and re-send a tile at full resolution only when a pass has deepened a rut inside it. Both
+//! sinks use the same tiles, so Rerun and Foxglove show the same ground.
+
+use terrain::heightfield::{Grid, Heightfield};
+
+/// Cells along each side of a tile.
+pub const TILE_CELLS: usize = 32;
+/// Vertex spacing of an untouched tile, in cells (32 / 8 = 4 × 4 quads per tile).
+pub const COARSE_STRIDE: usize = 8;
+/// Rut depth drawn at the darkest shade, m.
+const FULL_SHADE_DEPTH_M: f64 = 0.1;
+
+/// One tile's triangle mesh in world coordinates.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TileMesh {
+    /// Tile index (along x, along y).
+    pub key: (usize, usize),
+    /// Vertex positions, m.
+    pub positions: Vec<[f32; 3]>,
+    /// Unit vertex normals (area-weighted mean of the adjacent faces).
+    pub normals: Vec<[f32; 3]>,
+    /// Vertex colours, sRGB + alpha.
+    pub colors: Vec<[u8; 4]>,
+    /// Triangles as vertex indices, counter-clockwise seen from above.
+    pub triangles: Vec<[u32; 3]>,
+}
+
+/// Colour of soil zone `zone` (`None`: the bed's base soil): sand tones from wet to dry, then
+/// green-brown for inland loam; zones past the palette reuse it.
+pub fn zone_color(zone: Option<usize>) -> [u8; 3] {
+    const PALETTE: [[u8; 3]; 6] = [
+        [120, 110, 90],  // submerged seabed
+        [150, 135, 105], // swash
+        [176, 158, 118], // wet sand
+        [222, 200, 150], // dry sand
+        [232, 212, 165], // dune
+        [140, 140, 90],  // inland
+    ];
+    zone.map_or([200, 185, 140], |k| PALETTE[k % PALETTE.len()])
+}
+
+/// The tiles of a bed and which of them have been sent at full resolution.
+#[derive(Debug, Clone)]
+pub struct TerrainTiles {
+    grid: Grid,
+    tiles: (usize, usize),
+    /// Sum of plastic sinkage over each tile's cells when last meshed, m (change detector).
+    signature: Vec<f64>,
+}
+
+impl TerrainTiles {
+    /// Tiles covering `bed`.
+    pub fn new(bed: &Heightfield) -> Self {
+        let grid = bed.grid();
+        let tiles = (grid.nx.div_ceil(TILE_CELLS), grid.ny.div_ceil(TILE_CELLS));
+        Self {
+            grid,
+            tiles,
+            signature: vec![0.0; tiles.0 * tiles.1],
+        }
+    }
+
+    /// Every tile at the coarse stride (the first picture of the ground).
+    pub fn all(&self, bed: &Heightfield) -> Vec<TileMesh> {
+        (0..self.tiles.1)
+            .flat_map(|j| (0..self.tiles.0).map(move |i| (i, j)))
+            .map(|key| self.mesh(bed, key, COARSE_STRIDE))
+            .collect()
+    }
+
+    /// Tiles within `radius_m` of any of `points` (x, y), m, whose ruts deepened since they were
+    /// last meshed, re-meshed at full resolution.
+    pub fn changed(
+        &mut self,
+        bed: &Heightfield,
+        points: &[[f64; 2]],
+        radius_m: f64,
+    ) -> Vec<TileMesh> {
+        let g = self.grid;
+        let span = [
+            g.cell_m[0] * TILE_CELLS as f64,
+            g.cell_m[1] * TILE_CELLS as f64,
+        ];
+        let mut keys = Vec::new();
+        for p in points {
+            let range = |axis: usize, n: usize| {
+                let lo = ((p[axis] - radius_m - g.origin_m[axis]) / span[axis]).floor();
+                let hi = ((p[axis] + radius_m - g.origin_m[axis]) / span[axis]).floor();
+                (lo.max(0.0) as usize)..=(hi.max(0.0) as usize).min(n - 1)
+            };
+            for j in range(1, self.tiles.1) {
+                for i in range(0, self.tiles.0) {
+                    if !keys.contains(&(i, j)) {
+                        keys.push((i, j));
+                    }
+                }
+            }
+        }
+        keys.sort_unstable();
+        let mut out = Vec::new();
+        for key in keys {
+            let sum = self.rut_sum(bed, key);
+            let k = key.1 * self.tiles.0 + key.0;
+            if sum > self.signature[k] {
+                self.signature[k] = sum;
+                out.push(self.mesh(bed, key, 1));
+            }
+        }
+        out
+    }
+
+    fn cell_range(&self, key: (usize, usize)) -> ([usize; 2], [usize; 2]) {
+        let lo = [key.0 * TILE_CELLS, key.1 * TILE_CELLS];
+        // One cell past the tile, so neighbouring tiles share their seam vertices.
+        let hi = [
+            (lo[0] + TILE_CELLS).min(self.grid.nx - 1),
+            (lo[1] + TILE_CELLS).min(self.grid.ny - 1),
+        ];
+        (lo, hi)
+    }
+
+    fn centre(&self, i: usize, j: usize) -> [f64; 2] {
+        let g = self.grid;
+        [
+            g.origin_m[0] + (i as f64 + 0.5) * g.cell_m[0],
+            g.origin_m[1] + (j as f64 + 0.5) * g.cell_m[1],
+        ]
+    }
+
+    fn rut_sum(&self, bed: &Heightfield, key: (usize, usize)) -> f64 {
+        let (lo, hi) = self.cell_range(key);
+        let mut sum = 0.0;
+        for j in lo[1]..hi[1].max(lo[1] + 1) {
+            for i in lo[0]..hi[0].max(lo[0] + 1) {
+                let [x, y] = self.centre(i, j);
+                sum += bed.max_sinkage(x, y);
+            }
+        }
+        sum
+    }
+
+    /// The tile's mesh through the cell centres every `stride` cells (and always its seams).
+    fn mesh(&self, bed: &Heightfield, key: (usize, usize), stride: usize) -> TileMesh {
+        let (lo, hi) = self.cell_range(key);
+        let axis = |a: usize| {
+            let mut v: Vec<usize> = (lo[a]..=hi[a]).step_by(stride.max(1)).collect();
+            if v.last() != Some(&hi[a]) {
+                v.push(hi[a]);
+            }
+            v
+        };
+        let (xs, ys) = (axis(0), axis(1));
+        let mut positions = Vec::with_capacity(xs.len() * ys.len());
+        let mut colors = Vec::with_capacity(positions.capacity());
+        for &j in &ys {
+            for &i in &xs {
+                let [x, y] = self.centre(i, j);
+                let z = bed.rut_surface(x, y);
+                positions.push([x as f32, y as f32, z as f32]);
+                let shade = 1.0 - 0.45 * (bed.max_sinkage(x, y) / FULL_SHADE_DEPTH_M).min(1.0);
+                let [r, g, b] = zone_color(bed.zone_index(x, y));
+                let dim = |c: u8| (f64::from(c) * shade).round() as u8;
+                colors.push([dim(r), dim(g), dim(b), 255]);
+            }
+        }
+        let w = xs.len() as u32;
+        let mut triangles = Vec::new();
+        for r in 0..ys.len().saturating_sub(1) as u32 {
+            for c in 0..w.saturating_sub(1) {
+                let a = r * w + c;
+                triangles.push([a, a + 1, a + w + 1]);
+                triangles.push([a, a + w + 1, a + w]);
+            }
+        }
+        let normals = vertex_normals(&positions, &triangles);
+        TileMesh {
+            key,
+            positions,
+            normals,
+            colors,
+            triangles,
+        }
+    }
+}
+
+fn vertex_normals(positions: &[[f32; 3]], triangles: &[[u32; 3]]) -> Vec<[f32; 3]> {
+    let mut sum = vec![glam::Vec3::ZERO; positions.len()];
+    for t in triangles {
+        let [a, b, c] = t.map(|v| glam::Vec3::from(positions[v as usize]));
+        // Cross product length is twice the face area: an area-weighted sum.
+        let n = (b - a).cross(c - a);
+        for v in t {
+            sum[*v as usize] += n;
+        }
+    }
+    sum.into_iter()
+        .map(|n| n.normalize_or(glam::Vec3::Z).to_array())
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use terrain::Soil;
+
+    fn bed() -> Heightfield {
+        let soil = Soil::resolve("dry-sand").unwrap();
+        Heightfield::new([0.0, -1.0], [0.1, 0.1], 70, 20, 0.0, soil).with_surface(|x, _| 0.1 * x)
+    }
+
+    #[test]
+    fn coarse_tiles_cover_the_bed_and_follow_its_surface() {
+        let bed = bed();
+        let tiles = TerrainTiles::new(&bed);
+        let all = tiles.all(&bed);
+        // 70 × 20 cells → 3 × 1 tiles.
+        assert_eq!(all.len(), 3);
+        let xmax = all
+            .iter()
+            .flat_map(|t| t.positions.iter().map(|p| p[0]))
+            .fold(f32::MIN, f32::max);
+        assert!((xmax - 6.95).abs() < 1e-5, "last cell centre {xmax}");
+        for t in &all {
+            for p in &t.positions {
+                assert!((p[2] - 0.1 * p[0]).abs() < 1e-5);
+            }
+            let n = t.positions.len() as u32;
+            assert!(t.triangles.iter().flatten().all(|&v| v < n));
+            // On the plane z = 0.1 x every normal is (−0.1, 0, 1)/|·|.
+            let k = 1.0 / (1.0f32 + 0.01).sqrt();
+            for m in &t.normals {
+                assert!(
+                    (m[0] + 0.1 * k).abs() < 1e-4 && m[1].abs() < 1e-4 && (m[2] - k).abs() < 1e-4
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn only_rutted_tiles_near_the_vehicle_are_resent() {
+        let mut bed = bed();
+        let mut tiles = TerrainTiles::new(&bed);
+        assert!(tiles.changed(&bed, &[[1.0, 0.0]], 1.0).is_empty());
+        bed.press(1.0, 0.0, 0.3, 0.05);
+        bed.end_step();
+        bed.end_step();
+        let sent = tiles.changed(&bed, &[[1.0, 0.0]], 1.0);
+        assert_eq!(sent.len(), 1);
+        assert_eq!(sent[0].key, (0, 0));
+        // Full resolution: 33 × 20 cell centres (the tile plus the seam column).
+        assert_eq!(sent[0].positions.len(), 33 * 20);
+        // Unchanged since: nothing to send.
+        assert!(tiles.changed(&bed, &[[1.0, 0.0]], 1.0).is_empty());
+    }
+}

@@ -1,0 +1,187 @@
+//! Recordings read back by the reference tools, not by our code: the Python `mcap` reader,
+//! the Python `rerun-sdk` and `rerun rrd verify` (`.ci/run` installs both with pip).
+
+use std::path::Path;
+use std::process::Command;
+
+use recording::{Rates, Recorders};
+use sim::experiment::Setup;
+use sim::{Observer, Recorder, SimConfig, TrackCommand};
+use terrain::Soil;
+
+/// The calibrated grouser base d of `assets/calibration/beach-sand.toml`, m.
+const GROUSER_BASE_M: f64 = 0.049991439760705435;
+/// Simulated seconds recorded.
+const RUN_S: f64 = 4.0;
+
+fn setup() -> Setup {
+    let soil = Soil::preset("beach-sand").unwrap();
+    let vehicle = vehicle_models::urdf::resolve("post").unwrap();
+    Setup::new(vehicle, soil, GROUSER_BASE_M, SimConfig::default()).unwrap()
+}
+
+/// The drawbar rig at 20 % slip for `RUN_S`, fed to `observer`; returns the kept samples.
+fn run(observer: &mut dyn Observer) -> Vec<sim::Sample> {
+    let s = setup();
+    let mut sim = s.sim(RUN_S + 2.0, 0.0).unwrap();
+    sim.command([TrackCommand::Speed(1.0); 4]);
+    sim.attach_rig(0.8);
+    observer.event(0.0, "rig attached at 0.8 m/s (slip 0.2)");
+    let mut kept = Recorder::new(1);
+    sim.run(RUN_S, &mut sim::Tee(&mut kept, observer)).unwrap();
+    observer.event(sim.time(), "done");
+    kept.samples
+}
+
+fn python(script: &str, file: &Path) -> serde_json::Value {
+    let script = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/readers")
+        .join(script);
+    let out = Command::new("python3")
+        .arg(&script)
+        .arg(file)
+        .output()
+        .expect("python3 runs");
+    assert!(
+        out.status.success(),
+        "{} failed: {}",
+        script.display(),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("the reader prints JSON")
+}
+
+#[test]
+fn both_files_open_in_the_reference_readers_with_the_recorded_data() {
+    let dir = tempfile::tempdir().unwrap();
+    let (rrd, mcap) = (dir.path().join("rig.rrd"), dir.path().join("rig.mcap"));
+    let s = setup();
+    let mut rec = Recorders::open(
+        Some(&rrd),
+        Some(&mcap),
+        &s.vehicle,
+        "rig-test",
+        Rates::default(),
+    )
+    .unwrap();
+    let samples = run(&mut rec);
+    let written = rec.finish().unwrap();
+    assert_eq!(written, vec![rrd.clone(), mcap.clone()]);
+
+    // MCAP: schemas, channels, message counts at the stated rates, a decoded message.
+    let m = python("read_mcap.py", &mcap);
+    let schemas: Vec<&str> = m["schemas"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_str().unwrap())
+        .collect();
+    for name in [
+        "foxglove.FrameTransforms",
+        "foxglove.SceneUpdate",
+        "foxglove.Log",
+        "uatv.VehicleState",
+        "uatv.TrackState",
+    ] {
+        assert!(schemas.contains(&name), "{name} missing from {schemas:?}");
+    }
+    let count = |topic: &str| m["channels"][topic]["count"].as_u64().unwrap_or(0);
+    // 4 s at the MCAP's 25 Hz state and 10 Hz scenes (the first sample is at t = dt, so ±1).
+    assert!(count("/vehicle/state").abs_diff(100) <= 1, "{m}");
+    assert!(count("/tracks/fl").abs_diff(100) <= 1, "{m}");
+    assert!(count("/tf").abs_diff(40) <= 1, "{m}");
+    assert!(count("/scene").abs_diff(40) <= 1, "{m}");
+    assert!(count("/vehicle/model").abs_diff(4) <= 1, "{m}");
+    assert_eq!(count("/events"), 2);
+    assert!(count("/terrain") >= 1);
+    assert_eq!(m["channels"]["/tf"]["message_encoding"], "json");
+    assert_eq!(m["channels"]["/tf"]["schema_encoding"], "jsonschema");
+    assert_eq!(m["compression"], "zstd");
+    // The last vehicle-state message is the state the simulation had then.
+    let last = &m["last_vehicle_state"];
+    let t = last["timestamp"]["sec"].as_f64().unwrap()
+        + last["timestamp"]["nsec"].as_f64().unwrap() * 1e-9;
+    let at = samples
+        .iter()
+        .min_by(|a, b| (a.time_s - t).abs().total_cmp(&(b.time_s - t).abs()))
+        .unwrap();
+    assert!((at.time_s - t).abs() < 1e-6, "{t} vs {}", at.time_s);
+    let dp = last["drawbar_pull_n"].as_f64().unwrap();
+    assert_eq!(dp, at.terrain_force_x_n);
+    assert_eq!(m["last_event"], "done");
+
+    // Rerun: the file verifies, lists the entities, and its drawbar-pull series is ours.
+    let verify = Command::new("rerun")
+        .args(["rrd", "verify"])
+        .arg(&rrd)
+        .output()
+        .expect("the rerun CLI (pip install rerun-sdk) runs");
+    assert!(
+        verify.status.success(),
+        "rerun rrd verify: {}{}",
+        String::from_utf8_lossy(&verify.stdout),
+        String::from_utf8_lossy(&verify.stderr)
+    );
+    let r = python("read_rrd.py", &rrd);
+    let entities: Vec<&str> = r["entities"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_str().unwrap())
+        .collect();
+    for e in [
+        "/world/vehicle/hull",
+        "/world/vehicle/fl",
+        "/world/contact/rr",
+        "/world/load/rig",
+        "/plots/force/drawbar_pull_n",
+        "/plots/slip/fl",
+        "/events",
+    ] {
+        assert!(entities.contains(&e), "{e} missing from {entities:?}");
+    }
+    assert!(
+        entities
+            .iter()
+            .any(|e| e.starts_with("/world/terrain/tile_")),
+        "{entities:?}"
+    );
+    let series = r["drawbar_pull_n"].as_array().unwrap();
+    assert!(series.len().abs_diff(200) <= 1, "{} points", series.len());
+    for p in series {
+        let (t, v) = (p[0].as_f64().unwrap(), p[1].as_f64().unwrap());
+        let s = samples
+            .iter()
+            .find(|s| (s.time_s - t).abs() < 1e-6)
+            .unwrap_or_else(|| panic!("no sample at t = {t}"));
+        assert_eq!(v, s.terrain_force_x_n, "t = {t}");
+    }
+}
+
+#[test]
+fn recording_does_not_change_the_physics() {
+    let dir = tempfile::tempdir().unwrap();
+    let s = setup();
+    let mut rec = Recorders::open(
+        Some(&dir.path().join("a.rrd")),
+        Some(&dir.path().join("a.mcap")),
+        &s.vehicle,
+        "same",
+        Rates::default(),
+    )
+    .unwrap();
+    let recorded = run(&mut rec);
+    rec.finish().unwrap();
+    let plain = run(&mut sim::Discard);
+    assert_eq!(recorded, plain);
+}
+
+#[test]
+fn an_unwritable_path_names_the_file() {
+    let s = setup();
+    let bad = Path::new("/nonexistent-dir/x.mcap");
+    let err = Recorders::open(None, Some(bad), &s.vehicle, "t", Rates::default())
+        .err()
+        .expect("cannot create");
+    assert!(err.to_string().contains("/nonexistent-dir/x.mcap"), "{err}");
+}

@@ -1,0 +1,470 @@
+//! A moving DEM soil patch under one track: a trough of settled sand that follows the track
+//! forward, the track's ground run as a rigid belt (plate plus grousers) whose kinematics
+//! the vehicle model imposes each step, and the summed particle force and torque handed back.
+//!
+//! The patch, in world coordinates:
+//! - a lane of width `width_m` centred on the track's start y, along world x (the track
+//!   must run roughly along +x: the drawbar rig and straight runs; a turning track leaves
+//!   the lane), with a floor and two side walls (plane walls, particle–particle coefficients,
+//!   as the soil bin's), no rear wall (the rut behind the belt is free to slump) and a front
+//!   wall that jumps forward as the track advances;
+//! - recycling: when the belt front comes within `lead_m` of the front wall, a pre-settled
+//!   slab (`slab_m` long, filled once in its own walled bin) is appended in front of the
+//!   wall and the wall moves to the slab's front, and particles more than `trail_m` behind
+//!   the belt's rear end are removed. Both faces of the joint were packed against a wall, so
+//!   no two particles overlap across it (each centre is at least its radius from the joint
+//!   plane); the joint is a slightly looser plane every `slab_m`, an artefact of the method;
+//! - the belt: a box plate `length_m` × `width_m` on top of the ground run (one body: the
+//!   module's rigid motion, its surface sliding backward at u along the module's forward
+//!   axis x̂ wherever that is tangent, u = belt speed) and grouser boxes below it (a second
+//!   body moving at the module's velocity − u·x̂), which travel backward along the ground run
+//!   and wrap from its rear end to its front (the idler).
+//!
+//! Time stepping: the vehicle step Δt is sub-stepped at the DEM step (about 20 sub-steps of
+//! 0.17 ms in a 4 ms vehicle step at 15 mm particles); within it the belt moves at constant
+//! velocity from the pose it was given (the module's rotation is held over the 4 ms), and the
+//! load returned is the mean over the sub-steps: the coupling is explicit, like the analytic
+//! station model's.
+//!
+//! Coarse graining (see `CoarseGraining`): particles `scale` × Table 1's 3 mm, all Table 1
+//! coefficients unchanged (Bierwisch et al. 2009). A grouser shorter than a particle (the
+//! post vehicle's 3.9 mm against a 30 mm diameter at scale 5) is not resolved: the belt then
+//! grips through plate friction (μs = 0.52, Table 1 particle–rubber) and particle
+//! interlocking only.
+
+use serde::Serialize;
+
+use super::bin::{BinSpec, FILL_FRICTION, SoilBed, fill};
+use super::body::{RigidBody, Shape};
+use super::params::{CoarseGraining, Interaction};
+use super::vec3::{Rot3, V3};
+use super::world::{DemParams, DemWorld};
+use crate::error::{ParamError, check_range};
+
+/// Index of the front wall among the lane walls' shapes (floor, rear, front, right, left:
+/// the soil bin's order, so the settled bed's wall histories carry over).
+const FRONT: usize = 2;
+/// Index of the (removed) rear wall.
+const REAR: usize = 1;
+/// How far back the rear wall is parked, m (out of reach: no rear wall).
+const PARKED_M: f64 = 1e4;
+
+/// The belt's ground run, SI units, in the module frame (x forward, z up; origin on the
+/// belt's outer surface at the middle of the ground run).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct BeltSpec {
+    /// Ground-run length L, m.
+    pub length_m: f64,
+    /// Belt width b, m.
+    pub width_m: f64,
+    /// Grouser height h below the belt surface, m (0: a smooth belt).
+    pub grouser_height_m: f64,
+    /// Grouser spacing (pitch) along the belt, m.
+    pub grouser_spacing_m: f64,
+    /// Grouser thickness along the belt, m (the grouser base d).
+    pub grouser_thickness_m: f64,
+    /// V-angle α of each rib from the transverse direction, rad (0: straight).
+    pub v_angle_rad: f64,
+    /// Plate thickness above the belt surface, m (thick enough that no particle rides over it).
+    pub plate_thickness_m: f64,
+}
+
+impl BeltSpec {
+    /// Checks every field; the error names it and its allowed range.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        let o = "DEM patch belt";
+        check_range(o, "length_m", self.length_m, 0.01, 20.0, "m")?;
+        check_range(o, "width_m", self.width_m, 0.01, 5.0, "m")?;
+        check_range(o, "grouser_height_m", self.grouser_height_m, 0.0, 0.5, "m")?;
+        check_range(
+            o,
+            "grouser_spacing_m",
+            self.grouser_spacing_m,
+            1e-3,
+            self.length_m,
+            "m (at most the ground run)",
+        )?;
+        check_range(
+            o,
+            "grouser_thickness_m",
+            self.grouser_thickness_m,
+            1e-4,
+            self.grouser_spacing_m,
+            "m (at most the spacing)",
+        )?;
+        check_range(
+            o,
+            "v_angle_rad",
+            self.v_angle_rad,
+            0.0,
+            80f64.to_radians(),
+            "rad (0 ..= 80°)",
+        )?;
+        check_range(
+            o,
+            "plate_thickness_m",
+            self.plate_thickness_m,
+            1e-3,
+            1.0,
+            "m",
+        )?;
+        Ok(())
+    }
+
+    /// The plate: a box on top of the ground run, in the module frame.
+    pub fn plate(&self) -> Shape {
+        Shape::Box {
+            center: V3::new(0.0, 0.0, 0.5 * self.plate_thickness_m),
+            rot: Rot3::IDENTITY,
+            half: V3::new(
+                0.5 * self.length_m,
+                0.5 * self.width_m,
+                0.5 * self.plate_thickness_m,
+            ),
+        }
+    }
+
+    /// The grouser boxes in the module frame, advanced `phase_m` m backward along the ground
+    /// run. The ribs of a V open towards −x, the way the grousers move through the soil when
+    /// the track slips (the shoe test's V opens along its drag).
+    pub fn grousers(&self, phase_m: f64) -> Vec<Shape> {
+        let (l, b, h, t) = (
+            self.length_m,
+            self.width_m,
+            self.grouser_height_m,
+            self.grouser_thickness_m,
+        );
+        let mut shapes = Vec::new();
+        if h <= 0.0 {
+            return shapes;
+        }
+        let s = self.grouser_spacing_m;
+        let a = self.v_angle_rad;
+        // The V's along-belt extent: its rib centres sit at the grouser's x.
+        let frac = phase_m.rem_euclid(s);
+        let mut x = 0.5 * l - frac;
+        while x >= -0.5 * l {
+            if a == 0.0 {
+                shapes.push(Shape::Box {
+                    center: V3::new(x, 0.0, -0.5 * h),
+                    rot: Rot3::IDENTITY,
+                    half: V3::new(0.5 * t, 0.5 * b, 0.5 * h),
+                });
+            } else {
+                for side in [-1.0, 1.0] {
+                    shapes.push(Shape::Box {
+                        center: V3::new(x, side * 0.25 * b, -0.5 * h),
+                        rot: Rot3::about_z(side * a),
+                        half: V3::new(0.5 * t, 0.25 * b / a.cos(), 0.5 * h),
+                    });
+                }
+            }
+            x -= s;
+        }
+        shapes
+    }
+}
+
+/// The sand of a patch, SI units.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PatchSpec {
+    /// Lane width (y), m.
+    pub width_m: f64,
+    /// Sand depth, m.
+    pub depth_m: f64,
+    /// Sand kept ahead of the belt's front end, m.
+    pub lead_m: f64,
+    /// Sand kept behind the belt's rear end, m.
+    pub trail_m: f64,
+    /// Length of a recycled slab, m.
+    pub slab_m: f64,
+    /// Particle size: Table 1's 3 mm times the scale.
+    pub coarse_graining: CoarseGraining,
+    /// Settling time of each fill, s (see `BinSpec::settle_s`).
+    pub settle_s: f64,
+    /// Particle–belt coefficients (Table 1 particle–rubber by default).
+    pub belt_interaction: Interaction,
+    /// Gap between the grouser tips and the sand surface at the start, m (the vehicle is
+    /// lowered onto the soil by its settling).
+    pub start_gap_m: f64,
+    /// Seed of the fills.
+    pub seed: u64,
+}
+
+impl PatchSpec {
+    /// A patch for `belt` with particles `scale` × 3 mm: lane = belt width plus 3 particle
+    /// diameters (and at least 0.1 m) each side, 0.25 m deep (at least 6 diameters: a track
+    /// on Table 1 sand sinks about 0.1 m), 0.25 m lead, 0.3 m trail, slabs of 4 diameters
+    /// (at least 0.1 m), the sand surface starting 0.25 R below the grouser tips.
+    pub fn for_belt(belt: &BeltSpec, scale: f64) -> Result<Self, ParamError> {
+        let cg = CoarseGraining::table1(scale)?;
+        let d = 2.0 * cg.radius();
+        Ok(Self {
+            width_m: belt.width_m + 2.0 * (3.0 * d).max(0.1),
+            depth_m: (6.0 * d).max(0.25),
+            lead_m: 0.25,
+            trail_m: 0.3,
+            slab_m: (4.0 * d).max(0.1),
+            coarse_graining: cg,
+            settle_s: 0.2,
+            belt_interaction: Interaction::TABLE1_PARTICLE_RUBBER,
+            start_gap_m: 0.25 * cg.radius(),
+            seed: 11,
+        })
+    }
+
+    fn bin(&self, length_m: f64, seed: u64) -> BinSpec {
+        BinSpec {
+            length_m,
+            width_m: self.width_m,
+            depth_m: self.depth_m,
+            radius_m: self.coarse_graining.radius(),
+            radius_spread: 0.1,
+            settle_s: self.settle_s,
+            fill_friction: FILL_FRICTION,
+            seed,
+        }
+    }
+}
+
+/// The belt's imposed motion for one vehicle step, world frame, SI units.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BeltState {
+    /// Middle of the ground run on the belt surface, m.
+    pub centre: V3,
+    /// Module-to-world rotation.
+    pub rotation: Rot3,
+    /// Velocity of `centre`, m/s.
+    pub velocity: V3,
+    /// Module angular velocity, rad/s.
+    pub angular_velocity: V3,
+    /// Belt speed u (ground run moving backward along the module at u), m/s.
+    pub belt_speed_m_s: f64,
+}
+
+/// The sand's load on the belt, mean over one vehicle step, world frame, SI units.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct BeltLoad {
+    /// Force on the belt, N.
+    pub force_n: [f64; 3],
+    /// Torque on the belt about the ground-run centre at the step's start, N·m.
+    pub torque_nm: [f64; 3],
+    /// Force component along the module's forward axis, N (the net tractive force).
+    pub tractive_n: f64,
+    /// Force component along world up, N (the normal load on level ground).
+    pub normal_n: f64,
+    /// Depth of the belt surface below the undisturbed sand surface, m.
+    pub sinkage_m: f64,
+    /// DEM sub-steps taken.
+    pub substeps: usize,
+}
+
+/// A DEM soil patch following one track.
+#[derive(Debug, Clone)]
+pub struct DemPatch {
+    world: DemWorld,
+    belt: BeltSpec,
+    spec: PatchSpec,
+    belt_id: usize,
+    grouser_id: usize,
+    walls_id: usize,
+    /// World x of the front wall, m.
+    front_x: f64,
+    /// World offset of the lane's origin (rear-right-floor corner of the filled bin), m.
+    origin: V3,
+    /// The slab template: positions relative to its bin's origin, m, and radii, m.
+    slab: Vec<(V3, f64)>,
+    /// Undisturbed sand surface, m (world z).
+    surface_z: f64,
+    /// Belt travel along the ground run so far (grouser phase), m.
+    phase_m: f64,
+    /// Simulated time not yet stepped, s.
+    debt_s: f64,
+    /// Particles added and removed by recycling.
+    recycled: (usize, usize),
+}
+
+impl DemPatch {
+    /// Fills a patch for `belt` whose ground run starts centred at `centre` (world, m, the
+    /// track along +x) on ground of height `ground_z_m`: the sand surface is placed
+    /// `spec.start_gap_m` below the grouser tips. Fills two bins (the patch and a slab).
+    pub fn new(spec: &PatchSpec, belt: BeltSpec, centre: V3) -> Result<Self, ParamError> {
+        belt.validate()?;
+        check_range(
+            "DEM patch",
+            "width_m",
+            spec.width_m,
+            belt.width_m,
+            10.0,
+            "m (at least the belt width)",
+        )?;
+        check_range("DEM patch", "lead_m", spec.lead_m, 0.0, 10.0, "m")?;
+        check_range("DEM patch", "trail_m", spec.trail_m, 0.0, 10.0, "m")?;
+        let r = spec.coarse_graining.radius();
+        let length = spec.trail_m + belt.length_m + spec.lead_m;
+        let main_bin = spec.bin(length, spec.seed);
+        let params = DemParams::table1(main_bin.min_radius())?;
+        let bed = fill(&main_bin, params)?;
+        let slab_bin = spec.bin(spec.slab_m, spec.seed + 1);
+        let slab_bed = fill(&slab_bin, params)?;
+        let slab = slab_particles(&slab_bed);
+        let target_surface = centre.z - belt.grouser_height_m - spec.start_gap_m;
+        let origin = V3::new(
+            centre.x - 0.5 * belt.length_m - spec.trail_m,
+            centre.y - 0.5 * spec.width_m,
+            target_surface - bed.surface_z,
+        );
+        let mut world = bed.world;
+        for p in &mut world.particles.pos {
+            *p += origin;
+        }
+        let walls_id = 0;
+        {
+            let w = &mut world.bodies[walls_id];
+            w.position = origin;
+            if let Shape::Plane { point, .. } = &mut w.shapes[REAR] {
+                point.x = -PARKED_M;
+            }
+        }
+        let law = world.surface_law(Some(&world.params().material), &spec.belt_interaction)?;
+        let belt_id = world.add_body(RigidBody::new(centre, vec![belt.plate()], law));
+        let grouser_id = world.add_body(RigidBody::new(centre, belt.grousers(0.0), law));
+        check_range("DEM patch", "particle radius", r, 1e-4, 0.1, "m")?;
+        Ok(Self {
+            world,
+            belt,
+            spec: *spec,
+            belt_id,
+            grouser_id,
+            walls_id,
+            front_x: origin.x + length,
+            origin,
+            slab,
+            surface_z: target_surface,
+            phase_m: 0.0,
+            debt_s: 0.0,
+            recycled: (0, 0),
+        })
+    }
+
+    /// The DEM world (particles in world coordinates; `snapshot` for recorders).
+    pub fn world(&self) -> &DemWorld {
+        &self.world
+    }
+
+    /// The belt.
+    pub fn belt(&self) -> &BeltSpec {
+        &self.belt
+    }
+
+    /// The patch's sand.
+    pub fn spec(&self) -> &PatchSpec {
+        &self.spec
+    }
+
+    /// Undisturbed sand surface height, m.
+    pub fn surface_z(&self) -> f64 {
+        self.surface_z
+    }
+
+    /// Particles added and removed by recycling so far.
+    pub fn recycled(&self) -> (usize, usize) {
+        self.recycled
+    }
+
+    /// Appends slabs in front and drops sand behind while the belt at `front`/`rear` x
+    /// (world, m) needs it.
+    fn recycle(&mut self, front: f64, rear: f64) -> Result<(), ParamError> {
+        let mut changed = false;
+        while front + self.spec.lead_m > self.front_x {
+            let at = V3::new(self.front_x, self.origin.y, self.origin.z);
+            for &(p, r) in &self.slab {
+                self.world.add_particle(at + p, V3::ZERO, r)?;
+            }
+            self.recycled.0 += self.slab.len();
+            self.front_x += self.spec.slab_m;
+            if let Shape::Plane { point, .. } = &mut self.world.bodies[self.walls_id].shapes[FRONT]
+            {
+                point.x = self.front_x - self.origin.x;
+            }
+            changed = true;
+        }
+        if changed {
+            let cut = rear - self.spec.trail_m;
+            let keep: Vec<bool> = self
+                .world
+                .particles
+                .pos
+                .iter()
+                .map(|p| p.x >= cut)
+                .collect();
+            let removed = keep.iter().filter(|k| !**k).count();
+            if removed > 0 {
+                self.world.retain_particles(&keep);
+                self.recycled.1 += removed;
+            }
+        }
+        Ok(())
+    }
+
+    /// Advances the sand by `dt_s` s of vehicle time with the belt moving as `state` says
+    /// and returns the mean load on the belt (zero when `dt_s` is shorter than one DEM step:
+    /// the time is carried to the next call).
+    pub fn step(&mut self, state: &BeltState, dt_s: f64) -> Result<BeltLoad, ParamError> {
+        check_range("DEM patch step", "dt_s", dt_s, 0.0, 1.0, "s")?;
+        let ex = state.rotation.apply(V3::new(1.0, 0.0, 0.0));
+        let half = ex * (0.5 * self.belt.length_m);
+        self.recycle((state.centre + half).x, (state.centre - half).x)?;
+        let dt = self.world.dt();
+        self.debt_s += dt_s;
+        let n = (self.debt_s / dt + 1e-9).floor() as usize;
+        self.debt_s -= n as f64 * dt;
+        let u = state.belt_speed_m_s;
+        let (mut force, mut torque) = (V3::ZERO, V3::ZERO);
+        for j in 0..n {
+            let offset = state.velocity * (j as f64 * dt);
+            // The plate: the module's motion, its surface sliding backward at u. The
+            // grousers: carried backward along the module at u (their own rigid motion).
+            for (id, surface, carried) in [
+                (self.belt_id, ex * -u, V3::ZERO),
+                (self.grouser_id, V3::ZERO, ex * -u),
+            ] {
+                let b = &mut self.world.bodies[id];
+                b.position = state.centre + offset;
+                b.rotation = state.rotation;
+                b.velocity = state.velocity + carried;
+                b.angular_velocity = state.angular_velocity;
+                b.surface_velocity = surface;
+            }
+            self.world.bodies[self.grouser_id].shapes = self.belt.grousers(self.phase_m);
+            self.world.step();
+            self.phase_m += u * dt;
+            for id in [self.belt_id, self.grouser_id] {
+                let b = &self.world.bodies[id];
+                force += b.force;
+                // About the step's starting centre: τ = τ_b + (x_b − x_0) × F.
+                torque += b.torque + offset.cross(b.force);
+            }
+        }
+        let k = 1.0 / n.max(1) as f64;
+        let (force, torque) = (force * k, torque * k);
+        Ok(BeltLoad {
+            force_n: force.to_array(),
+            torque_nm: torque.to_array(),
+            tractive_n: force.dot(ex),
+            normal_n: force.z,
+            sinkage_m: self.surface_z - state.centre.z,
+            substeps: n,
+        })
+    }
+}
+
+/// A settled slab's particles relative to its bin origin.
+fn slab_particles(bed: &SoilBed) -> Vec<(V3, f64)> {
+    let p = &bed.world.particles;
+    p.pos
+        .iter()
+        .copied()
+        .zip(p.radius.iter().copied())
+        .collect()
+}
