@@ -331,9 +331,11 @@ impl McapSink {
                 if length < 1e-3 {
                     continue;
                 }
+                // Ending at the station (the soil pushing on the belt from below).
+                let tail = DVec3::from(s.point_m) - f / f64::from(ARROW_N_PER_M);
                 contact.arrows.push(Arrow {
                     pose: Pose {
-                        position: vec3(s.point_m),
+                        position: vec3(tail.to_array()),
                         orientation: from_dquat(DQuat::from_rotation_arc(DVec3::X, f / f.length())),
                     },
                     shaft_length: mm(0.8 * length),

@@ -7,8 +7,11 @@
 //!   still-water plane;
 //! - `world/vehicle/hull`, `world/vehicle/<track>`: transforms, each with a `shape` child of
 //!   boxes from the URDF's visual geometry;
-//! - `world/contact/<track>`: the soil force at each belt station, 1 m per [`ARROW_N_PER_M`] N;
+//! - `world/contact/<track>`: the soil force at each belt station, 1 m per [`ARROW_N_PER_M`] N,
+//!   each arrow ending at its station;
 //! - `world/load/pipeline` (cylinders) or `world/load/rig` (the dynamometer hitch);
+//! - `world/dem/patch_<k>`: DEM particles under a track on a DEM patch, blue (still) to red
+//!   (≥ 0.5 m/s);
 //! - `plots/force/{drawbar_pull_n,hitch_tension_n}`, `plots/speed_m_s`,
 //!   `plots/{slip,sinkage_mm,torque_nm,power_w}/<track>`, `plots/water/{buoyancy_n,thrust_n}`;
 //! - `events`: mission events as a text log.
@@ -86,6 +89,16 @@ fn boxes(visuals: &[VisualBox], color: [u8; 3]) -> rerun::Boxes3D {
     .with_colors([rerun::Color::from_rgb(color[0], color[1], color[2])])
     .with_fill_mode(rerun::FillMode::Solid)
 }
+
+/// Particle colour by speed: blue at rest to red at [`FULL_COLOR_SPEED_M_S`] and beyond.
+fn speed_color(v: f32) -> rerun::Color {
+    let u = (v / FULL_COLOR_SPEED_M_S).clamp(0.0, 1.0);
+    rerun::Color::from_rgb((40.0 + 215.0 * u) as u8, 60, (230.0 - 190.0 * u) as u8)
+}
+
+/// Particle speed drawn fully red, m/s (the belt runs at about 1 m/s; soil ahead of the
+/// grousers moves at a fraction of it).
+const FULL_COLOR_SPEED_M_S: f32 = 0.5;
 
 fn blueprint() -> Blueprint {
     let per_track = |name: &str, quantity: &str| {
@@ -295,14 +308,24 @@ impl RerunSink {
                 .rec
                 .log(format!("world/vehicle/{label}"), &transform(&t.pose));
             self.keep(result);
-            let arrows = rerun::Arrows3D::from_vectors(
-                t.stations
-                    .iter()
-                    .map(|s| v32(s.force_n).map(|f| f / ARROW_N_PER_M)),
-            )
-            .with_origins(t.stations.iter().map(|s| v32(s.point_m)))
-            .with_colors([rerun::Color::from_rgb(220, 60, 40)]);
+            // Each arrow ends at its station, so it shows the soil pushing on the belt from
+            // below instead of vanishing into the track's box.
+            let vector = |f: [f64; 3]| v32(f).map(|c| c / ARROW_N_PER_M);
+            let arrows =
+                rerun::Arrows3D::from_vectors(t.stations.iter().map(|s| vector(s.force_n)))
+                    .with_origins(t.stations.iter().map(|s| {
+                        let (p, v) = (v32(s.point_m), vector(s.force_n));
+                        [p[0] - v[0], p[1] - v[1], p[2] - v[2]]
+                    }))
+                    .with_colors([rerun::Color::from_rgb(220, 60, 40)]);
             let result = self.rec.log(format!("world/contact/{label}"), &arrows);
+            self.keep(result);
+        }
+        for (k, p) in scene.particles.iter().enumerate() {
+            let points = rerun::Points3D::new(p.positions_m.iter().copied())
+                .with_radii(p.radii_m.iter().copied())
+                .with_colors(p.speeds_m_s.iter().map(|&v| speed_color(v)));
+            let result = self.rec.log(format!("world/dem/patch_{k}"), &points);
             self.keep(result);
         }
         let result = match &scene.load {

@@ -68,4 +68,6 @@ pub struct Scene<'a> {
     pub bed: &'a Heightfield,
     /// Still-water level, m (`None` without water).
     pub water_level_m: Option<f64>,
+    /// Particles of the DEM soil under tracks that run on one (`Sim::with_track_soil`).
+    pub particles: Vec<terrain::dem::ParticleSnapshot>,
 }

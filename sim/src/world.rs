@@ -506,6 +506,12 @@ impl Sim {
             load,
             bed: &self.bed,
             water_level_m: self.afloat.as_ref().map(|a| a.water.level_m),
+            particles: self
+                .track_soil
+                .iter()
+                .flatten()
+                .filter_map(|s| s.particles())
+                .collect(),
         }
     }
 
