@@ -28,9 +28,6 @@ use super::results::{BeachTowResults, Header, Results, RunTrace, TensionStats};
 use super::runner::{Outcome, TRACE_EVERY};
 use crate::error::CliError;
 
-/// Belt speeds below this, m/s, give no slip (it is undefined at rest).
-const MIN_BELT_SPEED_M_S: f64 = 0.01;
-
 /// Clearance kept between the course and the beach strip's along-shore edges, m (the
 /// vehicle is 1.8 m wide).
 const EDGE_CLEARANCE_M: f64 = 1.5;
@@ -328,23 +325,9 @@ impl BeachTowSection {
         }
     }
 }
-/// Slip of each track, 1 − v/u (hull speed along its heading over belt speed; 0 for a belt at
-/// rest).
-pub fn slips(sample: &Sample) -> [f64; 4] {
-    let [vx, vy, _] = sample.velocity_m_s;
-    let v = vx * sample.yaw_rad.cos() + vy * sample.yaw_rad.sin();
-    sample.tracks.map(|t| {
-        if t.belt_speed_m_s.abs() < MIN_BELT_SPEED_M_S {
-            0.0
-        } else {
-            1.0 - v / t.belt_speed_m_s
-        }
-    })
-}
-
 /// Mean of the four tracks' slips.
 pub fn mean_slip(sample: &Sample) -> f64 {
-    slips(sample).iter().sum::<f64>() / 4.0
+    sample.slips().iter().sum::<f64>() / 4.0
 }
 
 /// Hull speed over the ground (horizontal), m/s.
@@ -577,7 +560,7 @@ pub fn run(
             continue;
         }
         aground += 1;
-        for (k, (i, t)) in slips(s).iter().zip(&s.tracks).enumerate() {
+        for (k, (i, t)) in s.slips().iter().zip(&s.tracks).enumerate() {
             slip_sum[k] += i;
             sinkage_sum[k] += t.sinkage_m;
         }
