@@ -6,9 +6,11 @@
 //! small: the physics steps at 250 Hz, the recording samples it. A [`Recorders`] also ends a
 //! run cleanly on Ctrl-C ([`interrupt`]), so the files it holds are closed valid.
 
+pub mod columns;
 pub mod foxglove;
 pub mod interrupt;
 pub mod mcap_sink;
+pub mod mcap_thread;
 pub mod rerun_sink;
 pub mod terrain_mesh;
 

@@ -28,6 +28,7 @@ use crate::foxglove::{
     self as fg, Arrow, Color, Cube, Cylinder, FrameTransform, FrameTransforms, Pose, SceneEntity,
     SceneUpdate, Time, Triangles, Vector3,
 };
+use crate::mcap_thread::McapThread;
 use crate::rerun_sink::ARROW_N_PER_M;
 use crate::terrain_mesh::{TerrainTiles, TileMesh};
 use crate::{Every, Rates, RecordingError, track_label};
@@ -161,15 +162,13 @@ struct Channels {
 
 /// Writes a `.mcap` file.
 pub struct McapSink {
-    writer: mcap::Writer<BufWriter<File>>,
+    writer: McapThread,
     path: PathBuf,
     channels: Channels,
     frames: Vec<String>,
     hull_cubes: Vec<Cube>,
     track_cubes: Vec<Vec<Cube>>,
     sequence: u32,
-    /// Reused JSON buffer (one allocation for the whole run).
-    buffer: Vec<u8>,
     terrain: Option<TerrainTiles>,
     scene: Every,
     series_every: Every,
@@ -233,7 +232,7 @@ impl McapSink {
         }
         let events = channel("foxglove.Log", fg::log_schema(), "/events")?;
         Ok(Self {
-            writer,
+            writer: McapThread::spawn(writer),
             path: path.to_path_buf(),
             channels: Channels {
                 tf,
@@ -252,7 +251,6 @@ impl McapSink {
                 .collect(),
             frames,
             sequence: 0,
-            buffer: Vec::new(),
             terrain: None,
             scene: Every::new(rates.mcap_scene_hz),
             series_every: Every::new(rates.mcap_series_hz),
@@ -261,13 +259,10 @@ impl McapSink {
         })
     }
 
-    fn write(&mut self, channel: u16, t: Time, message: &impl Serialize) {
+    fn write(&mut self, channel: u16, t: Time, message: impl Serialize + Send + 'static) {
         if self.error.is_some() {
             return;
         }
-        self.buffer.clear();
-        serde_json::to_writer(&mut self.buffer, message).expect("messages serialise");
-        let bytes = &self.buffer;
         self.sequence += 1;
         let header = mcap::records::MessageHeader {
             channel_id: channel,
@@ -275,8 +270,9 @@ impl McapSink {
             log_time: t.nanos(),
             publish_time: t.nanos(),
         };
-        if let Err(e) = self.writer.write_to_known_channel(&header, bytes) {
-            self.error = Some(RecordingError::write(&self.path, e));
+        if !self.writer.send(header, message) {
+            // The thread stopped on a write error; `finish` reports it.
+            self.error = Some(RecordingError::write(&self.path, "the writer stopped"));
         }
     }
 
@@ -303,7 +299,7 @@ impl McapSink {
             deletions: Vec::new(),
             entities,
         };
-        self.write(self.channels.terrain, t, &update);
+        self.write(self.channels.terrain, t, update);
     }
 
     fn log_scene(&mut self, scene: &Scene<'_>) {
@@ -319,7 +315,7 @@ impl McapSink {
         for (f, tr) in self.frames.iter().zip(&scene.tracks) {
             transforms.push(transform(f, &tr.pose));
         }
-        self.write(self.channels.tf, t, &FrameTransforms { transforms });
+        self.write(self.channels.tf, t, FrameTransforms { transforms });
 
         let mut entities = Vec::new();
         let mut contact = SceneEntity::new(t, "world", "contact");
@@ -384,7 +380,7 @@ impl McapSink {
             deletions: Vec::new(),
             entities,
         };
-        self.write(self.channels.scene, t, &update);
+        self.write(self.channels.scene, t, update);
     }
 
     /// The hull and track boxes in their frames and the water: fixed shapes, so they are sent
@@ -419,7 +415,7 @@ impl McapSink {
             deletions: Vec::new(),
             entities,
         };
-        self.write(self.channels.model, t, &update);
+        self.write(self.channels.model, t, update);
     }
 
     /// Takes a sample (vehicle and track state at the series rate).
@@ -439,7 +435,7 @@ impl McapSink {
             buoyancy_n: s.buoyancy_n,
             thrust_n: s.thrust_n,
         };
-        self.write(self.channels.vehicle, t, &state);
+        self.write(self.channels.vehicle, t, state);
         let slips = s.slips();
         for (k, tr) in s.tracks.iter().enumerate() {
             let state = TrackState {
@@ -452,7 +448,7 @@ impl McapSink {
                 torque_nm: tr.torque_nm,
                 power_w: tr.power_w,
             };
-            self.write(self.channels.tracks[k], t, &state);
+            self.write(self.channels.tracks[k], t, state);
         }
     }
 
@@ -494,7 +490,7 @@ impl McapSink {
             file: String::new(),
             line: 0,
         };
-        self.write(self.channels.events, t, &log);
+        self.write(self.channels.events, t, log);
     }
 
     /// When the next scene is due, s.
@@ -503,14 +499,14 @@ impl McapSink {
     }
 
     /// Writes the summary and closes the file; reports the first error met while writing.
-    pub fn finish(mut self) -> Result<PathBuf, RecordingError> {
-        let finished = self.writer.finish();
-        if let (Err(e), None) = (finished, &self.error) {
-            self.error = Some(RecordingError::write(&self.path, e));
-        }
-        match self.error {
-            Some(e) => Err(e),
-            None => Ok(self.path),
+    pub fn finish(self) -> Result<PathBuf, RecordingError> {
+        // The thread's own error says why it stopped; it comes before the "stopped" note.
+        match self.writer.finish() {
+            Err(e) => Err(RecordingError::write(&self.path, e)),
+            Ok(()) => match self.error {
+                Some(e) => Err(e),
+                None => Ok(self.path),
+            },
         }
     }
 }

@@ -16,9 +16,9 @@
 //!   `plots/{slip,sinkage_mm,torque_nm,power_w}/<track>`, `plots/water/{buoyancy_n,thrust_n}`;
 //! - `events`: mission events as a text log.
 //!
-//! Time series are buffered and sent as columns (`send_columns`), one chunk per series per
-//! [`SERIES_FLUSH`] points: logging them row by row would cost more than the physics at the
-//! beach tow's 50× real time.
+//! Time series, transforms, contact arrows and the load are buffered and sent as columns
+//! ([`crate::columns`]); colours and the pipeline's sizes, which do not change, are logged
+//! once as static. Terrain tiles, DEM particles and events are logged as they come.
 
 use std::path::{Path, PathBuf};
 
@@ -26,30 +26,77 @@ use glam::{EulerRot, Quat};
 use rerun::blueprint::{
     Blueprint, Horizontal, Spatial3DView, Tabs, TextLogView, TimeSeriesView, Vertical,
 };
-use rerun::{RecordingStream, RecordingStreamBuilder};
+use rerun::{
+    RecordingStream, RecordingStreamBuilder, SerializationResult, SerializedComponentColumn,
+};
 use sim::observer::Sample;
 use sim::scene::{BodyPose, Load, Scene};
 use vehicle_models::Vehicle;
 use vehicle_models::urdf::VisualBox;
 
+use crate::columns::Rows;
 use crate::terrain_mesh::{TerrainTiles, TileMesh};
 use crate::{Every, Rates, RecordingError, track_label};
 
 /// Station force drawn as an arrow one metre long, N.
 pub const ARROW_N_PER_M: f32 = 5_000.0;
-/// Points per series buffered before they are sent.
-pub const SERIES_FLUSH: usize = 500;
 /// Timeline name (simulated seconds).
 pub const TIMELINE: &str = "sim_time";
 /// Radius around each track within which rutted tiles are re-sent, m.
 const RUT_RADIUS_M: f64 = 2.0;
 
-/// One buffered time series.
-struct Series {
-    path: String,
-    times: Vec<f64>,
-    values: Vec<f64>,
+/// A body's position, m, and orientation.
+type Pose = ([f32; 3], Quat);
+/// A contact arrow: vector and origin, m.
+type Arrow = ([f32; 3], [f32; 3]);
+/// Component columns of buffered rows.
+type Columns = SerializationResult<Vec<SerializedComponentColumn>>;
+
+fn encode_scalars(values: Vec<f64>, _: &[usize]) -> Columns {
+    Ok(rerun::Scalars::new(values)
+        .columns_of_unit_batches()?
+        .collect())
 }
+
+fn encode_transforms(poses: Vec<Pose>, _: &[usize]) -> Columns {
+    Ok(rerun::Transform3D::update_fields()
+        .with_many_translation(poses.iter().map(|p| p.0))
+        .with_many_quaternion(poses.iter().map(|p| quat(p.1)))
+        .columns_of_unit_batches()?
+        .collect())
+}
+
+fn encode_arrows(arrows: Vec<Arrow>, lengths: &[usize]) -> Columns {
+    Ok(rerun::Arrows3D::update_fields()
+        .with_vectors(arrows.iter().map(|a| a.0))
+        .with_origins(arrows.iter().map(|a| a.1))
+        .columns(lengths.iter().copied())?
+        .collect())
+}
+
+fn encode_cylinders(poses: Vec<Pose>, lengths: &[usize]) -> Columns {
+    Ok(rerun::Cylinders3D::update_fields()
+        .with_centers(poses.iter().map(|p| p.0))
+        .with_quaternions(poses.iter().map(|p| quat(p.1)))
+        .columns(lengths.iter().copied())?
+        .collect())
+}
+
+fn encode_points(points: Vec<[f32; 3]>, lengths: &[usize]) -> Columns {
+    Ok(rerun::Points3D::update_fields()
+        .with_positions(points)
+        .columns(lengths.iter().copied())?
+        .collect())
+}
+
+/// Buffered rows of the load's geometry.
+enum LoadRows {
+    Pipeline(Rows<Pose>),
+    Rig(Rows<[f32; 3]>),
+}
+
+/// Colour of the load (pipeline or hitch).
+const LOAD_COLOR: [u8; 3] = [230, 120, 20];
 
 /// Writes a `.rrd` file.
 pub struct RerunSink {
@@ -60,7 +107,12 @@ pub struct RerunSink {
     scene: Every,
     series_every: Every,
     terrain_every: Every,
-    series: Vec<Series>,
+    series: Vec<Rows<f64>>,
+    /// The hull's transform, then each track's.
+    poses: Vec<Rows<Pose>>,
+    /// Each track's contact arrows.
+    arrows: Vec<Rows<Arrow>>,
+    load: Option<LoadRows>,
     error: Option<RecordingError>,
 }
 
@@ -161,10 +213,21 @@ impl RerunSink {
             .with_blueprint(blueprint())
             .save(path)
             .map_err(|e| RecordingError::open(path, e))?;
+        let poses = std::iter::once("world/vehicle/hull".to_string())
+            .chain(labels.iter().map(|l| format!("world/vehicle/{l}")))
+            .map(|p| Rows::new(p, TIMELINE, encode_transforms))
+            .collect();
+        let arrows = labels
+            .iter()
+            .map(|l| Rows::new(format!("world/contact/{l}"), TIMELINE, encode_arrows))
+            .collect();
         let mut sink = Self {
             rec,
             path: path.to_path_buf(),
             labels,
+            poses,
+            arrows,
+            load: None,
             terrain: None,
             scene: Every::new(rates.scene_hz),
             series_every: Every::new(rates.series_hz),
@@ -192,6 +255,12 @@ impl RerunSink {
                 &boxes(&t.visuals, [40, 40, 40]),
             )
             .map_err(wrap)?;
+            rec.log_static(
+                format!("world/contact/{label}"),
+                &rerun::Arrows3D::update_fields()
+                    .with_colors([rerun::Color::from_rgb(220, 60, 40)]),
+            )
+            .map_err(wrap)?;
         }
         let line = |path: String, name: &str| {
             rec.log_static(path, &rerun::SeriesLines::new().with_names([name]))
@@ -217,32 +286,10 @@ impl RerunSink {
 
     fn push(&mut self, k: usize, path: impl FnOnce() -> String, t: f64, value: f64) {
         if k == self.series.len() {
-            self.series.push(Series {
-                path: path(),
-                times: Vec::with_capacity(SERIES_FLUSH),
-                values: Vec::with_capacity(SERIES_FLUSH),
-            });
+            self.series
+                .push(Rows::new(path(), TIMELINE, encode_scalars));
         }
-        let s = &mut self.series[k];
-        s.times.push(t);
-        s.values.push(value);
-        if s.times.len() >= SERIES_FLUSH {
-            self.flush_series(k);
-        }
-    }
-
-    fn flush_series(&mut self, k: usize) {
-        let s = &mut self.series[k];
-        if s.times.is_empty() {
-            return;
-        }
-        let times = rerun::TimeColumn::new_duration_secs(TIMELINE, s.times.drain(..));
-        let values = std::mem::take(&mut s.values);
-        let path = s.path.clone();
-        let result = rerun::Scalars::new(values)
-            .columns_of_unit_batches()
-            .map_err(rerun::RecordingStreamError::from)
-            .and_then(|cols| self.rec.send_columns(path, [times], cols));
+        let result = self.series[k].push(&self.rec, t, [value]);
         self.keep(result);
     }
 
@@ -296,67 +343,90 @@ impl RerunSink {
     }
 
     fn log_scene(&mut self, scene: &Scene<'_>) {
-        self.rec.set_duration_secs(TIMELINE, scene.time_s);
-        let transform = |p: &BodyPose| {
-            rerun::Transform3D::from_translation_rotation(v32(p.translation_m), quat(pose_quat(p)))
-        };
-        let result = self.rec.log("world/vehicle/hull", &transform(&scene.hull));
-        self.keep(result);
-        for (k, t) in scene.tracks.iter().enumerate() {
-            let label = self.labels[k].clone();
-            let result = self
-                .rec
-                .log(format!("world/vehicle/{label}"), &transform(&t.pose));
-            self.keep(result);
+        if self.load.is_none() {
+            self.load = self.first_load(&scene.load);
+        }
+        let (rec, t) = (&self.rec, scene.time_s);
+        let pose = |p: &BodyPose| (v32(p.translation_m), pose_quat(p));
+        let bodies = std::iter::once(&scene.hull).chain(scene.tracks.iter().map(|t| &t.pose));
+        let mut results = Vec::new();
+        for (rows, p) in self.poses.iter_mut().zip(bodies) {
+            results.push(rows.push(rec, t, [pose(p)]));
+        }
+        for (rows, track) in self.arrows.iter_mut().zip(&scene.tracks) {
             // Each arrow ends at its station, so it shows the soil pushing on the belt from
             // below instead of vanishing into the track's box.
-            let vector = |f: [f64; 3]| v32(f).map(|c| c / ARROW_N_PER_M);
-            let arrows =
-                rerun::Arrows3D::from_vectors(t.stations.iter().map(|s| vector(s.force_n)))
-                    .with_origins(t.stations.iter().map(|s| {
-                        let (p, v) = (v32(s.point_m), vector(s.force_n));
-                        [p[0] - v[0], p[1] - v[1], p[2] - v[2]]
-                    }))
-                    .with_colors([rerun::Color::from_rgb(220, 60, 40)]);
-            let result = self.rec.log(format!("world/contact/{label}"), &arrows);
-            self.keep(result);
+            let arrow = |s: &sim::scene::StationForce| {
+                let (p, v) = (v32(s.point_m), v32(s.force_n).map(|c| c / ARROW_N_PER_M));
+                (v, [p[0] - v[0], p[1] - v[1], p[2] - v[2]])
+            };
+            results.push(rows.push(rec, t, track.stations.iter().map(arrow)));
+        }
+        match (&mut self.load, &scene.load) {
+            (Some(LoadRows::Pipeline(rows)), Load::Pipeline { segments, .. }) => {
+                // Cylinders run along their local z; segments along their body x.
+                let to_x = Quat::from_rotation_y(std::f32::consts::FRAC_PI_2);
+                let segment = |s: &BodyPose| (v32(s.translation_m), pose_quat(s) * to_x);
+                results.push(rows.push(rec, t, segments.iter().map(segment)));
+            }
+            (Some(LoadRows::Rig(rows)), Load::Rig { hitch_m }) => {
+                results.push(rows.push(rec, t, [v32(*hitch_m)]));
+            }
+            _ => {}
+        }
+        if !scene.particles.is_empty() {
+            rec.set_duration_secs(TIMELINE, t);
         }
         for (k, p) in scene.particles.iter().enumerate() {
             let points = rerun::Points3D::new(p.positions_m.iter().copied())
                 .with_radii(p.radii_m.iter().copied())
                 .with_colors(p.speeds_m_s.iter().map(|&v| speed_color(v)));
-            let result = self.rec.log(format!("world/dem/patch_{k}"), &points);
-            self.keep(result);
+            results.push(rec.log(format!("world/dem/patch_{k}"), &points));
         }
-        let result = match &scene.load {
+        for r in results {
+            self.keep(r);
+        }
+    }
+
+    /// Logs the load's fixed parts (sizes, colour) as static and opens its buffer.
+    fn first_load(&mut self, load: &Load) -> Option<LoadRows> {
+        let color = [rerun::Color::from_rgb(
+            LOAD_COLOR[0],
+            LOAD_COLOR[1],
+            LOAD_COLOR[2],
+        )];
+        let (rows, result) = match load {
             Load::Pipeline {
                 segments,
                 radius_m,
                 segment_length_m,
             } => {
-                // Cylinders run along their local z; segments along their body x.
-                let to_x = Quat::from_rotation_y(std::f32::consts::FRAC_PI_2);
                 let n = segments.len();
-                self.rec.log(
-                    "world/load/pipeline",
-                    &rerun::Cylinders3D::from_lengths_and_radii(
-                        vec![*segment_length_m as f32; n],
-                        vec![*radius_m as f32; n],
-                    )
-                    .with_centers(segments.iter().map(|s| v32(s.translation_m)))
-                    .with_quaternions(segments.iter().map(|s| quat(pose_quat(s) * to_x)))
-                    .with_colors([rerun::Color::from_rgb(230, 120, 20)]),
+                let path = "world/load/pipeline";
+                let fixed = rerun::Cylinders3D::from_lengths_and_radii(
+                    vec![*segment_length_m as f32; n],
+                    vec![*radius_m as f32; n],
+                )
+                .with_colors(color);
+                (
+                    LoadRows::Pipeline(Rows::new(path, TIMELINE, encode_cylinders)),
+                    self.rec.log_static(path, &fixed),
                 )
             }
-            Load::Rig { hitch_m } => self.rec.log(
-                "world/load/rig",
-                &rerun::Points3D::new([v32(*hitch_m)])
+            Load::Rig { .. } => {
+                let path = "world/load/rig";
+                let fixed = rerun::Points3D::update_fields()
                     .with_radii([0.08])
-                    .with_colors([rerun::Color::from_rgb(230, 120, 20)]),
-            ),
-            Load::None => Ok(()),
+                    .with_colors(color);
+                (
+                    LoadRows::Rig(Rows::new(path, TIMELINE, encode_points)),
+                    self.rec.log_static(path, &fixed),
+                )
+            }
+            Load::None => return None,
         };
         self.keep(result);
+        Some(rows)
     }
 
     fn log_ruts(&mut self, scene: &Scene<'_>) {
@@ -417,8 +487,17 @@ impl RerunSink {
 
     /// Sends what is buffered and closes the file; reports the first error met while logging.
     pub fn finish(mut self) -> Result<PathBuf, RecordingError> {
-        for k in 0..self.series.len() {
-            self.flush_series(k);
+        let rec = &self.rec;
+        let mut results: Vec<_> = self.series.iter_mut().map(|r| r.send(rec)).collect();
+        results.extend(self.poses.iter_mut().map(|r| r.send(rec)));
+        results.extend(self.arrows.iter_mut().map(|r| r.send(rec)));
+        results.extend(match &mut self.load {
+            Some(LoadRows::Pipeline(r)) => Some(r.send(rec)),
+            Some(LoadRows::Rig(r)) => Some(r.send(rec)),
+            None => None,
+        });
+        for r in results {
+            self.keep(r);
         }
         let flushed = self.rec.flush_blocking();
         if let (Err(e), None) = (flushed, &self.error) {

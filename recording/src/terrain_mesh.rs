@@ -2,8 +2,9 @@
 //!
 //! One mesh of a whole beach at the bed's 0.1 m cells is ~1 M vertices; recorders instead cut
 //! the bed into square tiles of [`TILE_CELLS`] cells, send every tile once at a coarse stride,
-//! and re-send a tile at full resolution only when a pass has deepened a rut inside it. Both
-//! sinks use the same tiles, so Rerun and Foxglove show the same ground.
+//! and re-send a tile at full resolution only when a pass has deepened a rut inside it by at
+//! least [`RESEND_DEPTH_M`]. Both sinks use the same tiles, so Rerun and Foxglove show the same
+//! ground.
 
 use terrain::heightfield::{Grid, Heightfield};
 
@@ -11,6 +12,11 @@ use terrain::heightfield::{Grid, Heightfield};
 pub const TILE_CELLS: usize = 32;
 /// Vertex spacing of an untouched tile, in cells (32 / 8 = 4 × 4 quads per tile).
 pub const COARSE_STRIDE: usize = 8;
+/// Deepening of a cell's largest sinkage since its tile was last sent that makes the tile be
+/// sent again, m. Every rut is therefore drawn within this depth of the truth: 2 mm
+/// is 1/50 of the track's 0.1 m grouser-to-hull shading range and below what the viewer shows
+/// at beach scale, while sending on every deepening tripled the tiles sent.
+pub const RESEND_DEPTH_M: f64 = 2e-3;
 /// Rut depth drawn at the darkest shade, m.
 const FULL_SHADE_DEPTH_M: f64 = 0.1;
 
@@ -48,8 +54,8 @@ pub fn zone_color(zone: Option<usize>) -> [u8; 3] {
 pub struct TerrainTiles {
     grid: Grid,
     tiles: (usize, usize),
-    /// Sum of plastic sinkage over each tile's cells when last meshed, m (change detector).
-    signature: Vec<f64>,
+    /// Each cell's largest sinkage when its tile was last meshed, m (row-major, x fastest).
+    sent: Vec<f32>,
 }
 
 impl TerrainTiles {
@@ -60,7 +66,7 @@ impl TerrainTiles {
         Self {
             grid,
             tiles,
-            signature: vec![0.0; tiles.0 * tiles.1],
+            sent: vec![0.0; grid.nx * grid.ny],
         }
     }
 
@@ -73,7 +79,7 @@ impl TerrainTiles {
     }
 
     /// Tiles within `radius_m` of any of `points` (x, y), m, whose ruts deepened since they were
-    /// last meshed, re-meshed at full resolution.
+    /// last meshed by [`RESEND_DEPTH_M`] or more, re-meshed at full resolution.
     pub fn changed(
         &mut self,
         bed: &Heightfield,
@@ -103,10 +109,7 @@ impl TerrainTiles {
         keys.sort_unstable();
         let mut out = Vec::new();
         for key in keys {
-            let sum = self.rut_sum(bed, key);
-            let k = key.1 * self.tiles.0 + key.0;
-            if sum > self.signature[k] {
-                self.signature[k] = sum;
+            if self.deepened(bed, key) {
                 out.push(self.mesh(bed, key, 1));
             }
         }
@@ -123,24 +126,29 @@ impl TerrainTiles {
         (lo, hi)
     }
 
-    fn centre(&self, i: usize, j: usize) -> [f64; 2] {
+    /// Whether any of the tile's own cells sank [`RESEND_DEPTH_M`] deeper since the tile was
+    /// last meshed; if so, records the tile's sinkages as sent.
+    fn deepened(&mut self, bed: &Heightfield, key: (usize, usize)) -> bool {
         let g = self.grid;
-        [
-            g.origin_m[0] + (i as f64 + 0.5) * g.cell_m[0],
-            g.origin_m[1] + (j as f64 + 0.5) * g.cell_m[1],
-        ]
-    }
-
-    fn rut_sum(&self, bed: &Heightfield, key: (usize, usize)) -> f64 {
-        let (lo, hi) = self.cell_range(key);
-        let mut sum = 0.0;
-        for j in lo[1]..hi[1].max(lo[1] + 1) {
-            for i in lo[0]..hi[0].max(lo[0] + 1) {
-                let [x, y] = self.centre(i, j);
-                sum += bed.max_sinkage(x, y);
+        let cells = |a: usize, n: usize| {
+            let lo = [key.0, key.1][a] * TILE_CELLS;
+            lo..(lo + TILE_CELLS).min(n)
+        };
+        let depth = |i: usize, j: usize| {
+            let [x, y] = centre(&g, i, j);
+            bed.max_sinkage(x, y) as f32
+        };
+        let deepened = cells(1, g.ny).any(|j| {
+            cells(0, g.nx).any(|i| depth(i, j) - self.sent[j * g.nx + i] >= RESEND_DEPTH_M as f32)
+        });
+        if deepened {
+            for j in cells(1, g.ny) {
+                for i in cells(0, g.nx) {
+                    self.sent[j * g.nx + i] = depth(i, j);
+                }
             }
         }
-        sum
+        deepened
     }
 
     /// The tile's mesh through the cell centres every `stride` cells (and always its seams).
@@ -158,7 +166,7 @@ impl TerrainTiles {
         let mut colors = Vec::with_capacity(positions.capacity());
         for &j in &ys {
             for &i in &xs {
-                let [x, y] = self.centre(i, j);
+                let [x, y] = centre(&self.grid, i, j);
                 let z = bed.rut_surface(x, y);
                 positions.push([x as f32, y as f32, z as f32]);
                 let shade = 1.0 - 0.45 * (bed.max_sinkage(x, y) / FULL_SHADE_DEPTH_M).min(1.0);
@@ -185,6 +193,14 @@ impl TerrainTiles {
             triangles,
         }
     }
+}
+
+/// Centre of cell (i, j), m.
+fn centre(g: &Grid, i: usize, j: usize) -> [f64; 2] {
+    [
+        g.origin_m[0] + (i as f64 + 0.5) * g.cell_m[0],
+        g.origin_m[1] + (j as f64 + 0.5) * g.cell_m[1],
+    ]
 }
 
 fn vertex_normals(positions: &[[f32; 3]], triangles: &[[u32; 3]]) -> Vec<[f32; 3]> {
@@ -255,5 +271,15 @@ mod tests {
         assert_eq!(sent[0].positions.len(), 33 * 20);
         // Unchanged since: nothing to send.
         assert!(tiles.changed(&bed, &[[1.0, 0.0]], 1.0).is_empty());
+        // Deepened by less than RESEND_DEPTH_M: not yet; by more, counted from the last send.
+        let press = |bed: &mut Heightfield, z: f64| {
+            bed.press(1.0, 0.0, 0.3, z);
+            bed.end_step();
+            bed.end_step();
+        };
+        press(&mut bed, 0.05 + 0.6 * RESEND_DEPTH_M);
+        assert!(tiles.changed(&bed, &[[1.0, 0.0]], 1.0).is_empty());
+        press(&mut bed, 0.05 + 1.2 * RESEND_DEPTH_M);
+        assert_eq!(tiles.changed(&bed, &[[1.0, 0.0]], 1.0).len(), 1);
     }
 }

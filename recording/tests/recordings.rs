@@ -149,13 +149,42 @@ fn both_files_open_in_the_reference_readers_with_the_recorded_data() {
     let series = r["drawbar_pull_n"].as_array().unwrap();
     assert!(series.len().abs_diff(200) <= 1, "{} points", series.len());
     for p in series {
-        let (t, v) = (p[0].as_f64().unwrap(), p[1].as_f64().unwrap());
+        let (t, v) = (p[0].as_f64().unwrap(), p[1][0].as_f64().unwrap());
         let s = samples
             .iter()
             .find(|s| (s.time_s - t).abs() < 1e-6)
             .unwrap_or_else(|| panic!("no sample at t = {t}"));
         assert_eq!(v, s.terrain_force_x_n, "t = {t}");
     }
+    // Scenes at 25 Hz: the hull's recorded position is the simulation's at that time (f32).
+    let hull = r["hull_translation"].as_array().unwrap();
+    assert!(hull.len().abs_diff(100) <= 1, "{} hull poses", hull.len());
+    for p in hull {
+        let t = p[0].as_f64().unwrap();
+        let s = samples
+            .iter()
+            .find(|s| (s.time_s - t).abs() < 1e-6)
+            .unwrap_or_else(|| panic!("no sample at t = {t}"));
+        for (k, c) in p[1][0].as_array().unwrap().iter().enumerate() {
+            let c = c.as_f64().unwrap();
+            assert!(
+                (c - s.position_m[k]).abs() < 1e-5,
+                "t = {t}: {c} vs {:?}",
+                s.position_m
+            );
+        }
+    }
+    // One arrow per belt station in every scene row, pointing up out of the soil under load.
+    let stations = s.config.stations;
+    let arrows = r["arrows_fl"].as_array().unwrap();
+    assert_eq!(arrows.len(), hull.len());
+    for p in arrows {
+        let row = p[1].as_array().unwrap();
+        assert_eq!(row.len(), stations, "t = {}", p[0]);
+    }
+    let last = arrows.last().unwrap()[1].as_array().unwrap();
+    let up: f64 = last.iter().map(|v| v[2].as_f64().unwrap()).sum();
+    assert!(up > 0.0, "net vertical arrow {up}");
 }
 
 #[test]

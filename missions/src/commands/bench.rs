@@ -39,6 +39,13 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
             100.0 * v / off
         );
     }
+    let beach = b.rtf.get("beach-tow").copied().unwrap_or(f64::NAN);
+    for (k, v) in &b.rtf_beach_tow_one_recording {
+        println!(
+            "  beach-tow      {v:>8.0}× with only .{k} on ({:.0} % of headless)",
+            100.0 * v / beach
+        );
+    }
     for (k, v) in &b.recording_bytes_per_sim_minute {
         println!("  .{k} size: {:.1} MB per simulated minute", v / 1e6);
     }

@@ -20,8 +20,11 @@ pub struct Bench {
     /// Simulated time / wall time per mission, headless, one thread (`beach-tow`: the whole
     /// shipped mission, 20-segment pipeline, post vehicle).
     pub rtf: BTreeMap<String, f64>,
-    /// The same with both recordings on (`--rrd` and `--mcap`, default rates), one thread.
+    /// The same with both recordings on (`--rrd` and `--mcap`, default rates); the simulation
+    /// runs on one thread, the recorders' writers on their own threads.
     pub rtf_recording: BTreeMap<String, f64>,
+    /// The beach tow with one recording on (`rrd` or `mcap`).
+    pub rtf_beach_tow_one_recording: BTreeMap<String, f64>,
     /// Recording file sizes per simulated minute of the beach tow, bytes (`rrd`, `mcap`).
     pub recording_bytes_per_sim_minute: BTreeMap<String, f64>,
     /// Drawbar-pull real-time factor against contact stations per track, [[stations, rtf], ...].
@@ -69,24 +72,25 @@ pub fn beach_tow_rtf(
     cal: &Calibration,
     repeats: usize,
 ) -> Result<f64, CliError> {
-    Ok(beach_tow_timed(mission, vehicle, cal, repeats, false)?.0)
+    Ok(beach_tow_timed(mission, vehicle, cal, repeats, [false; 2])?.0)
 }
 
-/// [`beach_tow_rtf`], with both recordings on when `record` (to temporary files, deleted
-/// after); also returns the file sizes per simulated minute, bytes (.rrd, .mcap).
+/// [`beach_tow_rtf`], with the `.rrd` and the `.mcap` recording on as `record` says (to
+/// temporary files, deleted after); also returns the file sizes per simulated minute, bytes
+/// (.rrd, .mcap; 0 for a file not written).
 fn beach_tow_timed(
     mission: &MissionFile,
     vehicle: &str,
     cal: &Calibration,
     repeats: usize,
-    record: bool,
+    record: [bool; 2],
 ) -> Result<(f64, [f64; 2]), CliError> {
     let mut best: f64 = 0.0;
     let mut sizes = [0.0; 2];
     let dir = std::env::temp_dir().join(format!("uatv-bench-{}", std::process::id()));
     let args = crate::record::RecordArgs {
-        rrd: record.then(|| dir.join("bench.rrd")),
-        mcap: record.then(|| dir.join("bench.mcap")),
+        rrd: record[0].then(|| dir.join("bench.rrd")),
+        mcap: record[1].then(|| dir.join("bench.mcap")),
     };
     for _ in 0..repeats.max(1) {
         let v = super::vehicle(vehicle)?;
@@ -115,7 +119,7 @@ fn beach_tow_timed(
             }
         }
     }
-    if record {
+    if record.contains(&true) {
         // Best effort: a leftover temporary file is harmless.
         let _ = std::fs::remove_dir_all(&dir);
     }
@@ -182,13 +186,18 @@ pub fn run(
         "beach-tow".to_string(),
         beach_tow_rtf(beach, "post", cal, REPEATS)?,
     );
-    let (recorded, sizes) = beach_tow_timed(beach, "post", cal, REPEATS, true)?;
-    let mut rtf_recording = BTreeMap::new();
-    rtf_recording.insert("beach-tow".to_string(), recorded);
+    let (recorded, sizes) = beach_tow_timed(beach, "post", cal, REPEATS, [true; 2])?;
+    let rtf_recording = BTreeMap::from([("beach-tow".to_string(), recorded)]);
+    let mut rtf_beach_tow_one_recording = BTreeMap::new();
+    for (name, record) in [("rrd", [true, false]), ("mcap", [false, true])] {
+        let rtf = beach_tow_timed(beach, "post", cal, REPEATS, record)?.0;
+        rtf_beach_tow_one_recording.insert(name.to_string(), rtf);
+    }
     let dem = terrain::dem::bench::measure(DEM_PARTICLES, DEM_STEPS)?;
     Ok(Bench {
         rtf,
         rtf_recording,
+        rtf_beach_tow_one_recording,
         recording_bytes_per_sim_minute: BTreeMap::from([
             ("rrd".to_string(), sizes[0]),
             ("mcap".to_string(), sizes[1]),

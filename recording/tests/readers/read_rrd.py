@@ -1,13 +1,24 @@
 """Summarise a Rerun recording with the reference Python SDK (`pip install rerun-sdk`), as JSON.
 
 Prints the recording's entity paths, its timelines, the number of blueprint stores, and the
-`/plots/force/drawbar_pull_n` series as [sim_time_s, value] pairs.
+temporal rows of a few components as [sim_time_s, batch] pairs, sorted by time (a batch is the
+row's list of values):
+- `drawbar_pull_n`: `/plots/force/drawbar_pull_n` scalars;
+- `hull_translation`: `/world/vehicle/hull` translations;
+- `arrows_fl`: `/world/contact/fl` arrow vectors.
 """
 
 import json
 import sys
 
 from rerun.chunk import RrdReader
+
+# Output key: (entity path, substring of the component column's name).
+ROWS = {
+    "drawbar_pull_n": ("/plots/force/drawbar_pull_n", "scalars"),
+    "hull_translation": ("/world/vehicle/hull", "translation"),
+    "arrows_fl": ("/world/contact/fl", "vectors"),
+}
 
 
 def prop(obj, name):
@@ -16,28 +27,39 @@ def prop(obj, name):
     return value() if callable(value) else value
 
 
+def seconds(t):
+    """Durations come back as timedelta or as integer nanoseconds."""
+    return t.total_seconds() if hasattr(t, "total_seconds") else t * 1e-9
+
+
 def main(path):
     reader = RrdReader(path)
-    entities, timelines, series = set(), set(), []
+    entities, timelines = set(), set()
+    rows = {key: [] for key in ROWS}
     for chunk in reader.stream().to_chunks():
-        entities.add(prop(chunk, "entity_path"))
+        entity = prop(chunk, "entity_path")
+        entities.add(entity)
         timelines.update(prop(chunk, "timeline_names"))
-        if prop(chunk, "entity_path") != "/plots/force/drawbar_pull_n" or prop(chunk, "is_static"):
+        if prop(chunk, "is_static"):
             continue
-        batch = chunk.to_record_batch()
-        names = batch.schema.names
-        time_col = batch.column(names.index("sim_time"))
-        value_col = next(batch.column(i) for i, n in enumerate(names) if "scalars" in n.lower())
-        for t, v in zip(time_col.to_pylist(), value_col.to_pylist()):
-            # Durations come back as timedelta; each row holds one scalar.
-            seconds = t.total_seconds() if hasattr(t, "total_seconds") else t * 1e-9
-            series.append([seconds, v[0]])
-    series.sort()
+        for key, (wanted, component) in ROWS.items():
+            if entity != wanted:
+                continue
+            batch = chunk.to_record_batch()
+            names = batch.schema.names
+            column = next(
+                (i for i, n in enumerate(names) if component in n.lower()), None
+            )
+            if column is None:
+                continue
+            times = batch.column(names.index("sim_time")).to_pylist()
+            values = batch.column(column).to_pylist()
+            rows[key].extend([seconds(t), v] for t, v in zip(times, values) if v is not None)
     print(json.dumps({
         "entities": sorted(entities),
         "timelines": sorted(timelines),
         "blueprints": len(prop(reader, "blueprints")),
-        "drawbar_pull_n": series,
+        **{key: sorted(r, key=lambda p: p[0]) for key, r in rows.items()},
     }))
 
 
