@@ -46,7 +46,15 @@ fn bench(c: &mut Criterion) {
     g.throughput(Throughput::Elements(plan.total_cases() as u64));
     g.sample_size(20);
     g.bench_function("analytic_grouser_plan", |b| {
-        b.iter(|| sweep::run(black_box(&plan), Shard { k: 1, n: 1 }, || {}).unwrap())
+        b.iter(|| {
+            sweep::run(
+                black_box(&plan),
+                Shard { k: 1, n: 1 },
+                &Default::default(),
+                || {},
+            )
+            .unwrap()
+        })
     });
     g.finish();
 
@@ -59,7 +67,15 @@ fn bench(c: &mut Criterion) {
     g.throughput(Throughput::Elements(1));
     g.sample_size(10);
     g.bench_function("vehicle_case", |b| {
-        b.iter(|| sweep::run(black_box(&vehicle_plan), Shard { k: 1, n: 1 }, || {}).unwrap())
+        b.iter(|| {
+            sweep::run(
+                black_box(&vehicle_plan),
+                Shard { k: 1, n: 1 },
+                &Default::default(),
+                || {},
+            )
+            .unwrap()
+        })
     });
     g.finish();
 }

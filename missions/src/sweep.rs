@@ -279,7 +279,15 @@ impl Plan {
 /// Drawbar pull, thrust (analytic only), sinkage (analytic only) and gradability of one case.
 type Outcome = (f64, Option<f64>, Option<f64>, f64);
 
-fn evaluate(mode: Mode, soil: &Soil, v: &[f64; 8]) -> Result<Outcome, CliError> {
+/// Evaluates case `index` with inputs `v`; a vehicle-mode case's runs are recorded as
+/// `record` says, named `case<index>-<mission>`.
+fn evaluate(
+    mode: Mode,
+    soil: &Soil,
+    v: &[f64; 8],
+    index: usize,
+    record: &crate::record::RecordArgs,
+) -> Result<Outcome, CliError> {
     let g = TrackGeometry::from_mm_deg(v[0], v[1], v[2], v[3], v[4], v[5])?;
     let op = Operating::new(v[6], v[7], 0.0)?;
     match mode {
@@ -310,16 +318,23 @@ fn evaluate(mode: Mode, soil: &Soil, v: &[f64; 8]) -> Result<Outcome, CliError> 
             };
             let (dp, grade) = crate::mission::table6::verify_design(
                 &design,
+                &format!("case{index:05}"),
                 &cal,
-                &crate::record::RecordArgs::default(),
+                record,
             )?;
             Ok((dp, None, None, grade))
         }
     }
 }
 
-/// Evaluates the cases of `shard` in parallel; `progress` is called once per finished case.
-pub fn run(plan: &Plan, shard: Shard, progress: impl Fn() + Sync) -> Result<SweepOutput, CliError> {
+/// Evaluates the cases of `shard` in parallel, recording vehicle-mode runs as `record` says;
+/// `progress` is called once per finished case.
+pub fn run(
+    plan: &Plan,
+    shard: Shard,
+    record: &crate::record::RecordArgs,
+    progress: impl Fn() + Sync,
+) -> Result<SweepOutput, CliError> {
     let soils = plan
         .soils
         .iter()
@@ -332,7 +347,7 @@ pub fn run(plan: &Plan, shard: Shard, progress: impl Fn() + Sync) -> Result<Swee
         .map(|index| {
             let (s, inputs) = plan.case(index);
             let soil = &soils[s];
-            let result = evaluate(plan.mode, soil, &inputs);
+            let result = evaluate(plan.mode, soil, &inputs, index, record);
             let ok = result.as_ref().ok();
             let row = Row {
                 index,

@@ -98,3 +98,50 @@ fn a_run_interrupted_by_sigint_leaves_files_both_readers_accept() {
     let results = std::fs::read_to_string(dir.path().join("out/results.json")).unwrap();
     assert!(results.contains("\"outcome\""), "{results}");
 }
+
+#[test]
+fn a_vehicle_sweep_records_every_case_and_an_analytic_sweep_refuses_to() {
+    let dir = tempfile::tempdir().unwrap();
+    let sweeps = Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/sweeps");
+    let mcap = dir.path().join("s.mcap");
+    let out = Command::new(env!("CARGO_BIN_EXE_uatv"))
+        .arg("sweep")
+        .arg(sweeps.join("vehicle-grouser.toml"))
+        .arg("--out")
+        .arg(dir.path())
+        .arg("--mcap")
+        .arg(&mcap)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // Four cases, each through the drawbar-pull rig and the grade climb.
+    for case in 0..4 {
+        for mission in ["drawbar-pull", "grade-climb"] {
+            let file = dir.path().join(format!("s.case{case:05}-{mission}.mcap"));
+            let m = reader("read_mcap.py", &file);
+            assert!(
+                m["channels"]["/vehicle/state"]["count"].as_u64().unwrap() > 0,
+                "{m}"
+            );
+        }
+    }
+    let out = Command::new(env!("CARGO_BIN_EXE_uatv"))
+        .arg("sweep")
+        .arg(sweeps.join("grouser.toml"))
+        .arg("--out")
+        .arg(dir.path())
+        .arg("--rrd")
+        .arg(dir.path().join("a.rrd"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success());
+    assert!(
+        err.contains("grouser.toml") && err.contains("analytic"),
+        "{err}"
+    );
+}

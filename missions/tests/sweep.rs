@@ -11,11 +11,11 @@ fn plan_file() -> PathBuf {
 #[test]
 fn three_shards_merge_to_the_unsharded_result() {
     let plan = Plan::load(&plan_file()).unwrap();
-    let whole = sweep::run(&plan, Shard { k: 1, n: 1 }, || {}).unwrap();
+    let whole = sweep::run(&plan, Shard { k: 1, n: 1 }, &Default::default(), || {}).unwrap();
     assert_eq!(whole.rows.len(), plan.total_cases());
     let parts: Vec<_> = (1..=3)
         .map(|k| {
-            let out = sweep::run(&plan, Shard { k, n: 3 }, || {}).unwrap();
+            let out = sweep::run(&plan, Shard { k, n: 3 }, &Default::default(), || {}).unwrap();
             // Round-trip through the JSON files a cluster job would write.
             let text = serde_json::to_string(&out).unwrap();
             (
@@ -43,7 +43,7 @@ fn merge_rejects_missing_duplicate_and_foreign_shards() {
     let shard = |k| {
         (
             PathBuf::from(format!("s{k}.json")),
-            sweep::run(&plan, Shard { k, n: 3 }, || {}).unwrap(),
+            sweep::run(&plan, Shard { k, n: 3 }, &Default::default(), || {}).unwrap(),
         )
     };
     let e = sweep::merge(vec![shard(1), shard(3)])
@@ -58,7 +58,7 @@ fn merge_rejects_missing_duplicate_and_foreign_shards() {
     other.soils = vec!["clay".into()];
     let foreign = (
         PathBuf::from("x.json"),
-        sweep::run(&other, Shard { k: 2, n: 3 }, || {}).unwrap(),
+        sweep::run(&other, Shard { k: 2, n: 3 }, &Default::default(), || {}).unwrap(),
     );
     let e = sweep::merge(vec![shard(1), foreign, shard(3)])
         .unwrap_err()

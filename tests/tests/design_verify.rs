@@ -29,7 +29,8 @@ fn optimum_design_verified_in_the_full_vehicle() {
         grouser_spacing_mm: 150.0,
         v_angle_deg: 4.6,
     };
-    let (sim_dp, sim_grade) = verify_design(&optimum, &cal, &Default::default()).unwrap();
+    let (sim_dp, sim_grade) =
+        verify_design(&optimum, optimum.name, &cal, &Default::default()).unwrap();
     let (dp, grade) = analytic(&cal, &optimum);
     assert!(
         (sim_dp / dp - 1.0).abs() <= 0.03,
@@ -46,13 +47,14 @@ fn vehicle_sweep_tracks_the_analytic_sweep() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/sweeps/vehicle-grouser.toml");
     let plan = Plan::load(&path).unwrap();
     assert_eq!(plan.mode, Mode::Vehicle);
-    let sim = sweep::run(&plan, Shard { k: 1, n: 1 }, || {}).unwrap();
+    let sim = sweep::run(&plan, Shard { k: 1, n: 1 }, &Default::default(), || {}).unwrap();
     let model = sweep::run(
         &Plan {
             mode: Mode::Analytic,
             ..plan.clone()
         },
         Shard { k: 1, n: 1 },
+        &Default::default(),
         || {},
     )
     .unwrap();

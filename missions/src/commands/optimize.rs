@@ -102,7 +102,8 @@ fn verify(
         v_angle_deg: x[4],
     };
     let cal = &problem.calibration;
-    let (sim_dp, sim_grade) = crate::mission::table6::verify_design(&design, cal, record)?;
+    let (sim_dp, sim_grade) =
+        crate::mission::table6::verify_design(&design, design.name, cal, record)?;
     let g = problem.geometry(x)?;
     let grade =
         terrain::performance::max_gradability(&cal.soil, &g, problem.weight_n, cal.operating_slip)?;

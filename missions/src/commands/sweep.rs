@@ -25,6 +25,10 @@ pub struct SweepArgs {
     /// Output folder.
     #[arg(long, default_value = "out/sweep")]
     out: PathBuf,
+    /// Recordings of every case's runs in a vehicle-mode plan
+    /// (`FILE.case<index>-<mission>.rrd`).
+    #[command(flatten)]
+    record: crate::record::RecordArgs,
 }
 
 /// Sweep subcommands.
@@ -106,13 +110,20 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
         .as_ref()
         .ok_or_else(|| CliError::Usage("uatv sweep: give a plan file (or `merge`)".into()))?;
     let plan = Plan::load(path)?;
+    let recording = args.record.rrd.is_some() || args.record.mcap.is_some();
+    if recording && plan.mode == sweep::Mode::Analytic {
+        return Err(CliError::Usage(format!(
+            "uatv sweep: --rrd/--mcap record simulated runs, and {} is an analytic plan              (mode = \"vehicle\" simulates each case)",
+            path.display()
+        )));
+    }
     let shard = args.shard.unwrap_or(Shard { k: 1, n: 1 });
     let cases = (plan.total_cases() + shard.n - shard.k) / shard.n;
     let bar = ProgressBar::new(cases as u64).with_style(
         ProgressStyle::with_template("{bar:40} {pos}/{len} cases, {per_sec}, eta {eta}")
             .expect("static template"),
     );
-    let output = sweep::run(&plan, shard, || bar.inc(1))?;
+    let output = sweep::run(&plan, shard, &args.record, || bar.inc(1))?;
     bar.finish_and_clear();
     let stem = if shard.n == 1 {
         "sweep".to_string()

@@ -81,9 +81,10 @@ fn missions_at(cal: &Calibration) -> Result<(MissionFile, MissionFile), CliError
 /// fitted to the shipped post vehicle: its URDF masses and layout, the design's track and
 /// grouser geometry in place of the sidecar's (the belt stations follow the geometry; the
 /// module masses, 10 kN per track, stay).
-/// `record` records the two runs as `FILE.<design>-drawbar-pull.rrd` and `…-grade-climb.rrd`.
+/// `record` records the two runs as `FILE.<label>-drawbar-pull.rrd` and `…-grade-climb.rrd`.
 pub fn verify_design(
     design: &TrackDesign,
+    label: &str,
     cal: &Calibration,
     record: &RecordArgs,
 ) -> Result<(f64, f64), CliError> {
@@ -100,7 +101,7 @@ pub fn verify_design(
     let m: Vec<Metric> = jobs
         .into_par_iter()
         .map(|(mission, v)| {
-            let run = format!("{}-{}", design.name, mission.name);
+            let run = format!("{label}-{}", mission.name);
             one(mission, v, cal, record, &run)
         })
         .collect::<Result<_, _>>()?;
