@@ -269,7 +269,7 @@ fn default_scale() -> f64 {
 }
 
 /// `sim::experiment::drawbar_point`, or with `patch` [`dem_drawbar_point`], which also
-/// reports the patched against the analytic track to `observer` as an event.
+/// returns the patched against the analytic track and reports it to `observer` as an event.
 pub fn drawbar_point_with(
     setup: &Setup,
     slip: f64,
@@ -278,23 +278,26 @@ pub fn drawbar_point_with(
     measure_s: f64,
     patch: Option<&DemPatchOptions>,
     observer: &mut dyn Observer,
-) -> Result<DrawbarPoint, SimError> {
+) -> Result<(DrawbarPoint, Option<PatchedDrawbarPoint>), SimError> {
     let Some(o) = patch else {
-        return crate::experiment::drawbar_point(
+        let point = crate::experiment::drawbar_point(
             setup, slip, belt_speed, settle_s, measure_s, observer,
-        );
+        )?;
+        return Ok((point, None));
     };
     let t0 = std::time::Instant::now();
     let p = dem_drawbar_point(
         setup, slip, belt_speed, settle_s, measure_s, o.track, o.scale, observer,
     )?;
     let text = format!(
-        "slip {slip}: DEM-patched track {} tractive {:.0} N (normal {:.0} N, sinkage {:.1} mm),          analytic track {} tractive {:.0} N (normal {:.0} N); {} particles, {} DEM sub-steps          per step, {:.1} s wall",
+        "slip {slip}: DEM-patched track {} tractive {:.0} N (normal {:.0} N, sinkage {:.1} mm), \
+         analytic track {} tractive {:.0} N (normal {:.0} N); {} particles, {} DEM sub-steps \
+         per step, {:.1} s wall",
         o.track,
         p.patch_tractive_n,
         p.patch_normal_n,
         p.patch_sinkage_m * 1e3,
-        (o.track + 2) % 4,
+        p.analytic_track,
         p.analytic_tractive_n,
         p.analytic_normal_n,
         p.particles,
@@ -302,21 +305,29 @@ pub fn drawbar_point_with(
         t0.elapsed().as_secs_f64()
     );
     observer.event(settle_s + measure_s, &text);
-    Ok(p.point)
+    Ok((p.point, Some(p)))
 }
 
 /// The gravity ramp and hold of the vehicle's initial settling, s (as `Setup::sim`).
 const SETTLE_RAMP_S: f64 = 0.5;
 const SETTLE_HOLD_S: f64 = 0.25;
 
-/// One drawbar-pull point with one track on a DEM patch, and the comparison it is for.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// One drawbar-pull point with one track on a DEM patch, and the comparison it is for (means
+/// over the measuring window; serialised without the rig's point).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct PatchedDrawbarPoint {
     /// The rig's point (whole vehicle, per-track mean), as `drawbar_point` reports it.
+    #[serde(skip)]
     pub point: DrawbarPoint,
+    /// Commanded slip.
+    pub slip: f64,
+    /// The track on the patch.
+    pub track: usize,
     /// Mean tractive force of the patched track, N.
     pub patch_tractive_n: f64,
-    /// Mean tractive force of the analytic track on the same side (the other end), N.
+    /// The analytic track compared: the one on the same side at the other end.
+    pub analytic_track: usize,
+    /// Mean tractive force of the analytic track, N.
     pub analytic_tractive_n: f64,
     /// Mean normal load of the patched track, N.
     pub patch_normal_n: f64,
@@ -451,7 +462,10 @@ pub fn dem_drawbar_point(
             sinkage_m: w.mean(3),
             normal_n: w.mean(4),
         },
+        slip,
+        track,
         patch_tractive_n: w.mean(5),
+        analytic_track: analytic,
         analytic_tractive_n: w.mean(6),
         patch_normal_n: w.mean(7),
         analytic_normal_n: w.mean(9),

@@ -50,6 +50,10 @@ pub struct DrawbarResults {
     pub model_sinkage_m: f64,
     /// Mean ground pressure from the simulated normal load at the operating slip, Pa.
     pub ground_pressure_pa: Option<f64>,
+    /// With `[drawbar_pull.dem_patch]`: the DEM-patched track against the analytic track on
+    /// the same side, at each slip (absent without a patch).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub dem_patch: Vec<sim::track_soil::PatchedDrawbarPoint>,
 }
 
 /// Results of the grade climb.

@@ -144,6 +144,7 @@ pub fn drawbar(
         sinkage_m: Vec::new(),
         model_sinkage_m: resistance::track_sinkage(soil, &setup.geometry, w),
         ground_pressure_pa: None,
+        dem_patch: Vec::new(),
     };
     let mut traces = Vec::new();
     let mut error = None;
@@ -162,7 +163,7 @@ pub fn drawbar(
         );
         let end = rec.samples.last().map_or(0.0, |s| s.time_s);
         match &point {
-            Ok(p) => sink.event(
+            Ok((p, _)) => sink.event(
                 end,
                 &format!("slip {i}: drawbar pull {:.1} N per track", p.drawbar_pull_n),
             ),
@@ -172,13 +173,14 @@ pub fn drawbar(
             label: i,
             samples: rec.samples,
         });
-        let p = match point {
+        let (p, patched) = match point {
             Ok(p) => p,
             Err(e) => {
                 error = Some(e);
                 break;
             }
         };
+        r.dem_patch.extend(patched);
         let model = performance::drawbar_pull(
             soil,
             &setup.geometry,
