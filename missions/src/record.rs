@@ -3,6 +3,7 @@
 use std::path::{Path, PathBuf};
 
 use clap::Args;
+use recording::dem_sink::DemRecorders;
 use recording::{Rates, Recorders};
 use vehicle_models::Vehicle;
 
@@ -45,14 +46,7 @@ impl RecordArgs {
         vehicle: &Vehicle,
         title: &str,
     ) -> Result<Recorders, CliError> {
-        recording::interrupt::install();
-        let rrd = self.rrd.as_deref().map(|p| run_path(p, run));
-        let mcap = self.mcap.as_deref().map(|p| run_path(p, run));
-        for p in rrd.iter().chain(&mcap) {
-            if let Some(dir) = p.parent().filter(|d| !d.as_os_str().is_empty()) {
-                crate::commands::create_dir(dir)?;
-            }
-        }
+        let (rrd, mcap) = self.paths(run)?;
         Recorders::open(
             rrd.as_deref(),
             mcap.as_deref(),
@@ -62,14 +56,57 @@ impl RecordArgs {
         )
         .map_err(|e| CliError::Recording(e.to_string()))
     }
+
+    /// The files of run `run` (see [`run_path`]), their folders created; also arms Ctrl-C.
+    fn paths(&self, run: Option<&str>) -> Result<(Option<PathBuf>, Option<PathBuf>), CliError> {
+        recording::interrupt::install();
+        let rrd = self.rrd.as_deref().map(|p| run_path(p, run));
+        let mcap = self.mcap.as_deref().map(|p| run_path(p, run));
+        for p in rrd.iter().chain(&mcap) {
+            if let Some(dir) = p.parent().filter(|d| !d.as_os_str().is_empty()) {
+                crate::commands::create_dir(dir)?;
+            }
+        }
+        Ok((rrd, mcap))
+    }
+
+    /// Whether any file is asked for.
+    pub fn any(&self) -> bool {
+        self.rrd.is_some() || self.mcap.is_some()
+    }
+
+    /// Opens the requested files for one soil-bin drag test called `title` (`run` as in
+    /// [`Self::open`]) in a bin of `bin_m` (length, width, depth, m) with `shoe`'s boxes.
+    pub fn open_dem(
+        &self,
+        run: Option<&str>,
+        title: &str,
+        bin_m: [f64; 3],
+        shoe: &[terrain::dem::Shape],
+    ) -> Result<DemRecorders, CliError> {
+        let (rrd, mcap) = self.paths(run)?;
+        DemRecorders::open(
+            rrd.as_deref(),
+            mcap.as_deref(),
+            title,
+            bin_m,
+            shoe,
+            Rates::default(),
+        )
+        .map_err(|e| CliError::Recording(e.to_string()))
+    }
 }
 
 /// Closes `recorders` and prints where the files are.
 pub fn finish(recorders: Recorders) -> Result<(), CliError> {
-    let files = recorders
-        .finish()
-        .map_err(|e| CliError::Recording(e.to_string()))?;
-    for f in files {
+    print_written(recorders.finish())
+}
+
+/// Prints where the files of a finished recording are, or returns its error.
+pub fn print_written(
+    files: Result<Vec<PathBuf>, recording::RecordingError>,
+) -> Result<(), CliError> {
+    for f in files.map_err(|e| CliError::Recording(e.to_string()))? {
         println!("wrote recording {}", f.display());
     }
     Ok(())

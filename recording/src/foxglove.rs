@@ -357,6 +357,87 @@ pub fn scene_update_schema() -> Value {
         "deletions": list(deletion), "entities": list(entity)}})
 }
 
+/// `foxglove.NumericType` FLOAT32 (a little-endian IEEE 754 single).
+pub const FLOAT32: u8 = 7;
+
+/// `foxglove.PackedElementField`: one field of every packed point.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PackedElementField {
+    /// Field name (`x`, `y`, `z` place the point; others can colour it).
+    pub name: String,
+    /// Byte offset within a point.
+    pub offset: u32,
+    /// `foxglove.NumericType` of the field.
+    #[serde(rename = "type")]
+    pub numeric_type: u8,
+}
+
+/// `foxglove.PointCloud`: points packed `point_stride` bytes apart in `data`, which JSON
+/// carries as base64.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PointCloud {
+    /// Time of the cloud.
+    pub timestamp: Time,
+    /// Frame the points are given in.
+    pub frame_id: String,
+    /// Origin of the points in that frame.
+    pub pose: Pose,
+    /// Bytes per point.
+    pub point_stride: u32,
+    /// The fields of each point.
+    pub fields: Vec<PackedElementField>,
+    /// The packed points.
+    #[serde(serialize_with = "base64_bytes")]
+    pub data: Vec<u8>,
+}
+
+fn base64_bytes<S: serde::Serializer>(data: &[u8], s: S) -> Result<S::Ok, S::Error> {
+    use base64::Engine as _;
+    s.serialize_str(&base64::engine::general_purpose::STANDARD.encode(data))
+}
+
+impl PointCloud {
+    /// A cloud in `frame_id` of f32 fields `names`, one point per item of `points`.
+    pub fn float32<const N: usize>(
+        timestamp: Time,
+        frame_id: &str,
+        names: [&str; N],
+        points: impl Iterator<Item = [f32; N]>,
+    ) -> Self {
+        let fields = names
+            .iter()
+            .enumerate()
+            .map(|(k, n)| PackedElementField {
+                name: (*n).into(),
+                offset: 4 * k as u32,
+                numeric_type: FLOAT32,
+            })
+            .collect();
+        let data = points
+            .flat_map(|p| p.into_iter().flat_map(f32::to_le_bytes))
+            .collect();
+        Self {
+            timestamp,
+            frame_id: frame_id.into(),
+            pose: Pose::default(),
+            point_stride: 4 * N as u32,
+            fields,
+            data,
+        }
+    }
+}
+
+/// JSON Schema of `foxglove.PointCloud`.
+pub fn point_cloud_schema() -> Value {
+    json!({"type": "object", "title": "foxglove.PointCloud", "properties": {
+        "timestamp": time_schema(), "frame_id": {"type": "string"}, "pose": pose_schema(),
+        "point_stride": {"type": "integer", "minimum": 0},
+        "fields": {"type": "array", "items": {"type": "object", "properties": {
+            "name": {"type": "string"}, "offset": {"type": "integer", "minimum": 0},
+            "type": {"type": "integer", "minimum": 0, "maximum": 8}}}},
+        "data": {"type": "string", "contentEncoding": "base64"}}})
+}
+
 /// JSON Schema of `foxglove.Log`.
 pub fn log_schema() -> Value {
     json!({"type": "object", "title": "foxglove.Log", "properties": {

@@ -7,6 +7,7 @@
 //! run cleanly on Ctrl-C ([`interrupt`]), so the files it holds are closed valid.
 
 pub mod columns;
+pub mod dem_sink;
 pub mod foxglove;
 pub mod interrupt;
 pub mod mcap_sink;

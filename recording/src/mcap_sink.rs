@@ -11,9 +11,6 @@
 //! - `/vehicle/state` (`uatv.VehicleState`) and `/tracks/<track>` (`uatv.TrackState`);
 //! - `/events` (`foxglove.Log`): mission events.
 
-use std::collections::BTreeMap;
-use std::fs::File;
-use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 
 use glam::{DQuat, DVec3};
@@ -28,7 +25,7 @@ use crate::foxglove::{
     self as fg, Arrow, Color, Cube, Cylinder, FrameTransform, FrameTransforms, Pose, SceneEntity,
     SceneUpdate, Time, Triangles, Vector3,
 };
-use crate::mcap_thread::McapThread;
+use crate::mcap_thread::{McapSetup, McapThread};
 use crate::rerun_sink::ARROW_N_PER_M;
 use crate::terrain_mesh::{TerrainTiles, TileMesh};
 use crate::{Every, Rates, RecordingError, track_label};
@@ -163,39 +160,22 @@ struct Channels {
 /// Writes a `.mcap` file.
 pub struct McapSink {
     writer: McapThread,
-    path: PathBuf,
     channels: Channels,
     frames: Vec<String>,
     hull_cubes: Vec<Cube>,
     track_cubes: Vec<Vec<Cube>>,
-    sequence: u32,
     terrain: Option<TerrainTiles>,
     scene: Every,
     series_every: Every,
     terrain_every: Every,
-    error: Option<RecordingError>,
 }
 
 impl McapSink {
     /// Creates `path` for a recording of `vehicle`.
     pub fn create(path: &Path, vehicle: &Vehicle, rates: Rates) -> Result<Self, RecordingError> {
-        let file = File::create(path).map_err(|e| RecordingError::open(path, e))?;
-        // zstd at its fastest level: the default level costs the simulation thread a third of
-        // its real-time factor on the beach tow (JSON compresses ~10× either way).
-        let mut writer = mcap::WriteOptions::new()
-            .compression(Some(mcap::Compression::Zstd))
-            .compression_level(1)
-            .create(BufWriter::new(file))
-            .map_err(|e| RecordingError::open(path, e))?;
-        let wrap = |e: mcap::McapError| RecordingError::write(path, e);
-        let mut channel = |schema: &str, body: serde_json::Value, topic: &str| {
-            let id = writer
-                .add_schema(schema, "jsonschema", body.to_string().as_bytes())
-                .map_err(wrap)?;
-            writer
-                .add_channel(id, topic, "json", &BTreeMap::new())
-                .map_err(wrap)
-        };
+        let mut file = McapSetup::create(path)?;
+        let mut channel =
+            |schema: &str, body: serde_json::Value, topic: &str| file.channel(schema, &body, topic);
         let frames: Vec<String> = vehicle
             .tracks
             .iter()
@@ -232,8 +212,7 @@ impl McapSink {
         }
         let events = channel("foxglove.Log", fg::log_schema(), "/events")?;
         Ok(Self {
-            writer: McapThread::spawn(writer),
-            path: path.to_path_buf(),
+            writer: file.start(),
             channels: Channels {
                 tf,
                 scene,
@@ -250,30 +229,15 @@ impl McapSink {
                 .map(|t| cubes(&t.visuals, [40, 40, 40]))
                 .collect(),
             frames,
-            sequence: 0,
             terrain: None,
             scene: Every::new(rates.mcap_scene_hz),
             series_every: Every::new(rates.mcap_series_hz),
             terrain_every: Every::new(rates.terrain_hz),
-            error: None,
         })
     }
 
     fn write(&mut self, channel: u16, t: Time, message: impl Serialize + Send + 'static) {
-        if self.error.is_some() {
-            return;
-        }
-        self.sequence += 1;
-        let header = mcap::records::MessageHeader {
-            channel_id: channel,
-            sequence: self.sequence,
-            log_time: t.nanos(),
-            publish_time: t.nanos(),
-        };
-        if !self.writer.send(header, message) {
-            // The thread stopped on a write error; `finish` reports it.
-            self.error = Some(RecordingError::write(&self.path, "the writer stopped"));
-        }
+        self.writer.write(channel, t, message);
     }
 
     fn tiles(&mut self, t: Time, tiles: Vec<TileMesh>) {
@@ -500,13 +464,6 @@ impl McapSink {
 
     /// Writes the summary and closes the file; reports the first error met while writing.
     pub fn finish(self) -> Result<PathBuf, RecordingError> {
-        // The thread's own error says why it stopped; it comes before the "stopped" note.
-        match self.writer.finish() {
-            Err(e) => Err(RecordingError::write(&self.path, e)),
-            Ok(()) => match self.error {
-                Some(e) => Err(e),
-                None => Ok(self.path),
-            },
-        }
+        self.writer.finish()
     }
 }

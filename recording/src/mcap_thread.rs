@@ -1,10 +1,12 @@
-//! The MCAP file written on a thread of its own: the simulation thread hands each message
+//! An MCAP file written on a thread of its own: the simulation thread hands each message
 //! over and returns to the physics, while JSON encoding, zstd compression and the file
 //! writes run on the other core. Messages keep their order; the queue is bounded so a slow
 //! disk holds the simulation back instead of filling memory.
 
+use std::collections::BTreeMap;
 use std::fs::File;
 use std::io::BufWriter;
+use std::path::{Path, PathBuf};
 use std::sync::mpsc::{Receiver, SyncSender, sync_channel};
 use std::thread::JoinHandle;
 
@@ -12,8 +14,72 @@ use mcap::McapError;
 use mcap::records::MessageHeader;
 use serde::Serialize;
 
+use crate::RecordingError;
+use crate::foxglove::Time;
+
 /// Messages queued for the writer thread before the simulation waits for it.
 const QUEUE: usize = 1024;
+
+type Writer = mcap::Writer<BufWriter<File>>;
+
+/// A new MCAP file whose schemas and channels are being declared.
+pub struct McapSetup {
+    writer: Writer,
+    path: PathBuf,
+}
+
+impl McapSetup {
+    /// Creates `path`: chunked, zstd-compressed.
+    pub fn create(path: &Path) -> Result<Self, RecordingError> {
+        let file = File::create(path).map_err(|e| RecordingError::open(path, e))?;
+        // zstd at its fastest level: JSON compresses about tenfold at any level, and the
+        // default level cost the beach tow a third of its real-time factor.
+        let writer = mcap::WriteOptions::new()
+            .compression(Some(mcap::Compression::Zstd))
+            .compression_level(1)
+            .create(BufWriter::new(file))
+            .map_err(|e| RecordingError::open(path, e))?;
+        Ok(Self {
+            writer,
+            path: path.to_path_buf(),
+        })
+    }
+
+    /// Declares a JSON channel on `topic` whose messages follow the JSON Schema `schema`
+    /// named `name` (Foxglove recognises its well-known schemas by name); returns its id.
+    pub fn channel(
+        &mut self,
+        name: &str,
+        schema: &serde_json::Value,
+        topic: &str,
+    ) -> Result<u16, RecordingError> {
+        let wrap = |e: McapError| RecordingError::write(&self.path, e);
+        let id = self
+            .writer
+            .add_schema(name, "jsonschema", schema.to_string().as_bytes())
+            .map_err(wrap)?;
+        self.writer
+            .add_channel(id, topic, "json", &BTreeMap::new())
+            .map_err(wrap)
+    }
+
+    /// Starts the writer thread; messages go to it from then on.
+    pub fn start(self) -> McapThread {
+        let (queue, jobs) = sync_channel(QUEUE);
+        let writer = self.writer;
+        let thread = std::thread::Builder::new()
+            .name("mcap_writer".into())
+            .spawn(move || run(writer, jobs))
+            .expect("the OS starts a thread");
+        McapThread {
+            queue,
+            thread,
+            path: self.path,
+            sequence: 0,
+            stopped: false,
+        }
+    }
+}
 
 /// A message: its header and how to encode its body as JSON.
 struct Job {
@@ -21,13 +87,7 @@ struct Job {
     encode: Box<dyn FnOnce(&mut Vec<u8>) + Send>,
 }
 
-/// An MCAP writer running on its own thread.
-pub struct McapThread {
-    queue: SyncSender<Job>,
-    thread: JoinHandle<Result<(), McapError>>,
-}
-
-fn run(mut writer: mcap::Writer<BufWriter<File>>, jobs: Receiver<Job>) -> Result<(), McapError> {
+fn run(mut writer: Writer, jobs: Receiver<Job>) -> Result<(), McapError> {
     let mut buffer = Vec::new();
     for job in jobs {
         buffer.clear();
@@ -37,32 +97,46 @@ fn run(mut writer: mcap::Writer<BufWriter<File>>, jobs: Receiver<Job>) -> Result
     writer.finish().map(drop)
 }
 
-impl McapThread {
-    /// Starts the thread that writes to `writer` (schemas and channels already added).
-    pub fn spawn(writer: mcap::Writer<BufWriter<File>>) -> Self {
-        let (queue, jobs) = sync_channel(QUEUE);
-        let thread = std::thread::Builder::new()
-            .name("mcap_writer".into())
-            .spawn(move || run(writer, jobs))
-            .expect("the OS starts a thread");
-        Self { queue, thread }
-    }
+/// An MCAP file open for messages, written by its own thread.
+pub struct McapThread {
+    queue: SyncSender<Job>,
+    thread: JoinHandle<Result<(), McapError>>,
+    path: PathBuf,
+    sequence: u32,
+    /// The thread stopped on a write error (which [`Self::finish`] returns).
+    stopped: bool,
+}
 
-    /// Queues `message` under `header`; false once the thread has stopped on a write error
-    /// (which [`Self::finish`] returns).
-    pub fn send(&self, header: MessageHeader, message: impl Serialize + Send + 'static) -> bool {
+impl McapThread {
+    /// Queues `message` on `channel` with log and publish time `t`.
+    pub fn write(&mut self, channel: u16, t: Time, message: impl Serialize + Send + 'static) {
+        if self.stopped {
+            return;
+        }
+        self.sequence += 1;
+        let header = MessageHeader {
+            channel_id: channel,
+            sequence: self.sequence,
+            log_time: t.nanos(),
+            publish_time: t.nanos(),
+        };
         let encode = Box::new(move |buffer: &mut Vec<u8>| {
             serde_json::to_writer(buffer, &message).expect("messages serialise");
         });
-        self.queue.send(Job { header, encode }).is_ok()
+        self.stopped = self.queue.send(Job { header, encode }).is_err();
     }
 
-    /// Writes what is queued, then the summary, and closes the file.
-    pub fn finish(self) -> Result<(), String> {
+    /// Writes what is queued, then the summary, and closes the file; reports the first write
+    /// error.
+    pub fn finish(self) -> Result<PathBuf, RecordingError> {
         drop(self.queue);
         match self.thread.join() {
-            Ok(result) => result.map_err(|e| e.to_string()),
-            Err(_) => Err("the MCAP writer thread panicked".into()),
+            Ok(Ok(())) => Ok(self.path),
+            Ok(Err(e)) => Err(RecordingError::write(&self.path, e)),
+            Err(_) => Err(RecordingError::write(
+                &self.path,
+                "the MCAP writer thread panicked",
+            )),
         }
     }
 }

@@ -46,19 +46,19 @@ pub const TIMELINE: &str = "sim_time";
 const RUT_RADIUS_M: f64 = 2.0;
 
 /// A body's position, m, and orientation.
-type Pose = ([f32; 3], Quat);
+pub(crate) type Pose = ([f32; 3], Quat);
 /// A contact arrow: vector and origin, m.
 type Arrow = ([f32; 3], [f32; 3]);
 /// Component columns of buffered rows.
-type Columns = SerializationResult<Vec<SerializedComponentColumn>>;
+pub(crate) type Columns = SerializationResult<Vec<SerializedComponentColumn>>;
 
-fn encode_scalars(values: Vec<f64>, _: &[usize]) -> Columns {
+pub(crate) fn encode_scalars(values: Vec<f64>, _: &[usize]) -> Columns {
     Ok(rerun::Scalars::new(values)
         .columns_of_unit_batches()?
         .collect())
 }
 
-fn encode_transforms(poses: Vec<Pose>, _: &[usize]) -> Columns {
+pub(crate) fn encode_transforms(poses: Vec<Pose>, _: &[usize]) -> Columns {
     Ok(rerun::Transform3D::update_fields()
         .with_many_translation(poses.iter().map(|p| p.0))
         .with_many_quaternion(poses.iter().map(|p| quat(p.1)))
@@ -116,7 +116,19 @@ pub struct RerunSink {
     error: Option<RecordingError>,
 }
 
-fn quat(q: Quat) -> rerun::Quaternion {
+/// Keeps the first logging error met for `path` in `slot` (logging goes on after one; the
+/// error is reported when the file is finished).
+pub(crate) fn keep_first(
+    slot: &mut Option<RecordingError>,
+    path: &Path,
+    result: Result<(), rerun::RecordingStreamError>,
+) {
+    if let (Err(e), None) = (result, &slot) {
+        *slot = Some(RecordingError::write(path, e));
+    }
+}
+
+pub(crate) fn quat(q: Quat) -> rerun::Quaternion {
     rerun::Quaternion::from_xyzw(q.to_array())
 }
 
@@ -125,7 +137,7 @@ fn pose_quat(p: &BodyPose) -> Quat {
     Quat::from_xyzw(x, y, z, w)
 }
 
-fn v32(v: [f64; 3]) -> [f32; 3] {
+pub(crate) fn v32(v: [f64; 3]) -> [f32; 3] {
     v.map(|c| c as f32)
 }
 
@@ -143,7 +155,7 @@ fn boxes(visuals: &[VisualBox], color: [u8; 3]) -> rerun::Boxes3D {
 }
 
 /// Particle colour by speed: blue at rest to red at [`FULL_COLOR_SPEED_M_S`] and beyond.
-fn speed_color(v: f32) -> rerun::Color {
+pub(crate) fn speed_color(v: f32) -> rerun::Color {
     let u = (v / FULL_COLOR_SPEED_M_S).clamp(0.0, 1.0);
     rerun::Color::from_rgb((40.0 + 215.0 * u) as u8, 60, (230.0 - 190.0 * u) as u8)
 }
@@ -279,9 +291,7 @@ impl RerunSink {
     }
 
     fn keep(&mut self, result: Result<(), rerun::RecordingStreamError>) {
-        if let (Err(e), None) = (result, &self.error) {
-            self.error = Some(RecordingError::write(&self.path, e));
-        }
+        keep_first(&mut self.error, &self.path, result);
     }
 
     fn push(&mut self, k: usize, path: impl FnOnce() -> String, t: f64, value: f64) {

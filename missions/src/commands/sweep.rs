@@ -110,8 +110,7 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
         .as_ref()
         .ok_or_else(|| CliError::Usage("uatv sweep: give a plan file (or `merge`)".into()))?;
     let plan = Plan::load(path)?;
-    let recording = args.record.rrd.is_some() || args.record.mcap.is_some();
-    if recording && plan.mode == sweep::Mode::Analytic {
+    if args.record.any() && plan.mode == sweep::Mode::Analytic {
         return Err(CliError::Usage(format!(
             "uatv sweep: --rrd/--mcap record simulated runs, and {} is an analytic plan              (mode = \"vehicle\" simulates each case)",
             path.display()

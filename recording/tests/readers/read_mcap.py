@@ -1,10 +1,14 @@
 """Summarise an MCAP file with the reference Python reader (`pip install mcap`), as JSON.
 
 Prints schemas, channels with encodings and message counts, the chunk compression, the last
-`/vehicle/state` message decoded, and the last `/events` text. Exit status 1 on a bad file.
+`/vehicle/state` and `/shoe/state` messages decoded, the last `/events` text, and the last
+`/dem/particles` point cloud unpacked (its fields, point count, and the z range of its points).
+Exit status 1 on a bad file.
 """
 
+import base64
 import json
+import struct
 import sys
 
 from mcap.reader import make_reader
@@ -27,20 +31,31 @@ def main(path):
                 "count": counts.get(cid, 0),
             }
         compression = sorted({c.compression for c in summary.chunk_indexes})
-        last_state, last_event = None, None
-        for schema, channel, message in reader.iter_messages(topics=["/vehicle/state", "/events"]):
-            body = json.loads(message.data)
-            if channel.topic == "/vehicle/state":
-                last_state = body
-            else:
-                last_event = body["message"]
+        last = {}
+        topics = ["/vehicle/state", "/shoe/state", "/events", "/dem/particles"]
+        for schema, channel, message in reader.iter_messages(topics=topics):
+            last[channel.topic] = json.loads(message.data)
+        cloud = last.get("/dem/particles")
+        if cloud is not None:
+            data = base64.b64decode(cloud["data"])
+            stride = cloud["point_stride"]
+            z = cloud["fields"][[f["name"] for f in cloud["fields"]].index("z")]["offset"]
+            zs = [struct.unpack_from("<f", data, i + z)[0] for i in range(0, len(data), stride)]
+            cloud = {
+                "fields": [[f["name"], f["offset"], f["type"]] for f in cloud["fields"]],
+                "point_stride": stride,
+                "points": len(data) // stride,
+                "z_range": [min(zs), max(zs)] if zs else None,
+            }
     print(json.dumps({
         "schemas": sorted({s.name for s in schemas.values()}),
         "channels": channels,
         "compression": compression[0] if len(compression) == 1 else compression,
         "message_count": summary.statistics.message_count,
-        "last_vehicle_state": last_state,
-        "last_event": last_event,
+        "last_vehicle_state": last.get("/vehicle/state"),
+        "last_shoe_state": last.get("/shoe/state"),
+        "last_event": last.get("/events", {}).get("message"),
+        "last_point_cloud": cloud,
     }))
 
 
