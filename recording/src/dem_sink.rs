@@ -20,9 +20,9 @@ use terrain::dem::{DemWorld, ParticleSnapshot, Rot3, Shape, V3};
 
 use crate::columns::Rows;
 use crate::foxglove::{
-    self as fg, Color, Cube, FrameTransform, FrameTransforms, PointCloud, SceneEntity, SceneUpdate,
-    Time,
+    self as fg, Color, Cube, FrameTransform, FrameTransforms, SceneEntity, SceneUpdate, Time,
 };
+use crate::mcap_sink::particle_cloud;
 use crate::mcap_thread::{McapSetup, McapThread};
 use crate::rerun_sink::{
     Pose, TIMELINE, encode_scalars, encode_transforms, keep_first, quat, speed_color,
@@ -320,13 +320,7 @@ impl DemMcap {
             self.writer.write(self.state, t, state);
         }
         if self.particles_every.due(s.time_s) {
-            let p = snapshot();
-            let points = p
-                .positions_m
-                .iter()
-                .zip(&p.speeds_m_s)
-                .map(|(x, &v)| [x[0], x[1], x[2], v]);
-            let cloud = PointCloud::float32(t, "world", ["x", "y", "z", "speed"], points);
+            let cloud = particle_cloud(t, &snapshot());
             self.writer.write(self.particles, t, cloud);
         }
     }

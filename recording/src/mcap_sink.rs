@@ -9,6 +9,7 @@
 //!   the water, at the terrain rate;
 //! - `/terrain` (`foxglove.SceneUpdate`): the ground tiles, re-sent where ruts deepen;
 //! - `/vehicle/state` (`uatv.VehicleState`) and `/tracks/<track>` (`uatv.TrackState`);
+//! - `/dem/particles` (`foxglove.PointCloud`): DEM patch particles, if any;
 //! - `/events` (`foxglove.Log`): mission events.
 
 use std::path::{Path, PathBuf};
@@ -18,12 +19,13 @@ use serde::Serialize;
 use serde_json::json;
 use sim::observer::Sample;
 use sim::scene::{BodyPose, Load, Scene};
+use terrain::dem::ParticleSnapshot;
 use vehicle_models::Vehicle;
 use vehicle_models::urdf::VisualBox;
 
 use crate::foxglove::{
-    self as fg, Arrow, Color, Cube, Cylinder, FrameTransform, FrameTransforms, Pose, SceneEntity,
-    SceneUpdate, Time, Triangles, Vector3,
+    self as fg, Arrow, Color, Cube, Cylinder, FrameTransform, FrameTransforms, PointCloud, Pose,
+    SceneEntity, SceneUpdate, Time, Triangles, Vector3,
 };
 use crate::mcap_thread::{McapSetup, McapThread};
 use crate::rerun_sink::ARROW_N_PER_M;
@@ -108,6 +110,16 @@ fn track_state_schema() -> serde_json::Value {
 }
 
 /// Rounds to 0.1 mm (positions) so the JSON stays short: f32 state printed as f64 has 17 digits.
+/// DEM particles in `world` as a point cloud of float32 x, y, z (m) and speed (m/s).
+pub(crate) fn particle_cloud(t: Time, p: &ParticleSnapshot) -> PointCloud {
+    let points = p
+        .positions_m
+        .iter()
+        .zip(&p.speeds_m_s)
+        .map(|(x, &v)| [x[0], x[1], x[2], v]);
+    PointCloud::float32(t, "world", ["x", "y", "z", "speed"], points)
+}
+
 fn mm(v: f64) -> f64 {
     (v * 1e4).round() / 1e4
 }
@@ -155,6 +167,7 @@ struct Channels {
     vehicle: u16,
     tracks: Vec<u16>,
     events: u16,
+    particles: u16,
 }
 
 /// Writes a `.mcap` file.
@@ -211,6 +224,11 @@ impl McapSink {
             )?);
         }
         let events = channel("foxglove.Log", fg::log_schema(), "/events")?;
+        let particles = channel(
+            "foxglove.PointCloud",
+            fg::point_cloud_schema(),
+            "/dem/particles",
+        )?;
         Ok(Self {
             writer: file.start(),
             channels: Channels {
@@ -221,6 +239,7 @@ impl McapSink {
                 vehicle: vehicle_ch,
                 tracks,
                 events,
+                particles,
             },
             hull_cubes: cubes(&vehicle.hull_visuals, [70, 90, 110]),
             track_cubes: vehicle
@@ -345,6 +364,9 @@ impl McapSink {
             entities,
         };
         self.write(self.channels.scene, t, update);
+        for p in &scene.particles {
+            self.write(self.channels.particles, t, particle_cloud(t, p));
+        }
     }
 
     /// The hull and track boxes in their frames and the water: fixed shapes, so they are sent
