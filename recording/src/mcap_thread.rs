@@ -81,10 +81,13 @@ impl McapSetup {
     }
 }
 
-/// A message: its header and how to encode its body as JSON.
+/// Writes a message body as JSON into the buffer it is given.
+type Encode = Box<dyn FnOnce(&mut Vec<u8>) + Send>;
+
+/// A message: its header and how to encode its body.
 struct Job {
     header: MessageHeader,
-    encode: Box<dyn FnOnce(&mut Vec<u8>) + Send>,
+    encode: Encode,
 }
 
 fn run(mut writer: Writer, jobs: Receiver<Job>) -> Result<(), McapError> {
