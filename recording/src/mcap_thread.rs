@@ -1,7 +1,8 @@
 //! An MCAP file written on a thread of its own: the simulation thread hands each message
 //! over and returns to the physics, while JSON encoding, zstd compression and the file
-//! writes run on the other core. Messages keep their order; the queue is bounded so a slow
-//! disk holds the simulation back instead of filling memory.
+//! writes run on the other core. Messages go over in batches of [`BATCH`] (one thread wake-up
+//! per batch) and keep their order; the queue is bounded so a slow disk holds the simulation
+//! back instead of filling memory.
 
 use std::collections::BTreeMap;
 use std::fs::File;
@@ -17,8 +18,10 @@ use serde::Serialize;
 use crate::RecordingError;
 use crate::foxglove::Time;
 
-/// Messages queued for the writer thread before the simulation waits for it.
-const QUEUE: usize = 1024;
+/// Messages handed over at once.
+const BATCH: usize = 64;
+/// Batches queued for the writer thread before the simulation waits for it.
+const QUEUE: usize = 16;
 
 type Writer = mcap::Writer<BufWriter<File>>;
 
@@ -74,6 +77,7 @@ impl McapSetup {
         McapThread {
             queue,
             thread,
+            batch: Vec::with_capacity(BATCH),
             path: self.path,
             sequence: 0,
             stopped: false,
@@ -90,9 +94,9 @@ struct Job {
     encode: Encode,
 }
 
-fn run(mut writer: Writer, jobs: Receiver<Job>) -> Result<(), McapError> {
+fn run(mut writer: Writer, batches: Receiver<Vec<Job>>) -> Result<(), McapError> {
     let mut buffer = Vec::new();
-    for job in jobs {
+    for job in batches.into_iter().flatten() {
         buffer.clear();
         (job.encode)(&mut buffer);
         writer.write_to_known_channel(&job.header, &buffer)?;
@@ -102,8 +106,9 @@ fn run(mut writer: Writer, jobs: Receiver<Job>) -> Result<(), McapError> {
 
 /// An MCAP file open for messages, written by its own thread.
 pub struct McapThread {
-    queue: SyncSender<Job>,
+    queue: SyncSender<Vec<Job>>,
     thread: JoinHandle<Result<(), McapError>>,
+    batch: Vec<Job>,
     path: PathBuf,
     sequence: u32,
     /// The thread stopped on a write error (which [`Self::finish`] returns).
@@ -126,12 +131,23 @@ impl McapThread {
         let encode = Box::new(move |buffer: &mut Vec<u8>| {
             serde_json::to_writer(buffer, &message).expect("messages serialise");
         });
-        self.stopped = self.queue.send(Job { header, encode }).is_err();
+        self.batch.push(Job { header, encode });
+        if self.batch.len() >= BATCH {
+            self.hand_over();
+        }
+    }
+
+    fn hand_over(&mut self) {
+        let batch = std::mem::replace(&mut self.batch, Vec::with_capacity(BATCH));
+        self.stopped = self.queue.send(batch).is_err();
     }
 
     /// Writes what is queued, then the summary, and closes the file; reports the first write
     /// error.
-    pub fn finish(self) -> Result<PathBuf, RecordingError> {
+    pub fn finish(mut self) -> Result<PathBuf, RecordingError> {
+        if !self.stopped {
+            self.hand_over();
+        }
         drop(self.queue);
         match self.thread.join() {
             Ok(Ok(())) => Ok(self.path),
