@@ -2,16 +2,21 @@
 //! side with the analytic shoe model (eqs 8–18). All physics lives in `terrain::dem`.
 
 use std::fmt::Write as _;
+use std::ops::ControlFlow;
 use std::path::PathBuf;
 
 use clap::Args;
+use recording::dem_sink::{DemRecorders, ShoeSample};
 use serde::Serialize;
-use terrain::dem::shoe_drag::{DragCampaign, DragTest, GROUSER_THICKNESS_M, ShoeSpec, Timeline};
+use terrain::dem::shoe_drag::{
+    DragCampaign, DragSample, DragTest, GROUSER_THICKNESS_M, ShoeSpec, Timeline,
+};
 use terrain::{Soil, TrackGeometry, grouser};
 
 use crate::commands::{create_dir, print_json, write_file};
 use crate::error::CliError;
 use crate::plot::{self, Chart, Series};
+use crate::record::{RecordArgs, print_written};
 use crate::table2;
 
 /// Flags of `uatv soil-bin`.
@@ -52,6 +57,10 @@ pub struct SoilBinArgs {
     /// Directory for `thrust_vs_time.csv` and `thrust_vs_time.png`.
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Recordings of each drag test (`FILE.shoe<k>.rrd` with `--table2`): particles coloured
+    /// by speed, the shoe, thrust, vertical reaction and sinkage.
+    #[command(flatten)]
+    pub record: RecordArgs,
 }
 
 /// One shoe: its geometry, load and the two thrusts.
@@ -133,7 +142,11 @@ pub fn run(args: &SoilBinArgs) -> Result<(), CliError> {
             Ok(grouser::shoe_thrust(&soil, &g, w, slip).thrust_n)
         })
         .collect::<Result<Vec<f64>, CliError>>()?;
-    let campaign = test.run(&shoes)?;
+    let campaign = if args.record.any() {
+        recorded_campaign(&test, &shoes, &args.record)?
+    } else {
+        test.run(&shoes)?
+    };
     let rows: Vec<Row> = cases
         .iter()
         .zip(&campaign.records)
@@ -192,6 +205,65 @@ pub fn run(args: &SoilBinArgs) -> Result<(), CliError> {
         );
     }
     Ok(())
+}
+
+/// Runs the campaign recording each shoe's test to its own files; Ctrl-C ends the test under
+/// way, closes its files and keeps the shoes tested so far.
+fn recorded_campaign(
+    test: &DragTest,
+    shoes: &[ShoeSpec],
+    record: &RecordArgs,
+) -> Result<DragCampaign, CliError> {
+    let bin_m = [test.bin.length_m, test.bin.width_m, test.bin.depth_m];
+    let mut current: Option<(usize, DemRecorders)> = None;
+    let mut failed = None;
+    let mut observe = |k: usize, d: &DragSample<'_>| {
+        if current.as_ref().is_none_or(|c| c.0 != k) {
+            if let Some((_, r)) = current.take() {
+                failed = failed.take().or(print_written(r.finish()).err());
+            }
+            let run = (shoes.len() > 1).then(|| format!("shoe{k}"));
+            let title = format!("soil-bin shoe {k}");
+            match record.open_dem(run.as_deref(), &title, bin_m, &shoes[k].shapes()) {
+                Ok(r) => current = Some((k, r)),
+                Err(e) => {
+                    failed = Some(e);
+                    return ControlFlow::Break(());
+                }
+            }
+        }
+        let shoe = &d.world.bodies[d.shoe];
+        let sample = ShoeSample {
+            time_s: d.time_s,
+            position_m: [shoe.position.x, shoe.position.y, shoe.position.z],
+            thrust_n: d.thrust_n,
+            vertical_n: d.vertical_n,
+            sinkage_m: d.sinkage_m,
+        };
+        if let Some((_, r)) = &mut current {
+            r.record(&sample, d.world);
+        }
+        if recording::interrupt::requested() {
+            ControlFlow::Break(())
+        } else {
+            ControlFlow::Continue(())
+        }
+    };
+    let campaign = test.run_observed(shoes, &mut observe);
+    if let Some((_, r)) = current.take() {
+        failed = failed.take().or(print_written(r.finish()).err());
+    }
+    if let Some(e) = failed {
+        return Err(e);
+    }
+    if recording::interrupt::requested() {
+        eprintln!(
+            "interrupted: {} of {} shoes tested, the last one cut short",
+            campaign.as_ref().map_or(0, |c| c.records.len()),
+            shoes.len()
+        );
+    }
+    Ok(campaign?)
 }
 
 fn label(r: &Row) -> String {

@@ -1,5 +1,6 @@
-//! `uatv run --rrd --mcap` from the command line, including a run interrupted by SIGINT: the
-//! files must still open in the reference readers (Python `mcap`, `rerun rrd verify`).
+//! `--rrd`/`--mcap` from the command line (`uatv run`, including a run interrupted by SIGINT;
+//! `uatv sweep`; `uatv soil-bin --dem`): the files must open in the reference readers (Python
+//! `mcap`, `rerun rrd verify`, Python `rerun-sdk`).
 
 use std::path::Path;
 use std::process::{Command, Stdio};
@@ -144,4 +145,67 @@ fn a_vehicle_sweep_records_every_case_and_an_analytic_sweep_refuses_to() {
         err.contains("grouser.toml") && err.contains("analytic"),
         "{err}"
     );
+}
+
+#[test]
+fn a_soil_bin_drag_test_records_its_particles_and_shoe() {
+    let dir = tempfile::tempdir().unwrap();
+    let (rrd, mcap) = (dir.path().join("bin.rrd"), dir.path().join("bin.mcap"));
+    let out = Command::new(env!("CARGO_BIN_EXE_uatv"))
+        .args(["soil-bin", "--dem", "--quick", "--json", "--rrd"])
+        .arg(&rrd)
+        .arg("--mcap")
+        .arg(&mcap)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // The "wrote recording" lines come before the JSON report.
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let report: serde_json::Value =
+        serde_json::from_str(&stdout[stdout.find('{').unwrap()..]).unwrap();
+    let particles = report["particles"].as_u64().unwrap();
+
+    let m = reader("read_mcap.py", &mcap);
+    for (topic, schema) in [
+        ("/dem/particles", "foxglove.PointCloud"),
+        ("/shoe/state", "uatv.ShoeState"),
+        ("/tf", "foxglove.FrameTransforms"),
+        ("/shoe/model", "foxglove.SceneUpdate"),
+    ] {
+        assert_eq!(m["channels"][topic]["schema"], schema, "{m}");
+    }
+    let cloud = &m["last_point_cloud"];
+    assert_eq!(cloud["point_stride"], 16);
+    assert_eq!(cloud["points"].as_u64().unwrap(), particles, "{cloud}");
+    // The sand stays in the 0.1 m bin, heaped at most a shoe's height above it.
+    let z = cloud["z_range"].as_array().unwrap();
+    assert!(
+        z[0].as_f64().unwrap() > 0.0 && z[1].as_f64().unwrap() < 0.2,
+        "{cloud}"
+    );
+    // By the end of the drag the sand carries the 1000 N shoe.
+    let vertical = m["last_shoe_state"]["vertical_n"].as_f64().unwrap();
+    assert!(
+        (vertical - 1000.0).abs() < 200.0,
+        "vertical reaction {vertical} N"
+    );
+
+    verify_rrd(&rrd);
+    let r = reader("read_rrd.py", &rrd);
+    let entities = r["entities"].as_array().unwrap();
+    for e in [
+        "/world/particles",
+        "/world/shoe",
+        "/world/bin",
+        "/plots/force/thrust_n",
+    ] {
+        assert!(
+            entities.iter().any(|v| v == e),
+            "{e} missing from {entities:?}"
+        );
+    }
 }

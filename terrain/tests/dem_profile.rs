@@ -1,7 +1,11 @@
-//! A fixed DEM workload for profiling (`valgrind --tool=callgrind --toggle-collect='*steady_steps*'`):
-//! a small settled bed stepped a fixed number of times. Ignored by default: it measures
-//! nothing, it is a harness. `DEM_PROFILE_N` (particles, default 1000) and `DEM_PROFILE_STEPS`
-//! (default 200) size it; `DEM_PROFILE_SKIN` sets the Verlet skin in minimum radii.
+//! A fixed DEM workload for profiling: a small settled bed stepped a fixed number of times.
+//! The steps run on rayon's worker threads, so count them with `RAYON_NUM_THREADS=1
+//! valgrind --tool=callgrind --dump-before='*steady_steps*'` (the last dump is the steps) or
+//! as the difference from a run with `DEM_PROFILE_STEPS=0`. Ignored by default: it measures
+//! nothing, it is a harness. `DEM_PROFILE_N` (particles, default 1000) and
+//! `DEM_PROFILE_STEPS` (default 200) size it; `DEM_PROFILE_SKIN` sets the Verlet skin in
+//! minimum radii; `DEM_PROFILE_TILE` = k tiles the settled bed k × k (a large bed without
+//! settling it). It prints a checksum of the final positions to compare builds bit for bit.
 
 use terrain::dem::DemWorld;
 use terrain::dem::bin::{BinSpec, FILL_FRICTION, fill};
@@ -45,12 +49,22 @@ fn profile_settled_bed() {
         params.skin_m = k * spec.min_radius();
     }
     let mut bed = fill(&spec, params).unwrap();
+    let tile = env("DEM_PROFILE_TILE", 1);
+    if tile > 1 {
+        bed = terrain::dem::bench::tiled(&bed, tile, tile).unwrap();
+    }
     let t0 = std::time::Instant::now();
     steady_steps(&mut bed.world, steps);
     let s = t0.elapsed().as_secs_f64();
     let np = bed.world.particles.len();
+    // A checksum of the final state, to compare builds bit for bit.
+    let sum = bed.world.particles.pos.iter().fold(0u64, |h, p| {
+        [p.x, p.y, p.z]
+            .iter()
+            .fold(h, |h, c| h.rotate_left(5) ^ c.to_bits())
+    });
     eprintln!(
-        "{np} particles, {steps} steps: {:.3} M particle-steps/s",
+        "{np} particles, {steps} steps: {:.3} M particle-steps/s, state checksum {sum:016x}",
         (np * steps) as f64 / s / 1e6
     );
 }

@@ -3,37 +3,58 @@
 
 use std::sync::OnceLock;
 
-use terrain::dem::bin::{BinSpec, angle_of_repose, fill};
-use terrain::dem::shoe_drag::{DragCampaign, DragTest, ShoeSpec, Timeline, drag};
+use rayon::prelude::*;
+use terrain::dem::bin::{BinSpec, angle_of_repose, bulk_density, fill};
+use terrain::dem::shoe_drag::{DragRecord, DragTest, ShoeSpec, Timeline, drag};
 use terrain::dem::{DemParams, Interaction, RollingModel};
 
-/// The endpoints of each Table 2 set (mm, mm, degrees, N): height, spacing, V-angle, load.
-const CASES: [(f64, f64, f64, f64); 7] = [
-    (15.0, 100.0, 0.0, 500.0),
-    (15.0, 100.0, 0.0, 1000.0),
-    (10.0, 100.0, 0.0, 1000.0),
-    (20.0, 100.0, 0.0, 1000.0),
-    (15.0, 50.0, 0.0, 1000.0),
-    (15.0, 90.0, 30.0, 1000.0),
-    (15.0, 90.0, 60.0, 1000.0),
+/// The shoes (mm, mm, degrees, N, grousers): height, spacing, V-angle, load and grousers on
+/// the plate — the endpoints of each Table 2 set on one-pitch, one-grouser shoes, and the
+/// spacing set on 200 mm plates (4 × 50 mm, 2 × 100 mm; see `thrust_falls_with_grouser_spacing`).
+const CASES: [(f64, f64, f64, f64, usize); 8] = [
+    (15.0, 100.0, 0.0, 500.0, 1),
+    (15.0, 100.0, 0.0, 1000.0, 1),
+    (10.0, 100.0, 0.0, 1000.0, 1),
+    (20.0, 100.0, 0.0, 1000.0, 1),
+    (15.0, 50.0, 0.0, 1000.0, 4),
+    (15.0, 100.0, 0.0, 1000.0, 2),
+    (15.0, 90.0, 30.0, 1000.0, 1),
+    (15.0, 90.0, 60.0, 1000.0, 1),
 ];
 
-/// One quick campaign shared by the tests of this file (filled and dragged once).
-fn campaign() -> &'static DragCampaign {
-    static C: OnceLock<DragCampaign> = OnceLock::new();
+/// One quick campaign shared by the tests of this file: the bin filled once, the shoes
+/// dragged through copies of it in parallel (each drag is thread-count independent).
+struct Campaign {
+    particles: usize,
+    bulk_density_kg_m3: f64,
+    records: Vec<DragRecord>,
+}
+
+fn campaign() -> &'static Campaign {
+    static C: OnceLock<Campaign> = OnceLock::new();
     C.get_or_init(|| {
-        let shoes: Vec<ShoeSpec> = CASES
-            .iter()
-            .map(|&(h, l, v, w)| ShoeSpec::from_mm_deg(280.0, h, l, v, w).unwrap())
+        let test = DragTest::quick();
+        let bed = test.prepare().unwrap();
+        let records: Vec<DragRecord> = CASES
+            .par_iter()
+            .map(|&(h, l, v, w, n)| {
+                let shoe = ShoeSpec::from_mm_deg(280.0, h, l, v, w)
+                    .and_then(|s| s.with_grousers(n))
+                    .unwrap();
+                drag(&bed, &shoe, &test.shoe_interaction, &test.timeline).unwrap()
+            })
             .collect();
-        let c = DragTest::quick().run(&shoes).unwrap();
-        for (case, r) in CASES.iter().zip(&c.records) {
+        for (case, r) in CASES.iter().zip(&records) {
             eprintln!(
-                "h {} mm, l {} mm, α {}°, W {} N: thrust {:.1} N (sample σ {:.1}), vertical {:.1} N",
-                case.0, case.1, case.2, case.3, r.steady_thrust_n, r.steady_thrust_std_n, r.steady_vertical_n
+                "h {} mm, l {} mm × {}, α {}°, W {} N: thrust {:.1} N (sample σ {:.1}), vertical {:.1} N",
+                case.0, case.1, case.4, case.2, case.3, r.steady_thrust_n, r.steady_thrust_std_n, r.steady_vertical_n
             );
         }
-        c
+        Campaign {
+            particles: bed.world.particles.len(),
+            bulk_density_kg_m3: bulk_density(&bed),
+            records,
+        }
     })
 }
 
@@ -74,29 +95,30 @@ fn thrust_rises_with_grouser_height() {
     );
 }
 
-/// Not reproduced in quick mode: the 50 mm shoe (71 kPa) sinks ~85 mm against ~60 mm for
-/// the 100 mm one, and its mean thrust comes out below it (290 N vs 327 N, sample σ 42 N
-/// and 35 N); 6 mm particles in a 0.12 m deep bin give the same order (276 N vs 298 N).
-/// The paper calls the effect marginal. Kept, ignored, so a finer setup can be checked
-/// with `--ignored`.
+/// Table 2's spacing set at a fixed shoe length: a 200 mm plate with 4 grousers 50 mm apart
+/// against 2 grousers 100 mm apart, 1000 N on both. The paper does not give its shoe's
+/// length, but eq. 22 counts L/l grousers on a shoe of length L (1 + (L/l)·4.93 %), and its
+/// V-angle set (90 mm spacing, up to 60° on a 280 mm shoe: a V 242 mm long) cannot be one
+/// pitch long. On one-pitch, one-grouser shoes the
+/// load per plate area doubles at 50 mm, the shoe sinks much further (to the floor of the
+/// 0.1 m bin) and the trend reverses (`tests/dem_spacing.rs`, README).
 #[test]
-#[ignore = "spacing trend not reproduced by the quick DEM campaign (see doc comment)"]
 fn thrust_falls_with_grouser_spacing() {
     assert!(
-        thrust(4) > thrust(1),
-        "50 mm: {}, 100 mm: {}",
+        thrust(4) > thrust(5),
+        "4 × 50 mm: {}, 2 × 100 mm: {}",
         thrust(4),
-        thrust(1)
+        thrust(5)
     );
 }
 
 #[test]
 fn thrust_rises_with_v_angle() {
     assert!(
-        thrust(6) > thrust(5),
+        thrust(7) > thrust(6),
         "30°: {}, 60°: {}",
-        thrust(5),
-        thrust(6)
+        thrust(6),
+        thrust(7)
     );
 }
 

@@ -1,41 +1,65 @@
-//! Investigation of the Table 2 spacing trend (ignored: minutes in release). The quick
-//! campaign averages 0.35–0.55 s, while the shoe is still digging in; this runs the 50 mm and
-//! 100 mm shoes of the spacing set on the paper's own timeline (settle 0.6 s, 0.2 m/s from
-//! 0.7 s, mean from 1.4 s to 2.0 s) in a quick-mode bin lengthened for the 0.27 m of travel,
-//! and 0.2 m deep as the paper's (`DEM_SPACING_DEPTH_M` overrides), and prints per-shoe thrust,
-//! thrust per metre of shoe length and the sinkage.
+//! Investigation of the Table 2 spacing trend (ignored: minutes in release). Prints per-shoe
+//! thrust, thrust per metre of shoe, the vertical reaction and the sinkage of the 50 mm and
+//! 100 mm shoes of the spacing set (15 mm grousers, 1000 N).
+//!
+//! Environment: `DEM_SPACING_LENGTH_MM` — a plate of that length carrying L/l grousers (the
+//! paper's eq. 22 shoe) instead of the one-pitch, one-grouser shoe (unset);
+//! `DEM_SPACING_PAPER=1` — the paper's timeline (settle 0.6 s, 0.2 m/s from 0.7 s, mean over
+//! 1.4–2.0 s) instead of the quick one; `DEM_SPACING_DEPTH_M` — bin depth (default 0.1 m on
+//! the quick timeline, the paper's 0.2 m on its own).
 
 use terrain::dem::shoe_drag::{DragTest, ShoeSpec, Timeline};
 
+fn env(name: &str) -> Option<f64> {
+    std::env::var(name).ok().and_then(|v| v.parse().ok())
+}
+
 #[test]
 #[ignore = "investigation, run explicitly with --release"]
-fn spacing_trend_on_the_paper_timeline() {
+fn spacing_trend() {
     let mut test = DragTest::quick();
-    test.bin.length_m = 0.5;
-    // The quick bin is 0.1 m deep: a 1000 N shoe sinks about 89 mm into it, onto the floor.
-    // Default: the paper's 0.2 m.
-    test.bin.depth_m = std::env::var("DEM_SPACING_DEPTH_M")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(0.2);
-    test.timeline = Timeline::PAPER;
+    let paper = env("DEM_SPACING_PAPER") == Some(1.0);
+    if paper {
+        test.timeline = Timeline::PAPER;
+    }
+    test.bin.depth_m = env("DEM_SPACING_DEPTH_M").unwrap_or(if paper { 0.2 } else { 0.1 });
+    let length_mm = env("DEM_SPACING_LENGTH_MM");
     let spacings = [50.0, 100.0];
     let shoes: Vec<ShoeSpec> = spacings
         .iter()
-        .map(|&l| ShoeSpec::from_mm_deg(280.0, 15.0, l, 0.0, 1000.0).unwrap())
+        .map(|&l| {
+            let shoe = ShoeSpec::from_mm_deg(280.0, 15.0, l, 0.0, 1000.0).unwrap();
+            match length_mm {
+                Some(len) => shoe.with_grousers((len / l).round() as usize).unwrap(),
+                None => shoe,
+            }
+        })
         .collect();
+    // Room for the longest plate, the travel and four diameters at each end.
+    let longest = shoes.iter().map(|s| s.plate_length()).fold(0.0, f64::max);
+    let margin = 8.0 * test.bin.radius_m;
+    test.bin.length_m = test
+        .bin
+        .length_m
+        .max(longest + test.timeline.travel() + margin + 0.01);
     let c = test.run(&shoes).unwrap();
-    for (l, r) in spacings.iter().zip(&c.records) {
+    for (s, r) in shoes.iter().zip(&c.records) {
         let sink = r.sinkage_m.last().copied().unwrap_or(0.0);
         eprintln!(
-            "spacing {l} mm: thrust {:.1} N (σ {:.1} N), {:.0} N/m of shoe, vertical {:.0} N, \
-             final sinkage {:.1} mm",
+            "spacing {:.0} mm, {} grouser(s), plate {:.0} mm: thrust {:.1} N (σ {:.1} N), \
+             {:.0} N/m of shoe, vertical {:.0} N, final sinkage {:.1} mm",
+            s.spacing_m * 1e3,
+            s.grousers,
+            s.plate_length() * 1e3,
             r.steady_thrust_n,
             r.steady_thrust_std_n,
-            r.steady_thrust_n / (l * 1e-3),
+            r.steady_thrust_n / s.plate_length(),
             r.steady_vertical_n,
             sink * 1e3
         );
     }
-    eprintln!("{} particles", c.particles);
+    eprintln!(
+        "{} particles, bin {:.2} × {:.2} × {:.2} m",
+        c.particles, test.bin.length_m, test.bin.width_m, test.bin.depth_m
+    );
 }

@@ -169,7 +169,8 @@ impl ContactLaw {
 
     /// [`Self::evaluate`] with the unit vectors of ωᵢ and ωⱼ given (zero for ω = 0), so a
     /// world computes them once per particle and step instead of once per contact.
-    #[inline]
+    /// Always inlined, so the world's pair and surface loops keep the contact in registers.
+    #[inline(always)]
     pub fn evaluate_with_units(
         &self,
         g: &Geometry,

@@ -8,6 +8,8 @@
 //! the load's inertia is that of the counterweights — and a carriage prescribes its
 //! horizontal motion. The sinkage is integrated with semi-implicit Euler at the DEM step.
 
+use std::ops::ControlFlow;
+
 use serde::Serialize;
 
 use super::bin::{BinSpec, FILL_FRICTION, SoilBed, bulk_density, fill, gross_bulk_density};
@@ -15,19 +17,22 @@ use super::body::{RigidBody, Shape};
 use super::params::CoarseGraining;
 use super::params::Interaction;
 use super::vec3::{Rot3, V3};
-use super::world::DemParams;
+use super::world::{DemParams, DemWorld};
 use crate::error::{ParamError, check_range};
 
 /// Grouser thickness of the Table 2 shoes, m (also the grouser base d of the analytic model).
 pub const GROUSER_THICKNESS_M: f64 = 0.01;
 
-/// A track shoe with one grouser, SI units.
+/// A track shoe with one or more straight or V-shaped grousers, SI units.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct ShoeSpec {
     /// Shoe width b (across the drag direction), m.
     pub width_m: f64,
-    /// Grouser spacing l = shoe pitch (plate length along the drag), m.
+    /// Grouser spacing l, m: the shoe pitch, and the plate length of a one-grouser shoe.
     pub spacing_m: f64,
+    /// Grousers on the plate, `spacing_m` apart and centred on it (1: the one-pitch shoe of
+    /// the paper's eqs 8–18; L/l: a plate of length L, the grousers of its eq. 22).
+    pub grousers: usize,
     /// Grouser height h below the plate, m.
     pub grouser_height_m: f64,
     /// V-shaped angle α of each rib from the transverse direction, rad (0 = straight).
@@ -41,8 +46,8 @@ pub struct ShoeSpec {
 }
 
 impl ShoeSpec {
-    /// A Table 2 shoe from the paper's units (mm, degrees, N) with 10 mm plate and grouser
-    /// thickness (the paper gives neither), validated.
+    /// A Table 2 shoe from the paper's units (mm, degrees, N) with one grouser and 10 mm
+    /// plate and grouser thickness (the paper gives neither), validated.
     pub fn from_mm_deg(
         width_mm: f64,
         grouser_height_mm: f64,
@@ -53,6 +58,7 @@ impl ShoeSpec {
         let shoe = Self {
             width_m: width_mm * 1e-3,
             spacing_m: spacing_mm * 1e-3,
+            grousers: 1,
             grouser_height_m: grouser_height_mm * 1e-3,
             v_angle_rad: v_angle_deg.to_radians(),
             grouser_thickness_m: GROUSER_THICKNESS_M,
@@ -63,11 +69,20 @@ impl ShoeSpec {
         Ok(shoe)
     }
 
+    /// The same shoe with `grousers` grousers `spacing_m` apart (a plate `grousers`·l long),
+    /// validated.
+    pub fn with_grousers(self, grousers: usize) -> Result<Self, ParamError> {
+        let shoe = Self { grousers, ..self };
+        shoe.validate()?;
+        Ok(shoe)
+    }
+
     /// Checks every field; the error names it and its allowed range.
     pub fn validate(&self) -> Result<(), ParamError> {
         let o = "track shoe";
         check_range(o, "width_m", self.width_m, 1e-3, 5.0, "m")?;
         check_range(o, "spacing_m", self.spacing_m, 1e-3, 2.0, "m")?;
+        check_range(o, "grousers", self.grousers as f64, 1.0, 100.0, "")?;
         check_range(o, "grouser_height_m", self.grouser_height_m, 0.0, 0.5, "m")?;
         check_range(
             o,
@@ -97,12 +112,16 @@ impl ShoeSpec {
         Ok(())
     }
 
-    /// Plate length along the drag, m: the pitch, or longer when a wide V reaches beyond it
-    /// (the ribs span (b/2)·tan α along the drag, more than a 90 mm pitch above ~33° on a
-    /// 280 mm shoe); the plate always carries the whole grouser.
+    /// Plate length along the drag, m: n pitches, or longer when a wide V reaches beyond
+    /// them (the ribs span (b/2)·tan α along the drag, more than a 90 mm pitch above ~33° on
+    /// a 280 mm shoe); the plate always carries every grouser whole.
     pub fn plate_length(&self) -> f64 {
-        self.spacing_m
-            .max(0.5 * self.width_m * self.v_angle_rad.tan() + self.grouser_thickness_m)
+        let n = self.grousers as f64;
+        (n * self.spacing_m).max(
+            (n - 1.0) * self.spacing_m
+                + 0.5 * self.width_m * self.v_angle_rad.tan()
+                + self.grouser_thickness_m,
+        )
     }
 
     /// The shoe's boxes in its frame: origin at the plate's bottom centre, x along the drag,
@@ -123,20 +142,25 @@ impl ShoeSpec {
                 0.5 * self.plate_thickness_m,
             ),
         }];
-        if h > 0.0 {
-            let a = self.v_angle_rad;
+        if h == 0.0 {
+            return shapes;
+        }
+        let a = self.v_angle_rad;
+        for k in 0..self.grousers {
+            // Grouser k's centre along the drag, the row centred on the plate.
+            let x = (k as f64 - 0.5 * (self.grousers as f64 - 1.0)) * self.spacing_m;
             if a == 0.0 {
                 shapes.push(Shape::Box {
-                    center: V3::new(0.0, 0.0, -0.5 * h),
+                    center: V3::new(x, 0.0, -0.5 * h),
                     rot: Rot3::IDENTITY,
                     half: V3::new(0.5 * t, 0.5 * b, 0.5 * h),
                 });
             } else {
                 // Each rib spans half the width; its centre sits at y = ±b/4 and, with the
-                // apex at x = −(b/4)·tan α, at x = 0 so the V is centred on the plate.
+                // apex at x − (b/4)·tan α, at x so the V is centred on its pitch.
                 for side in [-1.0, 1.0] {
                     shapes.push(Shape::Box {
-                        center: V3::new(0.0, side * 0.25 * b, -0.5 * h),
+                        center: V3::new(x, side * 0.25 * b, -0.5 * h),
                         rot: Rot3::about_z(-side * a),
                         half: V3::new(0.5 * t, 0.25 * b / a.cos(), 0.5 * h),
                     });
@@ -252,6 +276,23 @@ pub struct DragRecord {
     pub steady_vertical_n: f64,
 }
 
+/// What a drag test shows an observer after each sample (e.g. a recorder).
+#[derive(Debug, Clone, Copy)]
+pub struct DragSample<'a> {
+    /// Time from the start of the test, s.
+    pub time_s: f64,
+    /// The bin's particles and the shoe (`world.bodies[shoe]`).
+    pub world: &'a DemWorld,
+    /// Index of the shoe among `world.bodies`.
+    pub shoe: usize,
+    /// Soil thrust over the sample, N.
+    pub thrust_n: f64,
+    /// Vertical soil reaction over the sample, N.
+    pub vertical_n: f64,
+    /// Sinkage of the grouser tips, m.
+    pub sinkage_m: f64,
+}
+
 /// Drags `shoe` through a copy of `bed` on `timeline`, the shoe–sand contact having the
 /// sand's elastic moduli (the paper gives none for rubber) and `interaction`'s coefficients
 /// (Table 1 particle–rubber by default). The shoe starts at the −x end with its grouser tips
@@ -261,6 +302,20 @@ pub fn drag(
     shoe: &ShoeSpec,
     interaction: &Interaction,
     timeline: &Timeline,
+) -> Result<DragRecord, ParamError> {
+    drag_observed(bed, shoe, interaction, timeline, &mut |_| {
+        ControlFlow::Continue(())
+    })
+}
+
+/// [`drag`], showing `observe` every sample; when it breaks, the test ends there and the
+/// record (and its steady means) covers the samples so far.
+pub fn drag_observed(
+    bed: &SoilBed,
+    shoe: &ShoeSpec,
+    interaction: &Interaction,
+    timeline: &Timeline,
+    observe: &mut dyn FnMut(&DragSample<'_>) -> ControlFlow<()>,
 ) -> Result<DragRecord, ParamError> {
     shoe.validate()?;
     timeline.validate()?;
@@ -326,6 +381,17 @@ pub fn drag(
         rec.thrust_n.push(-fx / k);
         rec.vertical_n.push(fz / k);
         rec.sinkage_m.push(z0 - world.bodies[id].position.z);
+        let flow = observe(&DragSample {
+            time_s: world.time() - t0,
+            world: &world,
+            shoe: id,
+            thrust_n: -fx / k,
+            vertical_n: fz / k,
+            sinkage_m: z0 - world.bodies[id].position.z,
+        });
+        if flow.is_break() {
+            break;
+        }
     }
     let steady: Vec<usize> = (0..rec.time_s.len())
         .filter(|&i| rec.time_s[i] > timeline.steady_from_s)
@@ -410,11 +476,38 @@ impl DragTest {
 
     /// Fills the bin and drags each shoe through a fresh copy of it.
     pub fn run(&self, shoes: &[ShoeSpec]) -> Result<DragCampaign, ParamError> {
+        self.run_observed(shoes, &mut |_, _| ControlFlow::Continue(()))
+    }
+
+    /// [`Self::run`], showing `observe` every sample with the index of the shoe in `shoes`;
+    /// when it breaks, that shoe's test ends there (see [`drag_observed`]) and the campaign
+    /// holds the shoes tested so far.
+    pub fn run_observed(
+        &self,
+        shoes: &[ShoeSpec],
+        observe: &mut dyn FnMut(usize, &DragSample<'_>) -> ControlFlow<()>,
+    ) -> Result<DragCampaign, ParamError> {
         let bed = self.prepare()?;
-        let records = shoes
-            .iter()
-            .map(|s| drag(&bed, s, &self.shoe_interaction, &self.timeline))
-            .collect::<Result<Vec<_>, _>>()?;
+        let mut records = Vec::with_capacity(shoes.len());
+        let mut stopped = false;
+        for (k, s) in shoes.iter().enumerate() {
+            let mut watch = |d: &DragSample<'_>| {
+                let flow = observe(k, d);
+                stopped |= flow.is_break();
+                flow
+            };
+            let interaction = &self.shoe_interaction;
+            records.push(drag_observed(
+                &bed,
+                s,
+                interaction,
+                &self.timeline,
+                &mut watch,
+            )?);
+            if stopped {
+                break;
+            }
+        }
         Ok(DragCampaign {
             particles: bed.world.particles.len(),
             bulk_density_kg_m3: bulk_density(&bed),

@@ -59,9 +59,49 @@ impl DemParams {
 /// Force and torques one pair contributes, stored so each particle sums its own in order.
 #[derive(Debug, Clone, Copy, Default)]
 struct PairOut {
+    /// Force on i, N (j receives its negative).
     force_i: V3,
+    /// Torque on i, N·m.
     torque_i: V3,
+    /// Torque on j, N·m.
     torque_j: V3,
+}
+
+/// What the contact kernels read of one particle at the current half step, packed into two
+/// cache lines so that a pair reads four lines instead of one in each of twelve arrays.
+#[derive(Debug, Clone, Copy, Default)]
+#[repr(C, align(64))]
+struct PairState {
+    /// Centre, m.
+    pos: V3,
+    /// Velocity, m/s.
+    vel: V3,
+    /// Angular velocity, rad/s.
+    omega: V3,
+    /// Unit vector of ω (zero for ω = 0), for the rolling torques.
+    omega_hat: V3,
+    /// Radius, m.
+    radius: f64,
+    /// Mass, kg.
+    mass: f64,
+    /// Moment of inertia, kg·m².
+    inertia: f64,
+}
+
+impl PairState {
+    /// A particle at `pos` (m) with velocity `vel` (m/s), angular velocity `omega` (rad/s),
+    /// `radius` (m), `mass` (kg) and `inertia` (kg·m²); ω̂ = ω/|ω|.
+    fn new(pos: V3, vel: V3, omega: V3, radius: f64, mass: f64, inertia: f64) -> Self {
+        Self {
+            pos,
+            vel,
+            omega,
+            omega_hat: unit(omega),
+            radius,
+            mass,
+            inertia,
+        }
+    }
 }
 
 /// A candidate particle–surface contact evaluated this step (`touching` false: apart).
@@ -90,8 +130,8 @@ pub struct DemWorld {
     time: f64,
     neighbours: NeighbourList,
     pair_out: Vec<PairOut>,
-    /// Unit vectors of the angular velocities at the current half step.
-    omega_hat: Vec<V3>,
+    /// Each particle's state at the current half step, packed for the contact kernels.
+    state: Vec<PairState>,
     /// Per body: its placed shapes and candidate keys against one list build.
     body_cache: Vec<BodyCache>,
     /// All candidate (particle, body, shape) keys, sorted, and the build they were merged for.
@@ -149,7 +189,7 @@ impl DemWorld {
             time: 0.0,
             neighbours: NeighbourList::new(params.skin_m),
             pair_out: Vec::new(),
-            omega_hat: Vec::new(),
+            state: Vec::new(),
             body_cache: Vec::new(),
             keys: Vec::new(),
             keys_build: u64::MAX,
@@ -262,13 +302,13 @@ impl DemWorld {
     /// Advances one time step (velocity Verlet, see `integrate`).
     pub fn step(&mut self) {
         if !self.forces_valid {
-            unit_vectors(&self.particles.omega, &mut self.omega_hat);
+            pack(&self.particles, &mut self.state);
             self.compute_forces(None, None);
         }
         let dt = self.dt();
         let moved2 = kick_drift(
             &mut self.particles,
-            &mut self.omega_hat,
+            &mut self.state,
             dt,
             self.neighbours.ref_pos(),
         );
@@ -324,8 +364,7 @@ impl DemWorld {
 
     /// Each listed pair's force and torques, in parallel over chunks of pairs (disjoint writes).
     fn pair_forces(&mut self) {
-        let p = &self.particles;
-        let w_hat = &self.omega_hat;
+        let state = &self.state;
         let nl = &mut self.neighbours;
         let law = &self.law;
         let dt = self.params.time_step_s;
@@ -335,14 +374,16 @@ impl DemWorld {
         nl.history
             .par_chunks_mut(PAIR_CHUNK)
             .zip(self.pair_out.par_chunks_mut(PAIR_CHUNK))
-            .enumerate()
-            .for_each(|(c, (hs, outs))| {
-                let base = c * PAIR_CHUNK;
-                for (o, (h, out)) in hs.iter_mut().zip(outs.iter_mut()).enumerate() {
-                    let k = base + o;
-                    let (i, j) = (first[k] as usize, second[k] as usize);
-                    let d = p.pos[i] - p.pos[j];
-                    let (ri, rj) = (p.radius[i], p.radius[j]);
+            .zip(
+                first
+                    .par_chunks(PAIR_CHUNK)
+                    .zip(second.par_chunks(PAIR_CHUNK)),
+            )
+            .for_each(|((hs, outs), (is, js))| {
+                for (((h, out), &i), &j) in hs.iter_mut().zip(outs.iter_mut()).zip(is).zip(js) {
+                    let (a, b) = (&state[i as usize], &state[j as usize]);
+                    let d = a.pos - b.pos;
+                    let (ri, rj) = (a.radius, b.radius);
                     let dist2 = d.norm2();
                     let sum = ri + rj;
                     if dist2 >= sum * sum {
@@ -355,10 +396,9 @@ impl DemWorld {
                     let overlap = sum - dist;
                     let (arm_i, arm_j) = (ri - 0.5 * overlap, rj - 0.5 * overlap);
                     let (ai, aj) = (n * -arm_i, n * arm_j);
-                    let (mi, mj) = (p.mass[i], p.mass[j]);
+                    let (mi, mj) = (a.mass, b.mass);
                     let rolling_inertia = if elastic_rolling {
-                        1.0 / (1.0 / (p.inertia[i] + mi * ri * ri)
-                            + 1.0 / (p.inertia[j] + mj * rj * rj))
+                        1.0 / (1.0 / (a.inertia + mi * ri * ri) + 1.0 / (b.inertia + mj * rj * rj))
                     } else {
                         0.0
                     };
@@ -371,13 +411,12 @@ impl DemWorld {
                         arm_j,
                         rolling_inertia,
                     };
-                    let (wi, wj) = (p.omega[i], p.omega[j]);
                     let kin = Kinematics {
-                        v_rel: (p.vel[i] + wi.cross(ai)) - (p.vel[j] + wj.cross(aj)),
-                        omega_i: wi,
-                        omega_j: wj,
+                        v_rel: (a.vel + a.omega.cross(ai)) - (b.vel + b.omega.cross(aj)),
+                        omega_i: a.omega,
+                        omega_j: b.omega,
                     };
-                    let f = law.evaluate_with_units(&g, &kin, w_hat[i], w_hat[j], h, dt);
+                    let f = law.evaluate_with_units(&g, &kin, a.omega_hat, b.omega_hat, h, dt);
                     *out = PairOut {
                         force_i: f.force_i,
                         torque_i: ai.cross(f.force_i) + f.rolling_i,
@@ -517,7 +556,7 @@ impl DemWorld {
     fn surface_forces(&mut self) {
         self.surface_candidates();
         let p = &self.particles;
-        let w_hat = &self.omega_hat;
+        let state = &self.state;
         let placed: Vec<&[Placed]> = self.body_cache.iter().map(|c| &c.placed[..]).collect();
         let dt = self.params.time_step_s;
         let bodies = &self.bodies;
@@ -549,7 +588,7 @@ impl DemWorld {
                     let forces = b.law.evaluate_with_units(
                         &g,
                         &kin,
-                        w_hat[i],
+                        state[i].omega_hat,
                         unit(b.angular_velocity),
                         history,
                         dt,
@@ -584,30 +623,41 @@ const PARTICLE_CHUNK: usize = 512;
 /// Pairs per parallel work item.
 const PAIR_CHUNK: usize = 2048;
 
-/// The unit vector of each angular velocity (zero for ω = 0).
-fn unit_vectors(omega: &[V3], out: &mut Vec<V3>) {
+/// Packs every particle's state for the contact kernels (see [`PairState`]).
+fn pack(p: &Particles, out: &mut Vec<PairState>) {
     out.clear();
     out.par_extend(
-        omega
-            .par_iter()
+        (0..p.len())
+            .into_par_iter()
             .with_min_len(PARTICLE_CHUNK)
-            .map(|&w| unit(w)),
+            .map(|i| {
+                PairState::new(
+                    p.pos[i],
+                    p.vel[i],
+                    p.omega[i],
+                    p.radius[i],
+                    p.mass[i],
+                    p.inertia[i],
+                )
+            }),
     );
 }
 
 /// The opening half kick and the drift of velocity Verlet in one pass (see `integrate`):
-/// v += ½Δt·F/m, ω += ½Δt·T/I, x += Δt·v, and ω̂ = ω/|ω| for the rolling torques; returns
-/// the largest squared displacement from `ref_pos` (∞ when it does not match), m².
-fn kick_drift(p: &mut Particles, omega_hat: &mut Vec<V3>, dt: f64, ref_pos: &[V3]) -> f64 {
+/// v += ½Δt·F/m, ω += ½Δt·T/I, x += Δt·v, and the packed `state` (with ω̂ = ω/|ω| for the
+/// rolling torques); returns the largest squared displacement from `ref_pos` (∞ when it
+/// does not match), m².
+fn kick_drift(p: &mut Particles, state: &mut Vec<PairState>, dt: f64, ref_pos: &[V3]) -> f64 {
     let h = 0.5 * dt;
-    omega_hat.resize(p.len(), V3::ZERO);
+    state.resize(p.len(), PairState::default());
     let matched = ref_pos.len() == p.len();
-    let (force, torque, mass, inertia) = (&p.force, &p.torque, &p.mass, &p.inertia);
+    let (force, torque) = (&p.force, &p.torque);
+    let (mass, inertia, radius) = (&p.mass, &p.inertia, &p.radius);
     p.pos
         .par_chunks_mut(PARTICLE_CHUNK)
         .zip(p.vel.par_chunks_mut(PARTICLE_CHUNK))
         .zip(p.omega.par_chunks_mut(PARTICLE_CHUNK))
-        .zip(omega_hat.par_chunks_mut(PARTICLE_CHUNK))
+        .zip(state.par_chunks_mut(PARTICLE_CHUNK))
         .enumerate()
         .map(|(c, (((xs, vs), ws), us))| {
             let base = c * PARTICLE_CHUNK;
@@ -623,7 +673,7 @@ fn kick_drift(p: &mut Particles, omega_hat: &mut Vec<V3>, dt: f64, ref_pos: &[V3
                 *v += force[i] * (h / mass[i]);
                 *w += torque[i] * (h / inertia[i]);
                 *x += *v * dt;
-                *u = unit(*w);
+                *u = PairState::new(*x, *v, *w, radius[i], mass[i], inertia[i]);
                 if matched {
                     moved = moved.max((*x - ref_pos[i]).norm2());
                 }
