@@ -24,6 +24,21 @@ fn reader(script: &str, file: &Path) -> serde_json::Value {
     serde_json::from_slice(&out.stdout).unwrap()
 }
 
+fn uatv() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_uatv"))
+}
+
+/// Runs `command`, asserting it succeeds.
+fn succeed(command: &mut Command) -> std::process::Output {
+    let out = command.output().unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
 fn verify_rrd(file: &Path) {
     let out = Command::new("rerun")
         .args(["rrd", "verify"])
@@ -44,7 +59,7 @@ fn a_run_interrupted_by_sigint_leaves_files_both_readers_accept() {
     let dir = tempfile::tempdir().unwrap();
     let (rrd, mcap) = (dir.path().join("tow.rrd"), dir.path().join("tow.mcap"));
     let mission = Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/missions/beach-tow.toml");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_uatv"))
+    let mut child = uatv()
         .arg("run")
         .arg(&mission)
         .arg("--out")
@@ -105,19 +120,14 @@ fn a_vehicle_sweep_records_every_case_and_an_analytic_sweep_refuses_to() {
     let dir = tempfile::tempdir().unwrap();
     let sweeps = Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/sweeps");
     let mcap = dir.path().join("s.mcap");
-    let out = Command::new(env!("CARGO_BIN_EXE_uatv"))
-        .arg("sweep")
-        .arg(sweeps.join("vehicle-grouser.toml"))
-        .arg("--out")
-        .arg(dir.path())
-        .arg("--mcap")
-        .arg(&mcap)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    succeed(
+        uatv()
+            .arg("sweep")
+            .arg(sweeps.join("vehicle-grouser.toml"))
+            .arg("--out")
+            .arg(dir.path())
+            .arg("--mcap")
+            .arg(&mcap),
     );
     // Four cases, each through the drawbar-pull rig and the grade climb.
     for case in 0..4 {
@@ -130,7 +140,7 @@ fn a_vehicle_sweep_records_every_case_and_an_analytic_sweep_refuses_to() {
             );
         }
     }
-    let out = Command::new(env!("CARGO_BIN_EXE_uatv"))
+    let out = uatv()
         .arg("sweep")
         .arg(sweeps.join("grouser.toml"))
         .arg("--out")
@@ -151,17 +161,12 @@ fn a_vehicle_sweep_records_every_case_and_an_analytic_sweep_refuses_to() {
 fn a_soil_bin_drag_test_records_its_particles_and_shoe() {
     let dir = tempfile::tempdir().unwrap();
     let (rrd, mcap) = (dir.path().join("bin.rrd"), dir.path().join("bin.mcap"));
-    let out = Command::new(env!("CARGO_BIN_EXE_uatv"))
-        .args(["soil-bin", "--dem", "--quick", "--json", "--rrd"])
-        .arg(&rrd)
-        .arg("--mcap")
-        .arg(&mcap)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    let out = succeed(
+        uatv()
+            .args(["soil-bin", "--dem", "--quick", "--json", "--rrd"])
+            .arg(&rrd)
+            .arg("--mcap")
+            .arg(&mcap),
     );
     // The "wrote recording" lines come before the JSON report.
     let stdout = String::from_utf8_lossy(&out.stdout);

@@ -25,7 +25,7 @@ use crate::foxglove::{
 use crate::mcap_sink::particle_cloud;
 use crate::mcap_thread::{McapSetup, McapThread};
 use crate::rerun_sink::{
-    Pose, TIMELINE, encode_scalars, encode_transforms, keep_first, quat, speed_color,
+    Pose, TIMELINE, close, encode_scalars, encode_transforms, keep_first, quat, speed_color,
 };
 use crate::{Every, Rates, RecordingError};
 
@@ -191,18 +191,7 @@ impl DemRerun {
         for r in results {
             keep_first(&mut self.error, &self.path, r);
         }
-        let flushed = self.rec.flush_blocking();
-        if let (Err(e), None) = (flushed, &self.error) {
-            self.error = Some(RecordingError::Flush {
-                path: self.path.clone(),
-                message: e.to_string(),
-            });
-        }
-        self.rec.disconnect();
-        match self.error {
-            Some(e) => Err(e),
-            None => Ok(self.path),
-        }
+        close(&self.rec, self.path, self.error)
     }
 }
 

@@ -128,6 +128,25 @@ pub(crate) fn keep_first(
     }
 }
 
+/// Flushes and disconnects `rec`, the recording at `path`; returns the path, or `error` (the
+/// first met while logging) or the flush's.
+pub(crate) fn close(
+    rec: &RecordingStream,
+    path: PathBuf,
+    error: Option<RecordingError>,
+) -> Result<PathBuf, RecordingError> {
+    let flushed = rec.flush_blocking();
+    rec.disconnect();
+    match (error, flushed) {
+        (Some(e), _) => Err(e),
+        (None, Err(e)) => Err(RecordingError::Flush {
+            path,
+            message: e.to_string(),
+        }),
+        (None, Ok(())) => Ok(path),
+    }
+}
+
 pub(crate) fn quat(q: Quat) -> rerun::Quaternion {
     rerun::Quaternion::from_xyzw(q.to_array())
 }
@@ -509,18 +528,7 @@ impl RerunSink {
         for r in results {
             self.keep(r);
         }
-        let flushed = self.rec.flush_blocking();
-        if let (Err(e), None) = (flushed, &self.error) {
-            self.error = Some(RecordingError::Flush {
-                path: self.path.clone(),
-                message: e.to_string(),
-            });
-        }
-        self.rec.disconnect();
-        match self.error {
-            Some(e) => Err(e),
-            None => Ok(self.path),
-        }
+        close(&self.rec, self.path, self.error)
     }
 
     /// Takes a sample (time series at the series rate).
