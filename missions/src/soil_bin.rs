@@ -54,6 +54,11 @@ pub struct SoilBinArgs {
     /// Vertical load on the shoe, N.
     #[arg(long, default_value_t = 1000.0)]
     pub load_n: f64,
+    /// Drag plates of this length, mm, each carrying round(L / l) grousers l apart, instead
+    /// of one-pitch shoes (e.g. 200 for Table 2's spacing set at a fixed shoe length, as in
+    /// `terrain/tests/dem_soil_bin.rs`; the bin must hold the plate and its travel).
+    #[arg(long)]
+    pub plate_mm: Option<f64>,
     /// Directory for `thrust_vs_time.csv` and `thrust_vs_time.png`.
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -68,6 +73,7 @@ pub struct SoilBinArgs {
 struct Row {
     grouser_height_mm: f64,
     grouser_spacing_mm: f64,
+    grousers: usize,
     v_angle_deg: f64,
     load_n: f64,
     dem_thrust_n: f64,
@@ -88,6 +94,9 @@ struct Report {
     coarse_graining_scale: f64,
     time_step_s: f64,
     shoe_width_mm: f64,
+    /// Plate length with `--plate-mm`, mm (absent: one-pitch shoes).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    plate_mm: Option<f64>,
     timeline: Timeline,
     model_soil: String,
     model_slip: f64,
@@ -123,9 +132,22 @@ pub fn run(args: &SoilBinArgs) -> Result<(), CliError> {
             args.load_n,
         )]
     };
+    if let Some(p) = args.plate_mm
+        && !(p.is_finite() && p > 0.0)
+    {
+        return Err(CliError::Usage(format!(
+            "soil-bin: --plate-mm must be a length above 0 mm, got {p}"
+        )));
+    }
+    let grousers = |l: f64| {
+        args.plate_mm
+            .map_or(1, |p| ((p / l).round() as usize).max(1))
+    };
     let shoes = cases
         .iter()
-        .map(|&(h, l, v, w)| ShoeSpec::from_mm_deg(args.width_mm, h, l, v, w))
+        .map(|&(h, l, v, w)| {
+            ShoeSpec::from_mm_deg(args.width_mm, h, l, v, w)?.with_grousers(grousers(l))
+        })
         .collect::<Result<Vec<_>, _>>()?;
     let test = if args.quick {
         DragTest::quick()
@@ -134,12 +156,15 @@ pub fn run(args: &SoilBinArgs) -> Result<(), CliError> {
     };
     let soil = Soil::preset("beach-sand")?;
     let slip = 1.0;
+    // A plate of n pitches is taken as n one-pitch shoes each carrying W/n (eqs 8–18 are per
+    // pitch): its analytic thrust is n·T(W/n).
     let model = cases
         .iter()
         .map(|&(h, l, v, w)| {
             let g =
                 TrackGeometry::from_mm_deg(args.width_mm, l, h, l, v, GROUSER_THICKNESS_M * 1e3)?;
-            Ok(grouser::shoe_thrust(&soil, &g, w, slip).thrust_n)
+            let n = grousers(l) as f64;
+            Ok(n * grouser::shoe_thrust(&soil, &g, w / n, slip).thrust_n)
         })
         .collect::<Result<Vec<f64>, CliError>>()?;
     let campaign = if args.record.any() {
@@ -154,6 +179,7 @@ pub fn run(args: &SoilBinArgs) -> Result<(), CliError> {
         .map(|((&(h, l, v, w), r), &m)| Row {
             grouser_height_mm: h,
             grouser_spacing_mm: l,
+            grousers: grousers(l),
             v_angle_deg: v,
             load_n: w,
             dem_thrust_n: r.steady_thrust_n,
@@ -176,6 +202,7 @@ pub fn run(args: &SoilBinArgs) -> Result<(), CliError> {
         coarse_graining_scale: test.coarse_graining.scale,
         time_step_s: campaign.time_step_s,
         shoe_width_mm: args.width_mm,
+        plate_mm: args.plate_mm,
         timeline: test.timeline,
         model_soil: soil.name().to_string(),
         model_slip: slip,
@@ -191,12 +218,13 @@ pub fn run(args: &SoilBinArgs) -> Result<(), CliError> {
         report.bulk_density_kg_m3,
         report.time_step_s
     );
-    println!("  h/mm  l/mm  α/°   W/N   DEM/N  (σ/N)  model/N");
+    println!("  h/mm  l/mm   n  α/°   W/N   DEM/N  (σ/N)  model/N");
     for r in &report.rows {
         println!(
-            "  {:4.0} {:5.0} {:4.0} {:6.0} {:7.1} ({:5.1}) {:7.1}",
+            "  {:4.0} {:5.0} {:3} {:4.0} {:6.0} {:7.1} ({:5.1}) {:7.1}",
             r.grouser_height_mm,
             r.grouser_spacing_mm,
+            r.grousers,
             r.v_angle_deg,
             r.load_n,
             r.dem_thrust_n,
@@ -268,8 +296,8 @@ fn recorded_campaign(
 
 fn label(r: &Row) -> String {
     format!(
-        "h {} mm, l {} mm, α {}°, W {} N",
-        r.grouser_height_mm, r.grouser_spacing_mm, r.v_angle_deg, r.load_n
+        "h {} mm, l {} mm × {}, α {}°, W {} N",
+        r.grouser_height_mm, r.grouser_spacing_mm, r.grousers, r.v_angle_deg, r.load_n
     )
 }
 
@@ -288,8 +316,10 @@ fn write_outputs(
     let times = campaign.records.first().map_or(&[][..], |r| &r.time_s[..]);
     for (k, t) in times.iter().enumerate() {
         write!(csv, "{t}").expect("writing to a String");
+        // A test cut short by Ctrl-C has fewer samples: its cells stay empty.
         for rec in &campaign.records {
-            write!(csv, ",{}", rec.thrust_n[k]).expect("writing to a String");
+            let cell = rec.thrust_n.get(k).map_or(String::new(), |f| f.to_string());
+            write!(csv, ",{cell}").expect("writing to a String");
         }
         csv.push('\n');
     }

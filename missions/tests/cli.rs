@@ -136,6 +136,11 @@ fn bad_input_is_named() {
     assert!(!ok && err.contains("`slip` = NaN"), "{err}");
     let (ok, _, err) = uatv(&["model", "--soil", "/no/such/soil.toml"]);
     assert!(!ok && err.contains("/no/such/soil.toml"), "{err}");
+    let (ok, _, err) = uatv(&["soil-bin", "--dem", "--quick", "--plate-mm=-3"]);
+    assert!(
+        !ok && err.contains("--plate-mm") && err.contains("above 0 mm"),
+        "{err}"
+    );
 
     let dir = tempfile::tempdir().unwrap();
     let soil = dir.path().join("wet.toml");

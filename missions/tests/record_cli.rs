@@ -173,6 +173,10 @@ fn a_soil_bin_drag_test_records_its_particles_and_shoe() {
     let report: serde_json::Value =
         serde_json::from_str(&stdout[stdout.find('{').unwrap()..]).unwrap();
     let particles = report["particles"].as_u64().unwrap();
+    assert_eq!(
+        report["rows"][0]["grousers"], 1,
+        "one-pitch shoe by default"
+    );
 
     let m = reader("read_mcap.py", &mcap);
     for (topic, schema) in [
