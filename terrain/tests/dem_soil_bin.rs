@@ -3,9 +3,8 @@
 
 use std::sync::OnceLock;
 
-use rayon::prelude::*;
-use terrain::dem::bin::{BinSpec, angle_of_repose, bulk_density, fill};
-use terrain::dem::shoe_drag::{DragRecord, DragTest, ShoeSpec, Timeline, drag};
+use terrain::dem::bin::{BinSpec, angle_of_repose, fill};
+use terrain::dem::shoe_drag::{DragCampaign, DragTest, ShoeSpec, Timeline, drag};
 use terrain::dem::{DemParams, Interaction, RollingModel};
 
 /// The shoes (mm, mm, degrees, N, grousers): height, spacing, V-angle, load and grousers on
@@ -23,38 +22,26 @@ const CASES: [(f64, f64, f64, f64, usize); 8] = [
 ];
 
 /// One quick campaign shared by the tests of this file: the bin filled once, the shoes
-/// dragged through copies of it in parallel (each drag is thread-count independent).
-struct Campaign {
-    particles: usize,
-    bulk_density_kg_m3: f64,
-    records: Vec<DragRecord>,
-}
-
-fn campaign() -> &'static Campaign {
-    static C: OnceLock<Campaign> = OnceLock::new();
+/// dragged through copies of it (in parallel; each drag is thread-count independent).
+fn campaign() -> &'static DragCampaign {
+    static C: OnceLock<DragCampaign> = OnceLock::new();
     C.get_or_init(|| {
-        let test = DragTest::quick();
-        let bed = test.prepare().unwrap();
-        let records: Vec<DragRecord> = CASES
-            .par_iter()
+        let shoes: Vec<ShoeSpec> = CASES
+            .iter()
             .map(|&(h, l, v, w, n)| {
-                let shoe = ShoeSpec::from_mm_deg(280.0, h, l, v, w)
+                ShoeSpec::from_mm_deg(280.0, h, l, v, w)
                     .and_then(|s| s.with_grousers(n))
-                    .unwrap();
-                drag(&bed, &shoe, &test.shoe_interaction, &test.timeline).unwrap()
+                    .unwrap()
             })
             .collect();
-        for (case, r) in CASES.iter().zip(&records) {
+        let c = DragTest::quick().run(&shoes).unwrap();
+        for (case, r) in CASES.iter().zip(&c.records) {
             eprintln!(
                 "h {} mm, l {} mm × {}, α {}°, W {} N: thrust {:.1} N (sample σ {:.1}), vertical {:.1} N",
                 case.0, case.1, case.4, case.2, case.3, r.steady_thrust_n, r.steady_thrust_std_n, r.steady_vertical_n
             );
         }
-        Campaign {
-            particles: bed.world.particles.len(),
-            bulk_density_kg_m3: bulk_density(&bed),
-            records,
-        }
+        c
     })
 }
 

@@ -10,6 +10,7 @@
 
 use std::ops::ControlFlow;
 
+use rayon::prelude::*;
 use serde::Serialize;
 
 use super::bin::{BinSpec, FILL_FRICTION, SoilBed, bulk_density, fill, gross_bulk_density};
@@ -474,9 +475,16 @@ impl DragTest {
         fill(&self.bin, DemParams::table1(self.bin.min_radius())?)
     }
 
-    /// Fills the bin and drags each shoe through a fresh copy of it.
+    /// Fills the bin and drags each shoe through a fresh copy of it, the shoes in parallel
+    /// (each drag is independent of the thread count, so the results are those of one
+    /// thread).
     pub fn run(&self, shoes: &[ShoeSpec]) -> Result<DragCampaign, ParamError> {
-        self.run_observed(shoes, &mut |_, _| ControlFlow::Continue(()))
+        let bed = self.prepare()?;
+        let records = shoes
+            .par_iter()
+            .map(|s| drag(&bed, s, &self.shoe_interaction, &self.timeline))
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(campaign(&bed, records))
     }
 
     /// [`Self::run`], showing `observe` every sample with the index of the shoe in `shoes`;
@@ -508,13 +516,18 @@ impl DragTest {
                 break;
             }
         }
-        Ok(DragCampaign {
-            particles: bed.world.particles.len(),
-            bulk_density_kg_m3: bulk_density(&bed),
-            gross_bulk_density_kg_m3: gross_bulk_density(&bed),
-            time_step_s: bed.world.dt(),
-            records,
-        })
+        Ok(campaign(&bed, records))
+    }
+}
+
+/// The campaign of `records` dragged through copies of `bed`.
+fn campaign(bed: &SoilBed, records: Vec<DragRecord>) -> DragCampaign {
+    DragCampaign {
+        particles: bed.world.particles.len(),
+        bulk_density_kg_m3: bulk_density(bed),
+        gross_bulk_density_kg_m3: gross_bulk_density(bed),
+        time_step_s: bed.world.dt(),
+        records,
     }
 }
 
