@@ -87,8 +87,8 @@ pub struct Rates {
 impl Default for Rates {
     /// Rerun: 25 Hz scenes (smooth playback), 50 Hz series (resolves the ~5 Hz pitch and
     /// tow-line dynamics); 1 Hz ruts (a track advances ~1 m per second). MCAP: 10 Hz scenes
-    /// and 25 Hz state: its JSON messages cost about ten times Rerun's columns to write, and
-    /// at Rerun's rates the MCAP sink alone took a third of the beach tow's real-time factor.
+    /// and 25 Hz state, because its JSON messages are bulkier than Rerun's Arrow columns
+    /// (2.1 against 5.3 MB per simulated minute at these rates).
     fn default() -> Self {
         Self {
             scene_hz: 25.0,

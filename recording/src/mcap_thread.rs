@@ -36,7 +36,8 @@ impl McapSetup {
     pub fn create(path: &Path) -> Result<Self, RecordingError> {
         let file = File::create(path).map_err(|e| RecordingError::open(path, e))?;
         // zstd at its fastest level: JSON compresses about tenfold at any level, and the
-        // default level cost the beach tow a third of its real-time factor.
+        // default level took a third of the beach tow's real-time factor when compression
+        // still ran on the simulation thread; here it would load the writer's core instead.
         let writer = mcap::WriteOptions::new()
             .compression(Some(mcap::Compression::Zstd))
             .compression_level(1)
