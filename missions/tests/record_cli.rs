@@ -6,23 +6,9 @@ use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-fn reader(script: &str, file: &Path) -> serde_json::Value {
-    let script = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../recording/tests/readers")
-        .join(script);
-    let out = Command::new("python3")
-        .arg(&script)
-        .arg(file)
-        .output()
-        .expect("python3 runs");
-    assert!(
-        out.status.success(),
-        "{}: {}",
-        script.display(),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
-}
+#[path = "../../recording/tests/readers/reference.rs"]
+mod reference;
+use reference::{reader, verify_rrd};
 
 fn uatv() -> Command {
     Command::new(env!("CARGO_BIN_EXE_uatv"))
@@ -37,21 +23,6 @@ fn succeed(command: &mut Command) -> std::process::Output {
         String::from_utf8_lossy(&out.stderr)
     );
     out
-}
-
-fn verify_rrd(file: &Path) {
-    let out = Command::new("rerun")
-        .args(["rrd", "verify"])
-        .arg(file)
-        .output()
-        .expect("rerun CLI runs");
-    assert!(
-        out.status.success(),
-        "rerun rrd verify {}: {}{}",
-        file.display(),
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
 }
 
 #[test]

@@ -2,9 +2,12 @@
 //! the Python `rerun-sdk` and `rerun rrd verify` (`.ci/run` installs both with pip).
 
 use std::path::Path;
-use std::process::Command;
+
+#[path = "readers/reference.rs"]
+mod reference;
 
 use recording::{Rates, Recorders};
+use reference::{reader, verify_rrd};
 use sim::experiment::Setup;
 use sim::{Observer, Recorder, SimConfig, TrackCommand};
 use terrain::Soil;
@@ -33,24 +36,6 @@ fn run(observer: &mut dyn Observer) -> Vec<sim::Sample> {
     kept.samples
 }
 
-fn python(script: &str, file: &Path) -> serde_json::Value {
-    let script = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/readers")
-        .join(script);
-    let out = Command::new("python3")
-        .arg(&script)
-        .arg(file)
-        .output()
-        .expect("python3 runs");
-    assert!(
-        out.status.success(),
-        "{} failed: {}",
-        script.display(),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("the reader prints JSON")
-}
-
 #[test]
 fn both_files_open_in_the_reference_readers_with_the_recorded_data() {
     let dir = tempfile::tempdir().unwrap();
@@ -69,7 +54,7 @@ fn both_files_open_in_the_reference_readers_with_the_recorded_data() {
     assert_eq!(written, vec![rrd.clone(), mcap.clone()]);
 
     // MCAP: schemas, channels, message counts at the stated rates, a decoded message.
-    let m = python("read_mcap.py", &mcap);
+    let m = reader("read_mcap.py", &mcap);
     let schemas: Vec<&str> = m["schemas"]
         .as_array()
         .unwrap()
@@ -111,18 +96,8 @@ fn both_files_open_in_the_reference_readers_with_the_recorded_data() {
     assert_eq!(m["last_event"], "done");
 
     // Rerun: the file verifies, lists the entities, and its drawbar-pull series is ours.
-    let verify = Command::new("rerun")
-        .args(["rrd", "verify"])
-        .arg(&rrd)
-        .output()
-        .expect("the rerun CLI (pip install rerun-sdk) runs");
-    assert!(
-        verify.status.success(),
-        "rerun rrd verify: {}{}",
-        String::from_utf8_lossy(&verify.stdout),
-        String::from_utf8_lossy(&verify.stderr)
-    );
-    let r = python("read_rrd.py", &rrd);
+    verify_rrd(&rrd);
+    let r = reader("read_rrd.py", &rrd);
     let entities: Vec<&str> = r["entities"]
         .as_array()
         .unwrap()

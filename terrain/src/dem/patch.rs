@@ -37,6 +37,7 @@ use serde::Serialize;
 use super::bin::{BinSpec, FILL_FRICTION, SoilBed, fill};
 use super::body::{RigidBody, Shape};
 use super::params::{CoarseGraining, Interaction};
+use super::shoe_drag::push_grouser;
 use super::vec3::{Rot3, V3};
 use super::world::{DemParams, DemWorld};
 use crate::error::{ParamError, check_range};
@@ -144,21 +145,8 @@ impl BeltSpec {
         let frac = phase_m.rem_euclid(s);
         let mut x = 0.5 * l - frac;
         while x >= -0.5 * l {
-            if a == 0.0 {
-                shapes.push(Shape::Box {
-                    center: V3::new(x, 0.0, -0.5 * h),
-                    rot: Rot3::IDENTITY,
-                    half: V3::new(0.5 * t, 0.5 * b, 0.5 * h),
-                });
-            } else {
-                for side in [-1.0, 1.0] {
-                    shapes.push(Shape::Box {
-                        center: V3::new(x, side * 0.25 * b, -0.5 * h),
-                        rot: Rot3::about_z(side * a),
-                        half: V3::new(0.5 * t, 0.25 * b / a.cos(), 0.5 * h),
-                    });
-                }
-            }
+            // The patch's V points the other way along x from the drag-test shoe's.
+            push_grouser(&mut shapes, x, b, h, t, -a);
             x -= s;
         }
         shapes

@@ -150,23 +150,7 @@ impl ShoeSpec {
         for k in 0..self.grousers {
             // Grouser k's centre along the drag, the row centred on the plate.
             let x = (k as f64 - 0.5 * (self.grousers as f64 - 1.0)) * self.spacing_m;
-            if a == 0.0 {
-                shapes.push(Shape::Box {
-                    center: V3::new(x, 0.0, -0.5 * h),
-                    rot: Rot3::IDENTITY,
-                    half: V3::new(0.5 * t, 0.5 * b, 0.5 * h),
-                });
-            } else {
-                // Each rib spans half the width; its centre sits at y = ±b/4 and, with the
-                // apex at x − (b/4)·tan α, at x so the V is centred on its pitch.
-                for side in [-1.0, 1.0] {
-                    shapes.push(Shape::Box {
-                        center: V3::new(x, side * 0.25 * b, -0.5 * h),
-                        rot: Rot3::about_z(-side * a),
-                        half: V3::new(0.5 * t, 0.25 * b / a.cos(), 0.5 * h),
-                    });
-                }
-            }
+            push_grouser(&mut shapes, x, b, h, t, a);
         }
         shapes
     }
@@ -409,6 +393,37 @@ pub fn drag_observed(
         / n)
         .sqrt();
     Ok(rec)
+}
+
+/// Pushes the boxes of one grouser centred at `x` along the drag, m, under a plate: `width`,
+/// `height` and `thickness`, m, straight for `v_angle` 0, else two ribs at ±`v_angle` (rad;
+/// its sign sets which way the V points along x).
+pub(crate) fn push_grouser(
+    shapes: &mut Vec<Shape>,
+    x: f64,
+    width: f64,
+    height: f64,
+    thickness: f64,
+    v_angle: f64,
+) {
+    let (b, h, t, a) = (width, height, thickness, v_angle);
+    if a == 0.0 {
+        shapes.push(Shape::Box {
+            center: V3::new(x, 0.0, -0.5 * h),
+            rot: Rot3::IDENTITY,
+            half: V3::new(0.5 * t, 0.5 * b, 0.5 * h),
+        });
+    } else {
+        // Each rib spans half the width; its centre sits at y = ±b/4 and, with the apex at
+        // x − (b/4)·tan α, at x so the V is centred on its pitch.
+        for side in [-1.0, 1.0] {
+            shapes.push(Shape::Box {
+                center: V3::new(x, side * 0.25 * b, -0.5 * h),
+                rot: Rot3::about_z(-side * a),
+                half: V3::new(0.5 * t, 0.25 * b / a.cos(), 0.5 * h),
+            });
+        }
+    }
 }
 
 /// A soil-bin drag campaign: one bin, one timeline, many shoes.
