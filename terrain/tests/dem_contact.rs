@@ -285,6 +285,60 @@ fn elastic_plastic_rolling_holds_below_atan_mu_r() {
     );
 }
 
+/// A tumbling cluster of 18 spheres on a floor — sticking, sliding and rolling contacts,
+/// pairs coming apart — steps to the same bits with the pair kernel on AVX lanes (four
+/// pairs at a time) as one pair at a time, for both rolling models.
+#[test]
+fn simd_lanes_give_the_scalar_bits() {
+    let run = |rolling: RollingModel, simd: bool| {
+        let mut params = DemParams::table1(R).unwrap();
+        params.rolling = rolling;
+        let mut w = DemWorld::new(params).unwrap();
+        w.set_simd(simd);
+        let law = w
+            .surface_law(None, &Interaction::TABLE1_PARTICLE_PARTICLE)
+            .unwrap();
+        let floor = Shape::Plane {
+            point: V3::ZERO,
+            normal: V3::new(0.0, 0.0, 1.0),
+        };
+        w.add_body(RigidBody::new(V3::ZERO, vec![floor], law));
+        for k in 0..18 {
+            let (x, y, z) = ((k % 3) as f64, ((k / 3) % 3) as f64, (k / 9) as f64);
+            // Overlapping by 2 % of a diameter, each moving its own way.
+            let pos = V3::new(x, y + 0.1 * z, z + 0.5) * (1.96 * R);
+            let vel = V3::new(0.1 * (k % 4) as f64, -0.05 * (k % 5) as f64, -0.2);
+            w.add_particle(pos, vel, R * (1.0 + 0.02 * (k % 3) as f64))
+                .unwrap();
+        }
+        w.run(600);
+        let bits = |v: &[V3]| -> Vec<u64> {
+            v.iter()
+                .flat_map(|p| p.to_array())
+                .map(f64::to_bits)
+                .collect()
+        };
+        (bits(&w.particles.pos), bits(&w.particles.omega), w.simd())
+    };
+    for rolling in [
+        RollingModel::ConstantTorque,
+        RollingModel::ELASTIC_PLASTIC_AI,
+    ] {
+        let (pos, omega, on) = run(rolling, true);
+        let (pos0, omega0, off) = run(rolling, false);
+        assert!(!off);
+        if !on {
+            eprintln!("no AVX on this CPU: only the scalar kernel ran");
+        }
+        assert!(pos == pos0, "{rolling:?}: positions differ with SIMD lanes");
+        assert!(omega == omega0, "{rolling:?}: spins differ with SIMD lanes");
+        assert!(
+            omega.iter().any(|&b| f64::from_bits(b).abs() > 1e-3),
+            "nothing rolled"
+        );
+    }
+}
+
 #[test]
 fn rayleigh_step_matches_the_formula_for_table1_sand() {
     // π·3e-3·√(2670/1.15e7)/(0.1631·0.3 + 0.8766), evaluated by hand: 1.5517e-4 s.

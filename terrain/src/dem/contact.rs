@@ -20,8 +20,9 @@
 
 use serde::Serialize;
 
+use super::lanes::Lane;
 use super::params::{Interaction, Material, RollingModel, damping_ratio};
-use super::vec3::V3;
+use super::vec3::Vec3;
 use crate::error::ParamError;
 
 /// √(5/6), the factor Tsuji et al. fitted so that the Hertz dashpot meets e.
@@ -47,86 +48,81 @@ pub struct ContactLaw {
     pub sqrt_st_over_sn: f64,
 }
 
-/// Contact history carried from step to step, SI units.
+/// Contact history carried from step to step, SI units (lanes `T`: one contact or several).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct History {
+pub struct History<T = f64> {
     /// Tangential spring elongation ξ, m.
-    pub tangential: V3,
+    pub tangential: Vec3<T>,
     /// Elastic rolling torque of the spring–dashpot model, N·m (unused by the constant-torque model).
-    pub rolling: V3,
+    pub rolling: Vec3<T>,
 }
 
 /// Geometry and inertia of one contact at this instant.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Geometry {
+pub struct Geometry<T = f64> {
     /// Unit normal pointing from body j to particle i.
-    pub normal: V3,
+    pub normal: Vec3<T>,
     /// Overlap δ = Rᵢ + Rⱼ − distance, m (> 0 in contact).
-    pub overlap: f64,
+    pub overlap: T,
     /// Effective radius R*, m.
-    pub r_star: f64,
+    pub r_star: T,
     /// Effective mass m*, kg.
-    pub m_star: f64,
+    pub m_star: T,
     /// Distance from particle i's centre to the contact point, m.
-    pub arm_i: f64,
+    pub arm_i: T,
     /// The same for j, m (0 for walls and bodies, which get no constant rolling torque).
-    pub arm_j: f64,
+    pub arm_j: T,
     /// Rolling inertia Iᵣ = [1/(Iᵢ + mᵢRᵢ²) + 1/(Iⱼ + mⱼRⱼ²)]⁻¹, kg·m² (Ai et al. 2011 eq. 19).
-    pub rolling_inertia: f64,
+    pub rolling_inertia: T,
 }
 
 /// Relative motion at the contact.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Kinematics {
+pub struct Kinematics<T = f64> {
     /// Velocity of i's contact point relative to j's, m/s.
-    pub v_rel: V3,
+    pub v_rel: Vec3<T>,
     /// Angular velocity of i, rad/s.
-    pub omega_i: V3,
+    pub omega_i: Vec3<T>,
     /// Angular velocity of j, rad/s.
-    pub omega_j: V3,
+    pub omega_j: Vec3<T>,
 }
 
 /// What the contact does to its two partners.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct Forces {
+pub struct Forces<T = f64> {
     /// Force on i (j receives its negative), N.
-    pub force_i: V3,
+    pub force_i: Vec3<T>,
     /// Rolling-resistance torque on i, N·m.
-    pub rolling_i: V3,
+    pub rolling_i: Vec3<T>,
     /// Rolling-resistance torque on j, N·m.
-    pub rolling_j: V3,
+    pub rolling_j: Vec3<T>,
 }
 
 /// The unit vector of `w` (zero for the zero vector).
-#[inline]
-pub(crate) fn unit(w: V3) -> V3 {
+#[inline(always)]
+pub(crate) fn unit<T: Lane>(w: Vec3<T>) -> Vec3<T> {
     let m2 = w.norm2();
-    if m2 > 0.0 {
-        w * (1.0 / m2.sqrt())
-    } else {
-        V3::ZERO
-    }
+    let zero = T::splat(0.0);
+    Vec3::select(m2.gt(zero), w * (T::splat(1.0) / m2.sqrt()), Vec3::zero())
 }
 
 /// `v` with its component along unit `n` removed.
-fn tangential_part(v: V3, n: V3) -> V3 {
+#[inline(always)]
+fn tangential_part<T: Lane>(v: Vec3<T>, n: Vec3<T>) -> Vec3<T> {
     v - n * v.dot(n)
 }
 
 /// Re-projects a history vector into the tangent plane of the current normal, keeping its
 /// length (LIGGGHTS rotates shear history the same way), so a rolling pair keeps its spring.
-fn rotate_into_plane(h: V3, n: V3) -> V3 {
+/// Branch-free (lanes): both outcomes are computed and the right one kept.
+#[inline(always)]
+fn rotate_into_plane<T: Lane>(h: Vec3<T>, n: Vec3<T>) -> Vec3<T> {
+    let zero = T::splat(0.0);
     let old = h.norm2();
-    if old == 0.0 {
-        return h;
-    }
     let p = tangential_part(h, n);
     let new = p.norm2();
-    if new == 0.0 {
-        V3::ZERO
-    } else {
-        p * (old / new).sqrt()
-    }
+    let rotated = Vec3::select(new.eq(zero), Vec3::zero(), p * (old / new).sqrt());
+    Vec3::select(old.eq(zero), h, rotated)
 }
 
 impl ContactLaw {
@@ -168,51 +164,54 @@ impl ContactLaw {
     }
 
     /// [`Self::evaluate`] with the unit vectors of ωᵢ and ωⱼ given (zero for ω = 0), so a
-    /// world computes them once per particle and step instead of once per contact.
+    /// world computes them once per particle and step instead of once per contact; on lanes
+    /// `T` (one contact, or several side by side: see `lanes`). Branch-free per lane: where
+    /// the scalar law branches (sliding or sticking, rolling cap reached or not), both
+    /// outcomes are computed and each lane keeps its own.
     /// Always inlined, so the world's pair and surface loops keep the contact in registers.
     #[inline(always)]
-    pub fn evaluate_with_units(
+    pub fn evaluate_with_units<T: Lane>(
         &self,
-        g: &Geometry,
-        k: &Kinematics,
-        unit_i: V3,
-        unit_j: V3,
-        history: &mut History,
+        g: &Geometry<T>,
+        k: &Kinematics<T>,
+        unit_i: Vec3<T>,
+        unit_j: Vec3<T>,
+        history: &mut History<T>,
         dt: f64,
-    ) -> Forces {
+    ) -> Forces<T> {
+        let c = T::splat;
         let n = g.normal;
         let root = (g.r_star * g.overlap).sqrt();
-        let sn = 2.0 * self.e_star * root;
+        let sn = c(2.0 * self.e_star) * root;
         let vn = k.v_rel.dot(n);
         // √(Sn·m*) once; √(St·m*) = √(St/Sn)·√(Sn·m*) with St/Sn = 4G*/E* (same √(R*δ)).
         let sqrt_sn_m = (sn * g.m_star).sqrt();
-        let fn_total = 4.0 / 3.0 * self.e_star * root * g.overlap - self.damping * sqrt_sn_m * vn;
-        let fn_pos = fn_total.max(0.0);
+        let fn_total =
+            c(4.0 / 3.0 * self.e_star) * root * g.overlap - c(self.damping) * sqrt_sn_m * vn;
+        let fn_pos = fn_total.max(c(0.0));
 
         let vt = k.v_rel - n * vn;
-        let st = 8.0 * self.g_star * root;
-        let xi = rotate_into_plane(history.tangential, n) + vt * dt;
+        let st = c(8.0 * self.g_star) * root;
+        let xi = rotate_into_plane(history.tangential, n) + vt * c(dt);
         let spring = xi * st;
-        let cap = self.mu_s * fn_pos;
+        let cap = c(self.mu_s) * fn_pos;
         let s2 = spring.norm2();
-        let ft = if s2 > cap * cap {
-            // Sliding: the spring is shortened to the Coulomb limit and the dashpot is off
-            // (LIGGGHTS tangential_model_history), so the force is exactly μs·Fn.
-            let s = s2.sqrt();
-            history.tangential = xi * (cap / s);
-            spring * (-cap / s)
-        } else {
-            history.tangential = xi;
-            let sqrt_st_m = self.sqrt_st_over_sn * sqrt_sn_m;
-            -(spring + vt * (self.damping * sqrt_st_m))
-        };
+        let sliding = s2.gt(cap * cap);
+        // Sliding: the spring is shortened to the Coulomb limit and the dashpot is off
+        // (LIGGGHTS tangential_model_history), so the force is exactly μs·Fn.
+        let s = s2.sqrt();
+        let slide_force = spring * (-cap / s);
+        let stick_force =
+            -(spring + vt * (c(self.damping) * (c(self.sqrt_st_over_sn) * sqrt_sn_m)));
+        history.tangential = Vec3::select(sliding, xi * (cap / s), xi);
+        let ft = Vec3::select(sliding, slide_force, stick_force);
         let (rolling_i, rolling_j) = match self.rolling {
             RollingModel::ConstantTorque => {
-                let t = self.mu_r * fn_pos;
+                let t = c(self.mu_r) * fn_pos;
                 (unit_i * (-t * g.arm_i), unit_j * (-t * g.arm_j))
             }
-            RollingModel::ElasticPlastic { .. } => {
-                self.elastic_plastic_rolling(g, k, history, sn, fn_pos, dt)
+            RollingModel::ElasticPlastic { damping_ratio } => {
+                self.elastic_plastic_rolling(g, k, history, sn, fn_pos, dt, damping_ratio)
             }
         };
         Forces {
@@ -222,33 +221,33 @@ impl ContactLaw {
         }
     }
 
-    fn elastic_plastic_rolling(
+    /// The elastic-plastic spring–dashpot rolling torques on i and j (N·m), advancing the
+    /// rolling history; `sn` is the normal tangent stiffness (N/m), `fn_pos` the normal force
+    /// (N, ≥ 0) and `damping_ratio` the model's viscous ratio.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn elastic_plastic_rolling<T: Lane>(
         &self,
-        g: &Geometry,
-        k: &Kinematics,
-        history: &mut History,
-        sn: f64,
-        fn_pos: f64,
+        g: &Geometry<T>,
+        k: &Kinematics<T>,
+        history: &mut History<T>,
+        sn: T,
+        fn_pos: T,
         dt: f64,
-    ) -> (V3, V3) {
-        match self.rolling {
-            RollingModel::ConstantTorque => (V3::ZERO, V3::ZERO),
-            RollingModel::ElasticPlastic { damping_ratio } => {
-                let n = g.normal;
-                // Rolling only: the twist component along the normal is not resisted.
-                let w_rel = tangential_part(k.omega_i - k.omega_j, n);
-                let kr = 2.25 * sn * self.mu_r * self.mu_r * g.r_star * g.r_star;
-                let cap = self.mu_r * g.r_star * fn_pos;
-                let mut m = rotate_into_plane(history.rolling, n) - w_rel * (kr * dt);
-                let total = if m.norm() > cap {
-                    m = m * (cap / m.norm());
-                    m
-                } else {
-                    m - w_rel * (2.0 * damping_ratio * (g.rolling_inertia * kr).sqrt())
-                };
-                history.rolling = m;
-                (total, -total)
-            }
-        }
+        damping_ratio: f64,
+    ) -> (Vec3<T>, Vec3<T>) {
+        let c = T::splat;
+        let n = g.normal;
+        // Rolling only: the twist component along the normal is not resisted.
+        let w_rel = tangential_part(k.omega_i - k.omega_j, n);
+        let kr = c(2.25) * sn * c(self.mu_r) * c(self.mu_r) * g.r_star * g.r_star;
+        let cap = c(self.mu_r) * g.r_star * fn_pos;
+        let m = rotate_into_plane(history.rolling, n) - w_rel * (kr * c(dt));
+        let capped = m.norm().gt(cap);
+        let m = Vec3::select(capped, m * (cap / m.norm()), m);
+        let damped = m - w_rel * (c(2.0 * damping_ratio) * (g.rolling_inertia * kr).sqrt());
+        history.rolling = m;
+        let total = Vec3::select(capped, m, damped);
+        (total, -total)
     }
 }

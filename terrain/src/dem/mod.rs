@@ -12,6 +12,7 @@ pub mod body;
 pub mod contact;
 pub mod grid;
 pub mod integrate;
+pub mod lanes;
 pub mod params;
 pub mod particle;
 pub mod patch;

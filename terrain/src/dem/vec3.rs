@@ -1,35 +1,43 @@
-//! A small 3-vector for the DEM kernels (f64, no SIMD, `Copy`).
+//! A small 3-vector for the DEM kernels, generic over its lane type: `V3` (one f64 per
+//! component) everywhere, and four contacts side by side (`Vec3<F64x4>`) in the pair kernel.
 
 use std::ops::{Add, AddAssign, Mul, Neg, Sub, SubAssign};
 
-/// A 3-vector; components in whatever SI unit the owner states.
+use super::lanes::Lane;
+
+/// A 3-vector of lanes `T`; components in whatever SI unit the owner states.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct V3 {
+#[repr(C)]
+pub struct Vec3<T> {
     /// x component.
-    pub x: f64,
+    pub x: T,
     /// y component.
-    pub y: f64,
+    pub y: T,
     /// z component.
-    pub z: f64,
+    pub z: T,
 }
 
-impl V3 {
-    /// The zero vector.
-    pub const ZERO: V3 = V3::new(0.0, 0.0, 0.0);
+/// A 3-vector of f64.
+pub type V3 = Vec3<f64>;
 
+impl<T> Vec3<T> {
     /// Builds a vector from its components.
-    pub const fn new(x: f64, y: f64, z: f64) -> Self {
+    pub const fn new(x: T, y: T, z: T) -> Self {
         Self { x, y, z }
     }
+}
 
+impl<T: Lane> Vec3<T> {
     /// Dot product.
-    pub fn dot(self, o: V3) -> f64 {
+    #[inline(always)]
+    pub fn dot(self, o: Self) -> T {
         self.x * o.x + self.y * o.y + self.z * o.z
     }
 
     /// Cross product.
-    pub fn cross(self, o: V3) -> V3 {
-        V3::new(
+    #[inline(always)]
+    pub fn cross(self, o: Self) -> Self {
+        Self::new(
             self.y * o.z - self.z * o.y,
             self.z * o.x - self.x * o.z,
             self.x * o.y - self.y * o.x,
@@ -37,14 +45,38 @@ impl V3 {
     }
 
     /// Squared length.
-    pub fn norm2(self) -> f64 {
+    #[inline(always)]
+    pub fn norm2(self) -> T {
         self.dot(self)
     }
 
     /// Length.
-    pub fn norm(self) -> f64 {
+    #[inline(always)]
+    pub fn norm(self) -> T {
         self.norm2().sqrt()
     }
+
+    /// The zero vector.
+    #[inline(always)]
+    pub fn zero() -> Self {
+        let z = T::splat(0.0);
+        Self::new(z, z, z)
+    }
+
+    /// Per lane: `t` where `mask` is set, else `f`.
+    #[inline(always)]
+    pub fn select(mask: T::Mask, t: Self, f: Self) -> Self {
+        Self::new(
+            T::select(mask, t.x, f.x),
+            T::select(mask, t.y, f.y),
+            T::select(mask, t.z, f.z),
+        )
+    }
+}
+
+impl V3 {
+    /// The zero vector.
+    pub const ZERO: V3 = V3::new(0.0, 0.0, 0.0);
 
     /// Component-wise minimum.
     pub fn min(self, o: V3) -> V3 {
@@ -62,42 +94,48 @@ impl V3 {
     }
 }
 
-impl Add for V3 {
-    type Output = V3;
-    fn add(self, o: V3) -> V3 {
-        V3::new(self.x + o.x, self.y + o.y, self.z + o.z)
+impl<T: Lane> Add for Vec3<T> {
+    type Output = Self;
+    #[inline(always)]
+    fn add(self, o: Self) -> Self {
+        Self::new(self.x + o.x, self.y + o.y, self.z + o.z)
     }
 }
 
-impl Sub for V3 {
-    type Output = V3;
-    fn sub(self, o: V3) -> V3 {
-        V3::new(self.x - o.x, self.y - o.y, self.z - o.z)
+impl<T: Lane> Sub for Vec3<T> {
+    type Output = Self;
+    #[inline(always)]
+    fn sub(self, o: Self) -> Self {
+        Self::new(self.x - o.x, self.y - o.y, self.z - o.z)
     }
 }
 
-impl Neg for V3 {
-    type Output = V3;
-    fn neg(self) -> V3 {
-        V3::new(-self.x, -self.y, -self.z)
+impl<T: Lane> Neg for Vec3<T> {
+    type Output = Self;
+    #[inline(always)]
+    fn neg(self) -> Self {
+        Self::new(-self.x, -self.y, -self.z)
     }
 }
 
-impl Mul<f64> for V3 {
-    type Output = V3;
-    fn mul(self, s: f64) -> V3 {
-        V3::new(self.x * s, self.y * s, self.z * s)
+impl<T: Lane> Mul<T> for Vec3<T> {
+    type Output = Self;
+    #[inline(always)]
+    fn mul(self, s: T) -> Self {
+        Self::new(self.x * s, self.y * s, self.z * s)
     }
 }
 
-impl AddAssign for V3 {
-    fn add_assign(&mut self, o: V3) {
+impl<T: Lane> AddAssign for Vec3<T> {
+    #[inline(always)]
+    fn add_assign(&mut self, o: Self) {
         *self = *self + o;
     }
 }
 
-impl SubAssign for V3 {
-    fn sub_assign(&mut self, o: V3) {
+impl<T: Lane> SubAssign for Vec3<T> {
+    #[inline(always)]
+    fn sub_assign(&mut self, o: Self) {
         *self = *self - o;
     }
 }

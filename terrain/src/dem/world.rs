@@ -6,9 +6,12 @@ use serde::Serialize;
 use super::body::{Placed, RigidBody, surface_geometry};
 use super::contact::{ContactLaw, Forces, Geometry, History, Kinematics, unit};
 use super::grid::NeighbourList;
+#[cfg(target_arch = "x86_64")]
+use super::lanes::F64x4;
+use super::lanes::{Lane, avx_available};
 use super::params::{Interaction, Material, RAYLEIGH_SAFETY, RollingModel, rayleigh_time_step};
 use super::particle::Particles;
-use super::vec3::V3;
+use super::vec3::{V3, Vec3};
 use crate::error::{ParamError, check_range};
 
 /// Verlet skin as a fraction of the particle radius: 0.3 R lets a particle move 0.15 R
@@ -58,35 +61,41 @@ impl DemParams {
 
 /// Force and torques one pair contributes, stored so each particle sums its own in order.
 #[derive(Debug, Clone, Copy, Default)]
-struct PairOut {
+struct PairOut<T = f64> {
     /// Force on i, N (j receives its negative).
-    force_i: V3,
+    force_i: Vec3<T>,
     /// Torque on i, N·m.
-    torque_i: V3,
+    torque_i: Vec3<T>,
     /// Torque on j, N·m.
-    torque_j: V3,
+    torque_j: Vec3<T>,
 }
 
 /// What the contact kernels read of one particle at the current half step, packed into two
 /// cache lines so that a pair reads four lines instead of one in each of twelve arrays.
+/// Generic over lanes so that four particles' states can sit side by side in AVX lanes.
 #[derive(Debug, Clone, Copy, Default)]
 #[repr(C, align(64))]
-struct PairState {
+struct PairState<T = f64> {
     /// Centre, m.
-    pos: V3,
+    pos: Vec3<T>,
     /// Velocity, m/s.
-    vel: V3,
+    vel: Vec3<T>,
     /// Angular velocity, rad/s.
-    omega: V3,
+    omega: Vec3<T>,
     /// Unit vector of ω (zero for ω = 0), for the rolling torques.
-    omega_hat: V3,
+    omega_hat: Vec3<T>,
     /// Radius, m.
-    radius: f64,
+    radius: T,
     /// Mass, kg.
-    mass: f64,
+    mass: T,
     /// Moment of inertia, kg·m².
-    inertia: f64,
+    inertia: T,
+    /// Zero: fills the record to sixteen lanes, four rows of four.
+    pad: T,
 }
+
+// Sixteen f64 and nothing else, so a record reads as four rows of four.
+const _: () = assert!(std::mem::size_of::<PairState>() == 16 * 8);
 
 impl PairState {
     /// A particle at `pos` (m) with velocity `vel` (m/s), angular velocity `omega` (rad/s),
@@ -100,6 +109,46 @@ impl PairState {
             radius,
             mass,
             inertia,
+            pad: 0.0,
+        }
+    }
+
+    /// The record as four rows of four f64: (pos, vel.x), (vel.y, vel.z, ω.x, ω.y),
+    /// (ω.z, ω̂), (radius, mass, inertia, pad).
+    #[cfg(target_arch = "x86_64")]
+    fn rows(&self) -> &[[f64; 4]; 4] {
+        // SAFETY: `repr(C)` of sixteen f64 (`Vec3` is `repr(C)`), 128 bytes (asserted
+        // above), so the record has no padding and every bit pattern is an f64.
+        unsafe { &*(self as *const Self).cast::<[[f64; 4]; 4]>() }
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+impl PairState<F64x4> {
+    /// Four particles' records side by side, one particle per lane.
+    #[inline(always)]
+    fn lanes(s: [&PairState; 4]) -> Self {
+        // No closures around the lanes: a generic helper (`array::from_fn`, `map`) is compiled
+        // without AVX and would take the registers through memory, call by call.
+        let rows = |q: usize| {
+            [
+                &s[0].rows()[q],
+                &s[1].rows()[q],
+                &s[2].rows()[q],
+                &s[3].rows()[q],
+            ]
+        };
+        let (r0, r1) = (F64x4::transpose(rows(0)), F64x4::transpose(rows(1)));
+        let (r2, r3) = (F64x4::transpose(rows(2)), F64x4::transpose(rows(3)));
+        Self {
+            pos: Vec3::new(r0[0], r0[1], r0[2]),
+            vel: Vec3::new(r0[3], r1[0], r1[1]),
+            omega: Vec3::new(r1[2], r1[3], r2[0]),
+            omega_hat: Vec3::new(r2[1], r2[2], r2[3]),
+            radius: r3[0],
+            mass: r3[1],
+            inertia: r3[2],
+            pad: r3[3],
         }
     }
 }
@@ -142,6 +191,8 @@ pub struct DemWorld {
     /// This evaluation's surface contacts, one per key.
     hits: Vec<SurfaceHit>,
     forces_valid: bool,
+    /// Evaluate touching pairs four at a time on AVX lanes (see [`DemWorld::set_simd`]).
+    simd: bool,
 }
 
 /// One body's surface-candidate list and the placed shapes and list build it was made for.
@@ -196,7 +247,20 @@ impl DemWorld {
             surface_history: Vec::new(),
             hits: Vec::new(),
             forces_valid: false,
+            simd: avx_available(),
         })
+    }
+
+    /// Whether touching pairs are evaluated four at a time on AVX lanes (on by default where
+    /// the CPU has AVX; off it, or `false`, one at a time). Results are bit-identical either
+    /// way: the switch exists so that this can be checked, and to time the two.
+    pub fn set_simd(&mut self, on: bool) {
+        self.simd = on && avx_available();
+    }
+
+    /// Whether the pair kernel runs on AVX lanes (see [`Self::set_simd`]).
+    pub fn simd(&self) -> bool {
+        self.simd
     }
 
     /// The parameters.
@@ -364,66 +428,22 @@ impl DemWorld {
 
     /// Each listed pair's force and torques, in parallel over chunks of pairs (disjoint writes).
     fn pair_forces(&mut self) {
-        let state = &self.state;
+        let pairs = PairInputs {
+            state: &self.state,
+            law: &self.law,
+            dt: self.params.time_step_s,
+            elastic_rolling: matches!(self.law.rolling, RollingModel::ElasticPlastic { .. }),
+            avx: self.simd,
+        };
         let nl = &mut self.neighbours;
-        let law = &self.law;
-        let dt = self.params.time_step_s;
-        let elastic_rolling = matches!(law.rolling, RollingModel::ElasticPlastic { .. });
         self.pair_out.resize(nl.first.len(), PairOut::default());
         let (first, second) = (&nl.first, &nl.second);
+        let chunk = chunk_len(first.len(), PAIR_CHUNK);
         nl.history
-            .par_chunks_mut(PAIR_CHUNK)
-            .zip(self.pair_out.par_chunks_mut(PAIR_CHUNK))
-            .zip(
-                first
-                    .par_chunks(PAIR_CHUNK)
-                    .zip(second.par_chunks(PAIR_CHUNK)),
-            )
-            .for_each(|((hs, outs), (is, js))| {
-                for (((h, out), &i), &j) in hs.iter_mut().zip(outs.iter_mut()).zip(is).zip(js) {
-                    let (a, b) = (&state[i as usize], &state[j as usize]);
-                    let d = a.pos - b.pos;
-                    let (ri, rj) = (a.radius, b.radius);
-                    let dist2 = d.norm2();
-                    let sum = ri + rj;
-                    if dist2 >= sum * sum {
-                        *h = History::default();
-                        *out = PairOut::default();
-                        continue;
-                    }
-                    let dist = dist2.sqrt();
-                    let n = d * (1.0 / dist);
-                    let overlap = sum - dist;
-                    let (arm_i, arm_j) = (ri - 0.5 * overlap, rj - 0.5 * overlap);
-                    let (ai, aj) = (n * -arm_i, n * arm_j);
-                    let (mi, mj) = (a.mass, b.mass);
-                    let rolling_inertia = if elastic_rolling {
-                        1.0 / (1.0 / (a.inertia + mi * ri * ri) + 1.0 / (b.inertia + mj * rj * rj))
-                    } else {
-                        0.0
-                    };
-                    let g = Geometry {
-                        normal: n,
-                        overlap,
-                        r_star: ri * rj / sum,
-                        m_star: mi * mj / (mi + mj),
-                        arm_i,
-                        arm_j,
-                        rolling_inertia,
-                    };
-                    let kin = Kinematics {
-                        v_rel: (a.vel + a.omega.cross(ai)) - (b.vel + b.omega.cross(aj)),
-                        omega_i: a.omega,
-                        omega_j: b.omega,
-                    };
-                    let f = law.evaluate_with_units(&g, &kin, a.omega_hat, b.omega_hat, h, dt);
-                    *out = PairOut {
-                        force_i: f.force_i,
-                        torque_i: ai.cross(f.force_i) + f.rolling_i,
-                        torque_j: aj.cross(-f.force_i) + f.rolling_j,
-                    };
-                }
-            });
+            .par_chunks_mut(chunk)
+            .zip(self.pair_out.par_chunks_mut(chunk))
+            .zip(first.par_chunks(chunk).zip(second.par_chunks(chunk)))
+            .for_each(|((hs, outs), (is, js))| pairs.chunk(is, js, hs, outs));
     }
 
     /// Per particle: gravity, its pair contributions in pair order and its surface contacts
@@ -436,14 +456,15 @@ impl DemWorld {
         let g = self.gravity;
         let p = &mut self.particles;
         let (mass, inertia) = (&p.mass, &p.inertia);
+        let chunk = chunk_len(mass.len(), PARTICLE_CHUNK);
         p.force
-            .par_chunks_mut(PARTICLE_CHUNK)
-            .zip(p.torque.par_chunks_mut(PARTICLE_CHUNK))
-            .zip(p.vel.par_chunks_mut(PARTICLE_CHUNK))
-            .zip(p.omega.par_chunks_mut(PARTICLE_CHUNK))
+            .par_chunks_mut(chunk)
+            .zip(p.torque.par_chunks_mut(chunk))
+            .zip(p.vel.par_chunks_mut(chunk))
+            .zip(p.omega.par_chunks_mut(chunk))
             .enumerate()
             .for_each(|(c, (((fs, ts), vs), ws))| {
-                let base = c * PARTICLE_CHUNK;
+                let base = c * chunk;
                 let mut hit = keys.partition_point(|k| (k.0 as usize) < base);
                 for (o, (((f, t), v), w)) in fs
                     .iter_mut()
@@ -562,12 +583,13 @@ impl DemWorld {
         let bodies = &self.bodies;
         let keys = &self.keys;
         self.hits.resize(keys.len(), SurfaceHit::default());
+        let chunk = chunk_len(keys.len(), PARTICLE_CHUNK);
         self.hits
-            .par_chunks_mut(PARTICLE_CHUNK)
-            .zip(self.surface_history.par_chunks_mut(PARTICLE_CHUNK))
+            .par_chunks_mut(chunk)
+            .zip(self.surface_history.par_chunks_mut(chunk))
             .enumerate()
             .for_each(|(c, (hits, hist))| {
-                let base = c * PARTICLE_CHUNK;
+                let base = c * chunk;
                 for (o, (hit, history)) in hits.iter_mut().zip(hist.iter_mut()).enumerate() {
                     let key = keys[base + o];
                     let (i, b) = (key.0 as usize, &bodies[key.1 as usize]);
@@ -617,11 +639,171 @@ impl DemWorld {
     }
 }
 
-/// Particles per parallel work item: large enough that rayon's scheduling is a small
-/// fraction of the work, small enough that two threads balance.
+/// What every pair of a step reads: the packed states and the contact law.
+struct PairInputs<'a> {
+    state: &'a [PairState],
+    law: &'a ContactLaw,
+    /// Time step, s.
+    dt: f64,
+    elastic_rolling: bool,
+    /// Evaluate touching pairs four at a time on AVX lanes (same bits as one at a time).
+    avx: bool,
+}
+
+impl PairInputs<'_> {
+    /// One chunk of pairs (particles `is[k]`, `js[k]`): pairs apart get a cleared history
+    /// and no force; the touching ones, gathered first so that no lane is wasted on a pair
+    /// apart, are evaluated four at a time on AVX lanes where the CPU has them, the rest
+    /// one at a time.
+    fn chunk(&self, is: &[u32], js: &[u32], hs: &mut [History], outs: &mut [PairOut]) {
+        let mut touching = [0u32; PAIR_CHUNK];
+        let mut n = 0;
+        for (k, ((&i, &j), (h, out))) in is
+            .iter()
+            .zip(js)
+            .zip(hs.iter_mut().zip(outs.iter_mut()))
+            .enumerate()
+        {
+            let (a, b) = (&self.state[i as usize], &self.state[j as usize]);
+            let sum = a.radius + b.radius;
+            if (a.pos - b.pos).norm2() >= sum * sum {
+                *h = History::default();
+                *out = PairOut::default();
+            } else {
+                touching[n] = k as u32;
+                n += 1;
+            }
+        }
+        let mut rest = &touching[..n];
+        #[cfg(target_arch = "x86_64")]
+        if self.avx {
+            // SAFETY: `avx` is set only when the CPU reports AVX.
+            rest = unsafe { self.fours_avx(rest, is, js, hs, outs) };
+        }
+        for &k in rest {
+            let k = k as usize;
+            let (a, b) = (&self.state[is[k] as usize], &self.state[js[k] as usize]);
+            outs[k] = pair_contact(self.law, a, b, &mut hs[k], self.dt, self.elastic_rolling);
+        }
+    }
+
+    /// The touching pairs `touching` (indices into the chunk) four at a time on AVX lanes;
+    /// returns the last one to three, left for the scalar loop.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    fn fours_avx<'t>(
+        &self,
+        touching: &'t [u32],
+        is: &[u32],
+        js: &[u32],
+        hs: &mut [History],
+        outs: &mut [PairOut],
+    ) -> &'t [u32] {
+        let mut fours = touching.chunks_exact(4);
+        for four in &mut fours {
+            let k: [usize; 4] = std::array::from_fn(|l| four[l] as usize);
+            let side = |ids: &[u32]| {
+                PairState::lanes(std::array::from_fn(|l| &self.state[ids[k[l]] as usize]))
+            };
+            let (a, b) = (side(is), side(js));
+            let hist = |f: &dyn Fn(&History) -> V3| {
+                let v = k.map(|k| f(&hs[k]));
+                Vec3::new(
+                    F64x4::from_array(v.map(|v| v.x)),
+                    F64x4::from_array(v.map(|v| v.y)),
+                    F64x4::from_array(v.map(|v| v.z)),
+                )
+            };
+            let mut h = History {
+                tangential: hist(&|h| h.tangential),
+                rolling: hist(&|h| h.rolling),
+            };
+            let o = pair_contact(self.law, &a, &b, &mut h, self.dt, self.elastic_rolling);
+            let split = |v: Vec3<F64x4>| {
+                let (x, y, z) = (v.x.to_array(), v.y.to_array(), v.z.to_array());
+                std::array::from_fn::<V3, 4, _>(|l| V3::new(x[l], y[l], z[l]))
+            };
+            let (tangential, rolling) = (split(h.tangential), split(h.rolling));
+            let (force_i, torque_i, torque_j) =
+                (split(o.force_i), split(o.torque_i), split(o.torque_j));
+            for l in 0..4 {
+                hs[k[l]] = History {
+                    tangential: tangential[l],
+                    rolling: rolling[l],
+                };
+                outs[k[l]] = PairOut {
+                    force_i: force_i[l],
+                    torque_i: torque_i[l],
+                    torque_j: torque_j[l],
+                };
+            }
+        }
+        fours.remainder()
+    }
+}
+
+/// The force on `a` and the torques on `a` and `b` of a touching pair (lanes `T`: one pair or
+/// four side by side), advancing its history `h` over `dt` s.
+#[inline(always)]
+fn pair_contact<T: Lane>(
+    law: &ContactLaw,
+    a: &PairState<T>,
+    b: &PairState<T>,
+    h: &mut History<T>,
+    dt: f64,
+    elastic_rolling: bool,
+) -> PairOut<T> {
+    let c = T::splat;
+    let d = a.pos - b.pos;
+    let (ri, rj) = (a.radius, b.radius);
+    let sum = ri + rj;
+    let dist = d.norm2().sqrt();
+    let n = d * (c(1.0) / dist);
+    let overlap = sum - dist;
+    let (arm_i, arm_j) = (ri - c(0.5) * overlap, rj - c(0.5) * overlap);
+    let (ai, aj) = (n * -arm_i, n * arm_j);
+    let (mi, mj) = (a.mass, b.mass);
+    let rolling_inertia = if elastic_rolling {
+        c(1.0) / (c(1.0) / (a.inertia + mi * ri * ri) + c(1.0) / (b.inertia + mj * rj * rj))
+    } else {
+        c(0.0)
+    };
+    let g = Geometry {
+        normal: n,
+        overlap,
+        r_star: ri * rj / sum,
+        m_star: mi * mj / (mi + mj),
+        arm_i,
+        arm_j,
+        rolling_inertia,
+    };
+    let kin = Kinematics {
+        v_rel: (a.vel + a.omega.cross(ai)) - (b.vel + b.omega.cross(aj)),
+        omega_i: a.omega,
+        omega_j: b.omega,
+    };
+    let f = law.evaluate_with_units(&g, &kin, a.omega_hat, b.omega_hat, h, dt);
+    PairOut {
+        force_i: f.force_i,
+        torque_i: ai.cross(f.force_i) + f.rolling_i,
+        torque_j: aj.cross(-f.force_i) + f.rolling_j,
+    }
+}
+
+/// Particles per parallel work item at most.
 const PARTICLE_CHUNK: usize = 512;
-/// Pairs per parallel work item.
+/// Pairs per parallel work item at most (also the size of a chunk's touching-pair list).
 const PAIR_CHUNK: usize = 2048;
+/// Items per parallel work item at least, so that rayon's scheduling stays a small fraction.
+const MIN_CHUNK: usize = 128;
+
+/// Items per parallel work item for `len` items: about four items per thread so that the
+/// threads balance on a small world, within `MIN_CHUNK..=max`. Every item is computed on
+/// its own and sums run in item order, so the split does not change any result.
+fn chunk_len(len: usize, max: usize) -> usize {
+    len.div_ceil(4 * rayon::current_num_threads())
+        .clamp(MIN_CHUNK, max)
+}
 
 /// Packs every particle's state for the contact kernels (see [`PairState`]).
 fn pack(p: &Particles, out: &mut Vec<PairState>) {
@@ -653,14 +835,15 @@ fn kick_drift(p: &mut Particles, state: &mut Vec<PairState>, dt: f64, ref_pos: &
     let matched = ref_pos.len() == p.len();
     let (force, torque) = (&p.force, &p.torque);
     let (mass, inertia, radius) = (&p.mass, &p.inertia, &p.radius);
+    let chunk = chunk_len(mass.len(), PARTICLE_CHUNK);
     p.pos
-        .par_chunks_mut(PARTICLE_CHUNK)
-        .zip(p.vel.par_chunks_mut(PARTICLE_CHUNK))
-        .zip(p.omega.par_chunks_mut(PARTICLE_CHUNK))
-        .zip(state.par_chunks_mut(PARTICLE_CHUNK))
+        .par_chunks_mut(chunk)
+        .zip(p.vel.par_chunks_mut(chunk))
+        .zip(p.omega.par_chunks_mut(chunk))
+        .zip(state.par_chunks_mut(chunk))
         .enumerate()
         .map(|(c, (((xs, vs), ws), us))| {
-            let base = c * PARTICLE_CHUNK;
+            let base = c * chunk;
             let mut moved = 0.0f64;
             for (o, (((x, v), w), u)) in xs
                 .iter_mut()
