@@ -229,7 +229,7 @@ mod avx {
                 assert_eq!(bits((x * y).to_array()), each(|p, q| p * q));
                 assert_eq!(bits((x / y).to_array()), each(|p, q| p / q));
                 assert_eq!(bits((-x).to_array()), each(|p, _| -p));
-                assert_eq!(bits(x.max(y).to_array()), each(|p, q| Lane::max(p, q)));
+                assert_eq!(bits(x.max(y).to_array()), each(Lane::max));
                 assert_eq!(bits(y.max(x).to_array()), each(|p, q| Lane::max(q, p)));
                 assert_eq!(bits(y.sqrt().to_array()), each(|_, q| q.sqrt()));
                 let pick = |m, t: F64x4, f: F64x4| bits(F64x4::select(m, t, f).to_array());
