@@ -37,7 +37,7 @@ use serde::Serialize;
 use super::bin::{BinSpec, FILL_FRICTION, SoilBed, fill};
 use super::body::{RigidBody, Shape};
 use super::params::{CoarseGraining, Interaction};
-use super::shoe_drag::push_grouser;
+use super::shoe_drag::{check_grouser, push_grouser};
 use super::vec3::{Rot3, V3};
 use super::world::{DemParams, DemWorld};
 use crate::error::{ParamError, check_range};
@@ -76,7 +76,6 @@ impl BeltSpec {
         let o = "DEM patch belt";
         check_range(o, "length_m", self.length_m, 0.01, 20.0, "m")?;
         check_range(o, "width_m", self.width_m, 0.01, 5.0, "m")?;
-        check_range(o, "grouser_height_m", self.grouser_height_m, 0.0, 0.5, "m")?;
         check_range(
             o,
             "grouser_spacing_m",
@@ -85,21 +84,12 @@ impl BeltSpec {
             self.length_m,
             "m (at most the ground run)",
         )?;
-        check_range(
+        check_grouser(
             o,
-            "grouser_thickness_m",
-            self.grouser_thickness_m,
-            1e-4,
-            self.grouser_spacing_m,
-            "m (at most the spacing)",
-        )?;
-        check_range(
-            o,
-            "v_angle_rad",
+            self.grouser_height_m,
             self.v_angle_rad,
-            0.0,
-            80f64.to_radians(),
-            "rad (0 ..= 80°)",
+            self.grouser_thickness_m,
+            (self.grouser_spacing_m, "m (at most the spacing)"),
         )?;
         check_range(
             o,

@@ -24,6 +24,36 @@ use crate::error::{ParamError, check_range};
 /// Grouser thickness of the Table 2 shoes, m (also the grouser base d of the analytic model).
 pub const GROUSER_THICKNESS_M: f64 = 0.01;
 
+/// Checks a grouser's height h (0–0.5 m), V-angle α (0–80°) and thickness (0.1 mm up to
+/// `thickness_max` = (limit m, what the limit is)) for the spec named `owner`; the error names
+/// the field and its range. Shared by the drag-test shoe and the DEM patch belt.
+pub(crate) fn check_grouser(
+    owner: &str,
+    height_m: f64,
+    v_angle_rad: f64,
+    thickness_m: f64,
+    thickness_max: (f64, &str),
+) -> Result<(), ParamError> {
+    check_range(owner, "grouser_height_m", height_m, 0.0, 0.5, "m")?;
+    check_range(
+        owner,
+        "v_angle_rad",
+        v_angle_rad,
+        0.0,
+        80f64.to_radians(),
+        "rad (0 ..= 80°)",
+    )?;
+    check_range(
+        owner,
+        "grouser_thickness_m",
+        thickness_m,
+        1e-4,
+        thickness_max.0,
+        thickness_max.1,
+    )?;
+    Ok(())
+}
+
 /// A track shoe with one or more straight or V-shaped grousers, SI units.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct ShoeSpec {
@@ -84,22 +114,12 @@ impl ShoeSpec {
         check_range(o, "width_m", self.width_m, 1e-3, 5.0, "m")?;
         check_range(o, "spacing_m", self.spacing_m, 1e-3, 2.0, "m")?;
         check_range(o, "grousers", self.grousers as f64, 1.0, 100.0, "")?;
-        check_range(o, "grouser_height_m", self.grouser_height_m, 0.0, 0.5, "m")?;
-        check_range(
+        check_grouser(
             o,
-            "v_angle_rad",
+            self.grouser_height_m,
             self.v_angle_rad,
-            0.0,
-            80f64.to_radians(),
-            "rad (0 ..= 80°)",
-        )?;
-        check_range(
-            o,
-            "grouser_thickness_m",
             self.grouser_thickness_m,
-            1e-4,
-            0.2,
-            "m",
+            (0.2, "m"),
         )?;
         check_range(
             o,
