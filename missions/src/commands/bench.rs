@@ -54,10 +54,9 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
     for p in &b.rtf_drawbar_pull_by_stations {
         println!("    {:>4} stations {:>8.0}×", p[0], p[1]);
     }
-    println!(
-        "DEM, full contact model, all cores, {} particles: {:.2} M particle-steps/s",
-        crate::mission::bench::DEM_PARTICLES,
-        b.dem_particle_steps_per_s / 1e6
-    );
+    println!("DEM, full contact model, all cores:");
+    for [n, rate] in &b.dem_particle_steps_per_s_by_particles {
+        println!("  {n:>8} particles {:>8.2} M particle-steps/s", rate / 1e6);
+    }
     Ok(())
 }

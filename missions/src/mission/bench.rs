@@ -38,15 +38,23 @@ pub struct Bench {
     /// Stations per track in the `rtf` figures.
     pub stations: usize,
     /// DEM throughput with the full contact model on all cores, particle-steps/s
-    /// (`terrain::dem::bench::measure` on a settled bed of [`DEM_PARTICLES`] particles).
+    /// (`terrain::dem::bench::measure` on a settled bed of [`DEM_PARTICLES`] particles, the
+    /// fastest of [`REPEATS`] runs).
     pub dem_particle_steps_per_s: f64,
+    /// DEM throughput against bed size, [[particles, particle-steps/s], ...] (beds of about
+    /// [`DEM_BEDS`] particles; the first is `dem_particle_steps_per_s`).
+    pub dem_particle_steps_per_s_by_particles: Vec<[f64; 2]>,
 }
 
-/// Particles in the DEM throughput measurement (its bed fills in a few seconds, untimed).
+/// Particles in the headline DEM throughput measurement (its bed fills in a few seconds,
+/// untimed).
 pub const DEM_PARTICLES: usize = 2000;
 
-/// DEM steps timed.
-const DEM_STEPS: usize = 500;
+/// Bed sizes of the DEM growth measurement, particles (the largest fills in about ten seconds).
+pub const DEM_BEDS: [usize; 3] = [DEM_PARTICLES, 8000, 32000];
+
+/// DEM particle-steps timed per bed and repeat (steps = this / particles, at least 200).
+const DEM_PARTICLE_STEPS: usize = 2_000_000;
 
 /// Repetitions of each timing; the fastest counts (the machine may be shared).
 const REPEATS: usize = 3;
@@ -193,7 +201,10 @@ pub fn run(
         let rtf = beach_tow_timed(beach, "post", cal, REPEATS, record)?.0;
         rtf_beach_tow_one_recording.insert(name.to_string(), rtf);
     }
-    let dem = terrain::dem::bench::measure(DEM_PARTICLES, DEM_STEPS)?;
+    let dem = DEM_BEDS
+        .iter()
+        .map(|&n| terrain::dem::bench::measure(n, (DEM_PARTICLE_STEPS / n).max(200), REPEATS))
+        .collect::<Result<Vec<_>, _>>()?;
     Ok(Bench {
         rtf,
         rtf_recording,
@@ -207,6 +218,10 @@ pub fn run(
         dt_s: drawbar.sim.dt_s,
         solver_iterations: drawbar.sim.solver_iterations,
         stations,
-        dem_particle_steps_per_s: dem.particle_steps_per_s,
+        dem_particle_steps_per_s: dem[0].particle_steps_per_s,
+        dem_particle_steps_per_s_by_particles: dem
+            .iter()
+            .map(|d| [d.particles as f64, d.particle_steps_per_s])
+            .collect(),
     })
 }

@@ -15,7 +15,7 @@ pub struct Throughput {
     pub particles: usize,
     /// Steps timed.
     pub steps: usize,
-    /// Wall-clock time of the timed steps, s.
+    /// Wall-clock time of the timed steps (the fastest repeat), s.
     pub seconds: f64,
     /// particles × steps / seconds.
     pub particle_steps_per_s: f64,
@@ -88,13 +88,19 @@ pub fn tiled(
 }
 
 /// Times `steps` steps of a settled bed of about `particles` particles on the current
-/// rayon pool (the bed is filled first, untimed).
-pub fn measure(particles: usize, steps: usize) -> Result<Throughput, ParamError> {
+/// rayon pool, `repeats` times in a row, and keeps the fastest (the bed is filled first,
+/// untimed; on a shared machine any other runnable thread stalls the parallel passes, so the
+/// fastest run is the one least disturbed).
+pub fn measure(particles: usize, steps: usize, repeats: usize) -> Result<Throughput, ParamError> {
     let mut bed = bed_for(particles)?;
     let n = bed.world.particles.len();
-    let t0 = Instant::now();
-    bed.world.run(steps);
-    let seconds = t0.elapsed().as_secs_f64();
+    let seconds = (0..repeats.max(1))
+        .map(|_| {
+            let t0 = Instant::now();
+            bed.world.run(steps);
+            t0.elapsed().as_secs_f64()
+        })
+        .fold(f64::INFINITY, f64::min);
     Ok(Throughput {
         particles: n,
         steps,
