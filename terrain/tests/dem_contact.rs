@@ -104,15 +104,7 @@ fn head_on_collision_restores_the_set_restitution() {
 fn wall_collision_restores_the_set_restitution() {
     let mut params = DemParams::table1(R).unwrap();
     params.gravity = [0.0; 3];
-    let mut w = DemWorld::new(params).unwrap();
-    let law = w
-        .surface_law(None, &Interaction::TABLE1_PARTICLE_RUBBER)
-        .unwrap();
-    let floor = Shape::Plane {
-        point: V3::ZERO,
-        normal: V3::new(0.0, 0.0, 1.0),
-    };
-    w.add_body(RigidBody::new(V3::ZERO, vec![floor], law));
+    let mut w = floored(params, &Interaction::TABLE1_PARTICLE_RUBBER);
     w.add_particle(V3::new(0.0, 0.0, R * 1.001), V3::new(0.0, 0.0, -0.5), R)
         .unwrap();
     for _ in 0..100_000 {
@@ -173,17 +165,24 @@ fn tangential_spring_stops_at_the_coulomb_limit() {
     );
 }
 
-/// One Table 1 sphere touching a rigid floor at z = 0, at rest.
-fn sphere_on_floor() -> DemWorld {
-    let mut w = DemWorld::new(DemParams::table1(R).unwrap()).unwrap();
-    let law = w
-        .surface_law(None, &Interaction::TABLE1_PARTICLE_PARTICLE)
-        .unwrap();
+/// A world of `params` with a rigid floor at z = 0 whose particle contacts use `interaction`.
+fn floored(params: DemParams, interaction: &Interaction) -> DemWorld {
+    let mut w = DemWorld::new(params).unwrap();
+    let law = w.surface_law(None, interaction).unwrap();
     let floor = Shape::Plane {
         point: V3::ZERO,
         normal: V3::new(0.0, 0.0, 1.0),
     };
     w.add_body(RigidBody::new(V3::ZERO, vec![floor], law));
+    w
+}
+
+/// One Table 1 sphere touching a rigid floor at z = 0, at rest.
+fn sphere_on_floor() -> DemWorld {
+    let mut w = floored(
+        DemParams::table1(R).unwrap(),
+        &Interaction::TABLE1_PARTICLE_PARTICLE,
+    );
     w.add_particle(V3::new(0.0, 0.0, R), V3::ZERO, R).unwrap();
     w
 }
@@ -261,15 +260,7 @@ fn elastic_plastic_rolling_holds_below_atan_mu_r() {
         params.rolling = RollingModel::ELASTIC_PLASTIC_AI;
         let (s, c) = deg.to_radians().sin_cos();
         params.gravity = [9.80665 * s, 0.0, -9.80665 * c];
-        let mut w = DemWorld::new(params).unwrap();
-        let law = w
-            .surface_law(None, &Interaction::TABLE1_PARTICLE_PARTICLE)
-            .unwrap();
-        let floor = Shape::Plane {
-            point: V3::ZERO,
-            normal: V3::new(0.0, 0.0, 1.0),
-        };
-        w.add_body(RigidBody::new(V3::ZERO, vec![floor], law));
+        let mut w = floored(params, &Interaction::TABLE1_PARTICLE_PARTICLE);
         w.add_particle(V3::new(0.0, 0.0, R), V3::ZERO, R).unwrap();
         w.run((run / w.dt()) as usize);
         w.particles.pos[0].x
@@ -293,16 +284,8 @@ fn simd_lanes_give_the_scalar_bits() {
     let run = |rolling: RollingModel, simd: bool| {
         let mut params = DemParams::table1(R).unwrap();
         params.rolling = rolling;
-        let mut w = DemWorld::new(params).unwrap();
+        let mut w = floored(params, &Interaction::TABLE1_PARTICLE_PARTICLE);
         w.set_simd(simd);
-        let law = w
-            .surface_law(None, &Interaction::TABLE1_PARTICLE_PARTICLE)
-            .unwrap();
-        let floor = Shape::Plane {
-            point: V3::ZERO,
-            normal: V3::new(0.0, 0.0, 1.0),
-        };
-        w.add_body(RigidBody::new(V3::ZERO, vec![floor], law));
         for k in 0..18 {
             let (x, y, z) = ((k % 3) as f64, ((k / 3) % 3) as f64, (k / 9) as f64);
             // Overlapping by 2 % of a diameter, each moving its own way.

@@ -137,37 +137,22 @@ mod avx {
         };
     }
 
-    impl Add for F64x4 {
-        type Output = Self;
-        #[inline(always)]
-        fn add(self, o: Self) -> Self {
-            Self(avx!(_mm256_add_pd(self.0, o.0)))
-        }
+    /// `impl $op for F64x4` by the one AVX instruction `$f` (IEEE-754, correctly rounded).
+    macro_rules! lane_op {
+        ($op:ident, $method:ident, $f:ident) => {
+            impl $op for F64x4 {
+                type Output = Self;
+                #[inline(always)]
+                fn $method(self, o: Self) -> Self {
+                    Self(avx!($f(self.0, o.0)))
+                }
+            }
+        };
     }
-
-    impl Sub for F64x4 {
-        type Output = Self;
-        #[inline(always)]
-        fn sub(self, o: Self) -> Self {
-            Self(avx!(_mm256_sub_pd(self.0, o.0)))
-        }
-    }
-
-    impl Mul for F64x4 {
-        type Output = Self;
-        #[inline(always)]
-        fn mul(self, o: Self) -> Self {
-            Self(avx!(_mm256_mul_pd(self.0, o.0)))
-        }
-    }
-
-    impl Div for F64x4 {
-        type Output = Self;
-        #[inline(always)]
-        fn div(self, o: Self) -> Self {
-            Self(avx!(_mm256_div_pd(self.0, o.0)))
-        }
-    }
+    lane_op!(Add, add, _mm256_add_pd);
+    lane_op!(Sub, sub, _mm256_sub_pd);
+    lane_op!(Mul, mul, _mm256_mul_pd);
+    lane_op!(Div, div, _mm256_div_pd);
 
     impl Neg for F64x4 {
         type Output = Self;
