@@ -76,8 +76,8 @@ impl McapSetup {
             .spawn(move || run(writer, jobs))
             .expect("the OS starts a thread");
         McapThread {
-            queue,
-            thread,
+            queue: Some(queue),
+            thread: Some(thread),
             batch: Vec::with_capacity(BATCH),
             path: self.path,
             sequence: 0,
@@ -105,10 +105,13 @@ fn run(mut writer: Writer, batches: Receiver<Vec<Job>>) -> Result<(), McapError>
     writer.finish().map(drop)
 }
 
-/// An MCAP file open for messages, written by its own thread.
+/// An MCAP file open for messages, written by its own thread. Dropped without [`Self::finish`]
+/// (a panic unwinding through the simulation, say), it still writes what is queued and the
+/// summary and closes the file, so a crash does not leave a truncated recording.
 pub struct McapThread {
-    queue: SyncSender<Vec<Job>>,
-    thread: JoinHandle<Result<(), McapError>>,
+    /// Gone once the file is closed.
+    queue: Option<SyncSender<Vec<Job>>>,
+    thread: Option<JoinHandle<Result<(), McapError>>>,
     batch: Vec<Job>,
     path: PathBuf,
     sequence: u32,
@@ -140,23 +143,85 @@ impl McapThread {
 
     fn hand_over(&mut self) {
         let batch = std::mem::replace(&mut self.batch, Vec::with_capacity(BATCH));
-        self.stopped = self.queue.send(batch).is_err();
+        self.stopped = match &self.queue {
+            Some(queue) => queue.send(batch).is_err(),
+            None => true,
+        };
     }
 
     /// Writes what is queued, then the summary, and closes the file; reports the first write
     /// error.
     pub fn finish(mut self) -> Result<PathBuf, RecordingError> {
+        self.close()?;
+        Ok(std::mem::take(&mut self.path))
+    }
+
+    /// Hands over the last batch, ends the writer thread's queue and waits for it to write
+    /// the summary (once; later calls do nothing).
+    fn close(&mut self) -> Result<(), RecordingError> {
+        let Some(thread) = self.thread.take() else {
+            return Ok(());
+        };
         if !self.stopped {
             self.hand_over();
         }
-        drop(self.queue);
-        match self.thread.join() {
-            Ok(Ok(())) => Ok(self.path),
+        self.queue = None;
+        match thread.join() {
+            Ok(Ok(())) => Ok(()),
             Ok(Err(e)) => Err(RecordingError::write(&self.path, e)),
             Err(_) => Err(RecordingError::write(
                 &self.path,
                 "the MCAP writer thread panicked",
             )),
         }
+    }
+}
+
+impl Drop for McapThread {
+    fn drop(&mut self) {
+        // Nobody is left to report a write error to: the file is closed as well as it can be.
+        let _ = self.close();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A recording dropped mid-run (as by a panic's unwinding) is still a whole MCAP file:
+    /// every message written before, then the summary.
+    #[test]
+    fn a_dropped_recording_is_closed_with_its_summary() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("dropped.mcap");
+        let mut setup = McapSetup::create(&path).unwrap();
+        let schema = serde_json::json!({"type": "object"});
+        let channel = setup.channel("test.Value", &schema, "/value").unwrap();
+        let mut file = setup.start();
+        for k in 0..(3 * BATCH as u32 + 5) {
+            file.write(
+                channel,
+                Time::from_secs(f64::from(k)),
+                serde_json::json!({"k": k}),
+            );
+        }
+        let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(move || {
+            let _recording = file;
+            panic!("a simulation fails while recording");
+        }));
+        assert!(result.is_err());
+        let bytes = std::fs::read(&path).unwrap();
+        let summary = mcap::Summary::read(&bytes).unwrap().expect("a summary");
+        let stats = summary.stats.expect("statistics");
+        assert_eq!(stats.message_count, 3 * BATCH as u64 + 5);
+        let last = mcap::MessageStream::new(&bytes)
+            .unwrap()
+            .last()
+            .unwrap()
+            .unwrap();
+        assert_eq!(
+            last.log_time,
+            Time::from_secs(f64::from(3 * BATCH as u32 + 4)).nanos()
+        );
     }
 }
