@@ -103,6 +103,18 @@ impl CellGrid {
     }
 }
 
+/// The new index of each particle when those with `keep[i]` are kept in order (meaningful
+/// for the kept ones only), and how many are kept.
+pub(crate) fn renumbering(keep: &[bool]) -> (Vec<u32>, u32) {
+    let mut new_id = Vec::with_capacity(keep.len());
+    let mut next = 0u32;
+    for &k in keep {
+        new_id.push(next);
+        next += u32::from(k);
+    }
+    (new_id, next)
+}
+
 /// The Verlet pair list (i < j, sorted by i then j) with one history per pair, and its
 /// transpose so each particle can sum its pair forces in a fixed order.
 #[derive(Debug, Clone, Default)]
@@ -236,12 +248,7 @@ impl NeighbourList {
     /// Keeps the pairs (and histories) of kept particles, renumbered; the list is then
     /// rebuilt at the next step, which carries these histories over.
     pub fn retain(&mut self, keep: &[bool]) {
-        let mut new_id = Vec::with_capacity(keep.len());
-        let mut next = 0u32;
-        for &k in keep {
-            new_id.push(next);
-            next += u32::from(k);
-        }
+        let (new_id, next) = renumbering(keep);
         let mut w = 0;
         for k in 0..self.first.len() {
             let (i, j) = (self.first[k] as usize, self.second[k] as usize);

@@ -5,7 +5,7 @@ use serde::Serialize;
 
 use super::body::{Placed, RigidBody, surface_geometry};
 use super::contact::{ContactLaw, Forces, Geometry, History, Kinematics, unit};
-use super::grid::NeighbourList;
+use super::grid::{NeighbourList, renumbering};
 #[cfg(target_arch = "x86_64")]
 use super::lanes::F64x4;
 use super::lanes::{Lane, avx_available};
@@ -339,12 +339,7 @@ impl DemWorld {
     pub fn retain_particles(&mut self, keep: &[bool]) {
         self.particles.retain(keep);
         self.neighbours.retain(keep);
-        let mut new_id = Vec::with_capacity(keep.len());
-        let mut next = 0u32;
-        for &k in keep {
-            new_id.push(next);
-            next += u32::from(k);
-        }
+        let (new_id, _) = renumbering(keep);
         // Surface histories survive with renumbered keys; the candidates are searched
         // again after the list rebuild this forces.
         let mut w = 0;
