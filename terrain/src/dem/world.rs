@@ -642,6 +642,7 @@ struct PairInputs<'a> {
     dt: f64,
     elastic_rolling: bool,
     /// Evaluate touching pairs four at a time on AVX lanes (same bits as one at a time).
+    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
     avx: bool,
 }
 
@@ -669,12 +670,14 @@ impl PairInputs<'_> {
                 n += 1;
             }
         }
-        let mut rest = &touching[..n];
+        let rest = &touching[..n];
+        // SAFETY: `avx` is set only when the CPU reports AVX.
         #[cfg(target_arch = "x86_64")]
-        if self.avx {
-            // SAFETY: `avx` is set only when the CPU reports AVX.
-            rest = unsafe { self.fours_avx(rest, is, js, hs, outs) };
-        }
+        let rest = if self.avx {
+            unsafe { self.fours_avx(rest, is, js, hs, outs) }
+        } else {
+            rest
+        };
         for &k in rest {
             let k = k as usize;
             let (a, b) = (&self.state[is[k] as usize], &self.state[js[k] as usize]);
