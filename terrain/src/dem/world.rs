@@ -712,23 +712,34 @@ impl PairInputs<'_> {
                     F64x4::from_array(v.map(|v| v.z)),
                 )
             };
+            // The constant-torque model keeps no rolling history (it stays zero): not loaded.
             let mut h = History {
                 tangential: hist(&|h| h.tangential),
-                rolling: hist(&|h| h.rolling),
+                rolling: if self.elastic_rolling {
+                    hist(&|h| h.rolling)
+                } else {
+                    Vec3::zero()
+                },
             };
             let o = pair_contact(self.law, &a, &b, &mut h, self.dt, self.elastic_rolling);
             let split = |v: Vec3<F64x4>| {
                 let (x, y, z) = (v.x.to_array(), v.y.to_array(), v.z.to_array());
                 std::array::from_fn::<V3, 4, _>(|l| V3::new(x[l], y[l], z[l]))
             };
-            let (tangential, rolling) = (split(h.tangential), split(h.rolling));
+            let tangential = split(h.tangential);
+            // A plain `if`: a closure handed to a generic helper would run without AVX.
+            let rolling = if self.elastic_rolling {
+                Some(split(h.rolling))
+            } else {
+                None
+            };
             let (force_i, torque_i, torque_j) =
                 (split(o.force_i), split(o.torque_i), split(o.torque_j));
             for l in 0..4 {
-                hs[k[l]] = History {
-                    tangential: tangential[l],
-                    rolling: rolling[l],
-                };
+                hs[k[l]].tangential = tangential[l];
+                if let Some(rolling) = &rolling {
+                    hs[k[l]].rolling = rolling[l];
+                }
                 outs[k[l]] = PairOut {
                     force_i: force_i[l],
                     torque_i: torque_i[l],
