@@ -43,11 +43,17 @@ pub struct ContactParams {
     /// Handbook*, 2nd ed., Table 6.2) give a wall movement of 0.5–1 % (dense) to 4 % (loose
     /// sand) of the wall height to reach the Rankine passive state; 2 % is used (medium dense).
     pub passive_mobilisation_ratio: f64,
-    /// Soil contact damping as a time constant times the tangent normal stiffness, s
-    /// (Kelvin–Voigt; only damps bounce, zero in static equilibrium).
-    pub normal_damping_s: f64,
+    /// Damping ratio ζ of each track's heave on the soil (dimensionless): the soil's
+    /// Kelvin–Voigt damping is c = 2ζ·√(K·m) with K the track's tangent normal stiffness this
+    /// step and m its share of the vehicle mass, spread over the stations in proportion to
+    /// their stiffness. It only damps bounce and is zero in static equilibrium. Assumed: sand
+    /// dissipates most of a load cycle's work plastically; ζ = 0.3 takes the heave ringing set
+    /// off by a start down to 1 % within 0.5 s on the softest preset (ω ≈ 19 rad/s).
+    pub heave_damping_ratio: f64,
     /// Speed, m/s, over which motion resistances build up as tanh(v/v₀) (Coulomb regularised,
-    /// zero at rest): bulldozing and compaction with the ground speed, rolling with the belt speed.
+    /// zero at rest): bulldozing and compaction with the ground speed, rolling with the belt
+    /// speed. 0.02 m/s keeps them within 0.01 % of their full value at the rig's slowest
+    /// carriage (slip 0.9 at 1 m/s: 0.1 m/s).
     pub resistance_speed_m_s: f64,
 }
 
@@ -55,8 +61,8 @@ impl Default for ContactParams {
     fn default() -> Self {
         Self {
             passive_mobilisation_ratio: 0.02,
-            normal_damping_s: 0.002,
-            resistance_speed_m_s: 0.1,
+            heave_damping_ratio: 0.3,
+            resistance_speed_m_s: 0.02,
         }
     }
 }

@@ -440,7 +440,14 @@ impl Sim {
                     &mut t.sample,
                     dt,
                 ),
-                None => terramechanics(t, &mut self.bed, &self.world.bodies, &contact, dt),
+                None => terramechanics(
+                    t,
+                    &mut self.bed,
+                    &self.world.bodies,
+                    &contact,
+                    self.track_weight_n / terrain::GRAVITY,
+                    dt,
+                ),
             };
             total_x += fx;
             let change = (t.sample.normal_n - t.previous_normal).abs() / self.track_weight_n;
@@ -654,13 +661,38 @@ impl Sim {
     }
 }
 
+/// Marks every bed cell under the belt's ground run with the rigid plate's sinkage there.
+///
+/// A ground point under the belt is loaded for the whole time the belt covers it, so the rut it
+/// keeps is the deepest the plate reached over that time. Marking only the cells under the
+/// station centres (one cell in four to nine) made each station re-load the rut its neighbour
+/// had left one station transit earlier (Δs/v ≈ 0.1 s): a delayed stiffness feedback that pumps
+/// energy into the heave mode (regenerative chatter), on every soft soil and at any step.
+fn press_footprint(bed: &mut Heightfield, pose: &Pose, geometry: &TrackGeometry, depth: f32, up: Vec3) {
+    let cell = bed.grid().cell_m;
+    let spacing = 0.5 * cell[0].min(cell[1]);
+    let length = geometry.length_m;
+    let points = (length / spacing).ceil() as usize + 1;
+    for k in 0..points {
+        let x = 0.5 * length - length * k as f64 / (points - 1) as f64;
+        let p = pose.transform_point(Vec3::new(x as f32, 0.0, -depth));
+        let (px, py) = (f64::from(p.x), f64::from(p.y));
+        let z = (bed.surface(px, py).0 - f64::from(p.z)) * f64::from(up.z);
+        if z > 0.0 {
+            bed.press(px, py, geometry.width_m, z);
+        }
+    }
+}
+
 /// One track's terramechanics for this step: advances its belt and motor, marks the bed, and
 /// returns the world force and torque (about the body's centre of mass) and the force's x, N.
+/// `sprung_kg` is the track's share of the vehicle mass, kg (it sets the heave damping).
 fn terramechanics(
     t: &mut TrackBody,
     bed: &mut Heightfield,
     bodies: &RigidBodySet,
     params: &ContactParams,
+    sprung_kg: f64,
     dt: f64,
 ) -> (Vec3, Vec3, f64) {
     let rb = &bodies[t.handle];
@@ -695,6 +727,13 @@ fn terramechanics(
         pressures.push((z, c));
     }
     t.belt.advance(belt_speed, &t.v_rel, &t.contact, dt);
+    // Heave damping c = 2ζ√(K·m) as a time constant on each station's stiffness (ContactParams).
+    let stiffness: f64 = pressures.iter().map(|(_, c)| c.stiffness_pa_m * b * ds).sum();
+    let damping_s = if stiffness > 0.0 {
+        2.0 * params.heave_damping_ratio * (sprung_kg / stiffness).sqrt()
+    } else {
+        0.0
+    };
 
     let (mut force, mut torque) = (Vec3::ZERO, Vec3::ZERO);
     let mut apply = |f: Vec3, at: Vec3| {
@@ -714,7 +753,7 @@ fn terramechanics(
         }
         let soil = bed.soil_at(f64::from(p.x), f64::from(p.y));
         let f = t.belt.station_force(k, soil, c.pressure_pa);
-        let damping = -params.normal_damping_s * c.stiffness_pa_m * b * ds * f64::from(v.dot(up));
+        let damping = -damping_s * c.stiffness_pa_m * b * ds * f64::from(v.dot(up));
         let fz = (f.normal + damping).max(0.0);
         let station = ex * f.x as f32 + ey * f.y as f32 + up * fz as f32;
         t.forces[k].force_n = v64(station);
@@ -723,8 +762,8 @@ fn terramechanics(
         belt_x += f.x;
         sinkage_sum += z;
         touching += 1;
-        bed.press(f64::from(p.x), f64::from(p.y), b, z);
     }
+    press_footprint(bed, &pose, &geometry, t.belt_depth, up);
 
     // Motion resistances oppose the track's ground velocity, regularised as tanh(v/v₀).
     let v_ground = f64::from(rb.linvel().dot(ex));
