@@ -85,6 +85,50 @@ impl Setup {
     }
 }
 
+/// Steadiness of the four tracks' normal loads over a measurement window (Welford's running
+/// mean and variance, so a nearly constant load keeps its digits).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct LoadSteadiness {
+    n: usize,
+    mean: [f64; 4],
+    m2: [f64; 4],
+}
+
+impl LoadSteadiness {
+    /// Adds one sample's normal loads.
+    pub fn add(&mut self, s: &Sample) {
+        self.n += 1;
+        let n = self.n as f64;
+        for (k, t) in s.tracks.iter().enumerate() {
+            let d = t.normal_n - self.mean[k];
+            self.mean[k] += d / n;
+            self.m2[k] += d * (t.normal_n - self.mean[k]);
+        }
+    }
+
+    /// The largest over the tracks of the normal load's standard deviation over its mean
+    /// (dimensionless; infinite when a track carried nothing on average, 0 before any sample).
+    pub fn cv(&self) -> f64 {
+        if self.n == 0 {
+            return 0.0;
+        }
+        (0..4)
+            .map(|k| {
+                let sd = (self.m2[k] / self.n as f64).sqrt();
+                if self.mean[k] > 0.0 {
+                    sd / self.mean[k]
+                } else {
+                    f64::INFINITY
+                }
+            })
+            .fold(0.0, f64::max)
+    }
+}
+
+/// Largest normal-load variation ([`LoadSteadiness::cv`]) of a window taken as steady: a stable
+/// run's loads vary by well under 1 % once settled, a ringing one by tens of per cent.
+pub const STEADY_CV_LIMIT: f64 = 0.05;
+
 /// Forwards samples and averages them over a window starting at `from_s`.
 struct Window<'a> {
     inner: &'a mut dyn Observer,
@@ -95,6 +139,7 @@ struct Window<'a> {
     belt_speed: f64,
     sinkage: f64,
     normal: f64,
+    steadiness: LoadSteadiness,
 }
 
 impl Observer for Window<'_> {
@@ -107,6 +152,7 @@ impl Observer for Window<'_> {
             self.belt_speed += s.tracks.iter().map(|t| t.belt_speed_m_s).sum::<f64>() / 4.0;
             self.sinkage += s.tracks.iter().map(|t| t.sinkage_m).sum::<f64>() / 4.0;
             self.normal += s.tracks.iter().map(|t| t.normal_n).sum::<f64>() / 4.0;
+            self.steadiness.add(s);
         }
     }
 
@@ -138,6 +184,7 @@ impl<'a> Window<'a> {
             belt_speed: 0.0,
             sinkage: 0.0,
             normal: 0.0,
+            steadiness: LoadSteadiness::default(),
         }
     }
 
@@ -159,6 +206,8 @@ pub struct DrawbarPoint {
     pub sinkage_m: f64,
     /// Mean normal load the soil carries per track, N.
     pub normal_n: f64,
+    /// Steadiness of the window: [`LoadSteadiness::cv`] (dimensionless).
+    pub normal_load_cv: f64,
 }
 
 /// Runs the rig at slip `slip` with the belts at `belt_speed`, m/s: settles for `settle_s`
@@ -183,6 +232,7 @@ pub fn drawbar_point(
         drawbar_pull_n: w.mean(w.force_x) / 4.0,
         sinkage_m: w.mean(w.sinkage),
         normal_n: w.mean(w.normal),
+        normal_load_cv: w.steadiness.cv(),
     })
 }
 
@@ -195,6 +245,8 @@ pub struct ClimbPoint {
     pub slip: f64,
     /// Steady speed up the ramp, m/s.
     pub speed_m_s: f64,
+    /// Steadiness of the window: [`LoadSteadiness::cv`] (dimensionless).
+    pub normal_load_cv: f64,
 }
 
 /// Drives the free vehicle up a ramp of `slope_deg` with the belts at `belt_speed`, m/s, and
@@ -216,5 +268,6 @@ pub fn climb_point(
         slope_deg,
         slip: 1.0 - speed / w.mean(w.belt_speed),
         speed_m_s: speed,
+        normal_load_cv: w.steadiness.cv(),
     })
 }

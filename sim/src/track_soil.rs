@@ -16,7 +16,7 @@ use terrain::dem::{Rot3, V3};
 use terrain::{ParamError, TrackGeometry};
 
 use crate::drivetrain::{Motor, TrackCommand};
-use crate::experiment::{DrawbarPoint, Setup};
+use crate::experiment::{DrawbarPoint, LoadSteadiness, Setup};
 use crate::observer::{Observer, Sample, TrackSample};
 use crate::scene::Scene;
 use crate::world::{Sim, SimError};
@@ -351,6 +351,7 @@ struct PatchWindow<'a> {
     /// Rig force x, hull speed x, mean belt speed, mean sinkage, mean normal load, patched
     /// tractive, analytic tractive, patched normal, patched sinkage, analytic normal.
     sums: [f64; 10],
+    steadiness: LoadSteadiness,
 }
 
 impl PatchWindow<'_> {
@@ -380,6 +381,7 @@ impl Observer for PatchWindow<'_> {
             a.normal_n,
         ];
         self.n += 1;
+        self.steadiness.add(s);
         for (acc, v) in self.sums.iter_mut().zip(add) {
             *acc += v;
         }
@@ -451,6 +453,7 @@ pub fn dem_drawbar_point(
         analytic,
         n: 0,
         sums: [0.0; 10],
+        steadiness: LoadSteadiness::default(),
     };
     sim.run(settle_s + measure_s, &mut w)?;
     let (particles, substeps) = shared.with(|s| (s.patch.world().particles.len(), s.substeps));
@@ -461,6 +464,7 @@ pub fn dem_drawbar_point(
             drawbar_pull_n: w.mean(0) / 4.0,
             sinkage_m: w.mean(3),
             normal_n: w.mean(4),
+            normal_load_cv: w.steadiness.cv(),
         },
         slip,
         track,

@@ -668,7 +668,13 @@ impl Sim {
 /// station centres (one cell in four to nine) made each station re-load the rut its neighbour
 /// had left one station transit earlier (Δs/v ≈ 0.1 s): a delayed stiffness feedback that pumps
 /// energy into the heave mode (regenerative chatter), on every soft soil and at any step.
-fn press_footprint(bed: &mut Heightfield, pose: &Pose, geometry: &TrackGeometry, depth: f32, up: Vec3) {
+fn press_footprint(
+    bed: &mut Heightfield,
+    pose: &Pose,
+    geometry: &TrackGeometry,
+    depth: f32,
+    up: Vec3,
+) {
     let cell = bed.grid().cell_m;
     let spacing = 0.5 * cell[0].min(cell[1]);
     let length = geometry.length_m;
@@ -728,7 +734,10 @@ fn terramechanics(
     }
     t.belt.advance(belt_speed, &t.v_rel, &t.contact, dt);
     // Heave damping c = 2ζ√(K·m) as a time constant on each station's stiffness (ContactParams).
-    let stiffness: f64 = pressures.iter().map(|(_, c)| c.stiffness_pa_m * b * ds).sum();
+    let stiffness: f64 = pressures
+        .iter()
+        .map(|(_, c)| c.stiffness_pa_m * b * ds)
+        .sum();
     let damping_s = if stiffness > 0.0 {
         2.0 * params.heave_damping_ratio * (sprung_kg / stiffness).sqrt()
     } else {

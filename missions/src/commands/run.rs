@@ -6,6 +6,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
+use sim::experiment::STEADY_CV_LIMIT;
 
 use super::SoilArgs;
 use crate::error::CliError;
@@ -105,14 +106,20 @@ pub fn run_with(args: &RunArgs, sink: &mut dyn sim::Observer) -> Result<(), CliE
     }
 }
 
+fn warnings(list: &[String]) {
+    for w in list {
+        println!("  warning: {w}");
+    }
+}
+
 fn summary(results: &Results) {
     match results {
         Results::DrawbarPull(r) => {
             let h = &r.header;
             println!("{} — {} on {} (per track)", h.mission, h.vehicle, h.soil);
             println!(
-                "  {:>6} {:>12} {:>12} {:>8} {:>10}",
-                "slip", "sim DP / N", "model / N", "error", "sinkage/mm"
+                "  {:>6} {:>12} {:>12} {:>8} {:>10} {:>9}",
+                "slip", "sim DP / N", "model / N", "error", "sinkage/mm", "load cv"
             );
             for (k, (s, m)) in r
                 .dp_slip_curve
@@ -120,25 +127,48 @@ fn summary(results: &Results) {
                 .zip(&r.model_dp_slip_curve)
                 .enumerate()
             {
+                let cv = r.normal_load_cv[k];
+                if cv > STEADY_CV_LIMIT {
+                    println!(
+                        "  {:>6.3} {:>12} {:>12.1} {:>8} {:>10} {:>8.2}%",
+                        s[0],
+                        "unsteady",
+                        m[1],
+                        "",
+                        "",
+                        cv * 100.0
+                    );
+                    continue;
+                }
                 println!(
-                    "  {:>6.3} {:>12.1} {:>12.1} {:>+7.2}% {:>10.3}",
+                    "  {:>6.3} {:>12.1} {:>12.1} {:>+7.2}% {:>10.3} {:>8.2}%",
                     s[0],
                     s[1],
                     m[1],
                     (s[1] / m[1] - 1.0) * 100.0,
-                    r.sinkage_m[k] * 1e3
+                    r.sinkage_m[k] * 1e3,
+                    cv * 100.0
                 );
             }
             if let Some(dp) = r.drawbar_pull_n {
                 println!("  drawbar pull at slip {:.3}: {dp:.1} N", r.operating_slip);
             }
             println!("  Bekker sinkage (eq 1): {:.3} mm", r.model_sinkage_m * 1e3);
+            warnings(&r.warnings);
         }
         Results::GradeClimb(r) => {
             let h = &r.header;
             println!("{} — {} on {}", h.mission, h.vehicle, h.soil);
-            for c in &r.climbs {
-                println!("  slope {:>6.2}°  steady slip {:.4}", c[0], c[1]);
+            for (c, cv) in r.climbs.iter().zip(&r.normal_load_cv) {
+                if *cv > STEADY_CV_LIMIT {
+                    println!(
+                        "  slope {:>6.2}°  unsteady (load cv {:.1} %)",
+                        c[0],
+                        cv * 100.0
+                    );
+                } else {
+                    println!("  slope {:>6.2}°  steady slip {:.4}", c[0], c[1]);
+                }
             }
             match r.max_gradability_deg {
                 Some(g) => println!(
@@ -151,8 +181,12 @@ fn summary(results: &Results) {
                         ""
                     }
                 ),
+                None if !r.warnings.is_empty() => {
+                    println!("  max gradability: no steady result (warnings below)")
+                }
                 None => println!("  max gradability: not reached"),
             }
+            warnings(&r.warnings);
         }
         Results::BeachTow(r) => {
             let h = &r.header;

@@ -50,6 +50,11 @@ pub struct DrawbarResults {
     pub model_sinkage_m: f64,
     /// Mean ground pressure from the simulated normal load at the operating slip, Pa.
     pub ground_pressure_pa: Option<f64>,
+    /// Steadiness of each point of `dp_slip_curve`: the largest over the four tracks of the
+    /// normal load's standard deviation over its mean in the measurement window.
+    pub normal_load_cv: Vec<f64>,
+    /// What is not a steady result (a point above the steadiness limit), in words.
+    pub warnings: Vec<String>,
     /// With `[drawbar_pull.dem_patch]`: the DEM-patched track against the analytic track on
     /// the same side, at each slip (absent without a patch).
     #[serde(skip_serializing_if = "Vec::is_empty")]
@@ -70,6 +75,10 @@ pub struct GradeResults {
     pub model_max_gradability_deg: f64,
     /// Every climb, in the order run: [[slope / deg, steady slip], ...].
     pub climbs: Vec<[f64; 2]>,
+    /// Steadiness of each climb's window, as `normal_load_cv` of the drawbar-pull results.
+    pub normal_load_cv: Vec<f64>,
+    /// What is not a steady result (a climb above the steadiness limit), in words.
+    pub warnings: Vec<String>,
     /// True when even the steepest ramp of the file was climbed (the figure is a lower bound).
     pub limited_by_ramps: bool,
 }

@@ -2,7 +2,7 @@
 //! beach tow (`super::beach_tow`).
 
 use indicatif::ProgressBar;
-use sim::experiment::{Setup, climb_point};
+use sim::experiment::{STEADY_CV_LIMIT, Setup, climb_point};
 use sim::{Discard, Observer, Recorder, SimError, Tee};
 use terrain::performance::{self, Operating};
 use terrain::{Soil, resistance, track};
@@ -122,6 +122,16 @@ fn sweep_slips(d: &DrawbarPullSection) -> Vec<f64> {
     slips
 }
 
+/// The warning for a measurement window whose normal loads were not steady.
+fn unsteady(what: &str, cv: f64) -> String {
+    format!(
+        "{what}: the track normal loads varied by {:.1} % (standard deviation over mean) in the \
+         measurement window, above the {:.0} % of a steady run; not a steady result",
+        cv * 100.0,
+        STEADY_CV_LIMIT * 100.0
+    )
+}
+
 /// The drawbar-pull sweep: one rig run per slip.
 pub fn drawbar(
     setup: &Setup,
@@ -144,6 +154,8 @@ pub fn drawbar(
         sinkage_m: Vec::new(),
         model_sinkage_m: resistance::track_sinkage(soil, &setup.geometry, w),
         ground_pressure_pa: None,
+        normal_load_cv: Vec::new(),
+        warnings: Vec::new(),
         dem_patch: Vec::new(),
     };
     let mut traces = Vec::new();
@@ -194,7 +206,13 @@ pub fn drawbar(
         r.model_dp_slip_curve.push([i, model]);
         r.measured_slip.push(p.measured_slip);
         r.sinkage_m.push(p.sinkage_m);
-        if i == d.operating_slip {
+        r.normal_load_cv.push(p.normal_load_cv);
+        let steady = p.normal_load_cv <= STEADY_CV_LIMIT;
+        if !steady {
+            r.warnings
+                .push(unsteady(&format!("slip {i}"), p.normal_load_cv));
+        }
+        if i == d.operating_slip && steady {
             r.drawbar_pull_n = Some(p.drawbar_pull_n);
             r.ground_pressure_pa = Some(track::ground_pressure(&setup.geometry, p.normal_n));
         }
@@ -232,6 +250,8 @@ pub fn grade(
         max_gradability_deg: None,
         model_max_gradability_deg: model,
         climbs: Vec::new(),
+        normal_load_cv: Vec::new(),
+        warnings: Vec::new(),
         limited_by_ramps: false,
     };
     let mut traces = Vec::new();
@@ -269,6 +289,11 @@ pub fn grade(
         progress.inc(1);
         let p = p?;
         r.climbs.push([slope, p.slip]);
+        r.normal_load_cv.push(p.normal_load_cv);
+        if p.normal_load_cv > STEADY_CV_LIMIT {
+            r.warnings
+                .push(unsteady(&format!("{slope} deg"), p.normal_load_cv));
+        }
         Ok(p.slip)
     };
     let search = (|| -> Result<Option<f64>, SimError> {
@@ -300,8 +325,9 @@ pub fn grade(
         Ok(Some(lo.0 + t * (hi.0 - lo.0)))
     })();
     let error = match search {
+        // A gradability bracketed by unsteady climbs is not a steady result.
         Ok(v) => {
-            r.max_gradability_deg = v;
+            r.max_gradability_deg = v.filter(|_| r.warnings.is_empty());
             None
         }
         Err(e) => Some(e),

@@ -53,7 +53,22 @@ fn one(
     if let Some(e) = outcome.error {
         return Err(CliError::Usage(format!("{} on {name}: {e}", mission.name)));
     }
-    let missing = || CliError::Usage(format!("{} on {name} gave no figure", mission.name));
+    let warnings = match &outcome.results {
+        Results::DrawbarPull(r) => r.warnings.join("; "),
+        Results::GradeClimb(r) => r.warnings.join("; "),
+        Results::BeachTow(_) => String::new(),
+    };
+    let missing = || {
+        CliError::Usage(format!(
+            "{} on {name} gave no figure{}",
+            mission.name,
+            if warnings.is_empty() {
+                String::new()
+            } else {
+                format!(": {warnings}")
+            }
+        ))
+    };
     match outcome.results {
         Results::DrawbarPull(r) => Ok(Metric::Drawbar(
             r.drawbar_pull_n.ok_or_else(missing)?,
