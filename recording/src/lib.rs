@@ -134,11 +134,6 @@ impl Every {
     }
 }
 
-/// Entity and frame name of a track link: `track_fl` → `fl`.
-pub fn track_label(link: &str) -> String {
-    link.strip_prefix("track_").unwrap_or(link).to_string()
-}
-
 /// The files a run records to: either, both or none.
 #[derive(Default)]
 pub struct Recorders {
@@ -237,11 +232,5 @@ mod tests {
         let mut never = Every::new(0.0);
         assert!(never.due(0.0));
         assert!(!never.due(1e9));
-    }
-
-    #[test]
-    fn track_labels_drop_the_prefix() {
-        assert_eq!(track_label("track_fl"), "fl");
-        assert_eq!(track_label("left"), "left");
     }
 }

@@ -30,7 +30,7 @@ use crate::foxglove::{
 use crate::mcap_thread::{McapSetup, McapThread};
 use crate::rerun_sink::ARROW_N_PER_M;
 use crate::terrain_mesh::{TerrainTiles, TileMesh};
-use crate::{Every, Rates, RecordingError, track_label};
+use crate::{Every, Rates, RecordingError};
 
 /// Radius around each track within which rutted tiles are re-sent, m.
 const RUT_RADIUS_M: f64 = 2.0;
@@ -192,7 +192,7 @@ impl McapSink {
         let frames: Vec<String> = vehicle
             .tracks
             .iter()
-            .map(|t| track_label(&t.name))
+            .map(|t| t.label().to_string())
             .collect();
         let tf = channel(
             "foxglove.FrameTransforms",

@@ -36,7 +36,7 @@ use vehicle_models::urdf::VisualBox;
 
 use crate::columns::Rows;
 use crate::terrain_mesh::{TerrainTiles, TileMesh};
-use crate::{Every, Rates, RecordingError, track_label};
+use crate::{Every, Rates, RecordingError};
 
 /// Station force drawn as an arrow one metre long, N.
 pub const ARROW_N_PER_M: f32 = 5_000.0;
@@ -237,7 +237,7 @@ impl RerunSink {
         let labels: Vec<String> = vehicle
             .tracks
             .iter()
-            .map(|t| track_label(&t.name))
+            .map(|t| t.label().to_string())
             .collect();
         let rec = RecordingStreamBuilder::new("uatv")
             .recording_name(title)

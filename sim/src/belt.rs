@@ -62,7 +62,7 @@ impl Default for ContactParams {
         Self {
             passive_mobilisation_ratio: 0.02,
             heave_damping_ratio: 0.3,
-            resistance_speed_m_s: 0.02,
+            resistance_speed_m_s: 0.05,
         }
     }
 }

@@ -45,6 +45,11 @@ impl Motor {
         self.omega * self.limits.sprocket_radius_m
     }
 
+    /// Sets the belt running at `speed_m_s`, m/s (a start in motion).
+    pub fn set_belt_speed(&mut self, speed_m_s: f64) {
+        self.omega = speed_m_s / self.limits.sprocket_radius_m;
+    }
+
     /// Motor torque at the sprocket in the last step, N·m.
     pub fn torque(&self) -> f64 {
         self.torque

@@ -221,11 +221,14 @@ pub fn drawbar_point(
     measure_s: f64,
     observer: &mut dyn Observer,
 ) -> Result<DrawbarPoint, SimError> {
-    let mut sim = setup.sim(belt_speed * (settle_s + measure_s), 0.0)?;
+    let context = |e: SimError| e.during(&format!("drawbar-pull rig at slip {slip}"));
+    let mut sim = setup
+        .sim(belt_speed * (settle_s + measure_s), 0.0)
+        .map_err(context)?;
     sim.command([TrackCommand::Speed(belt_speed); 4]);
     sim.attach_rig((1.0 - slip) * belt_speed);
     let mut w = Window::new(observer, settle_s);
-    sim.run(settle_s + measure_s, &mut w)?;
+    sim.run(settle_s + measure_s, &mut w).map_err(context)?;
     Ok(DrawbarPoint {
         slip,
         measured_slip: 1.0 - w.mean(w.speed_x) / w.mean(w.belt_speed),
@@ -259,10 +262,14 @@ pub fn climb_point(
     measure_s: f64,
     observer: &mut dyn Observer,
 ) -> Result<ClimbPoint, SimError> {
-    let mut sim = setup.sim(belt_speed * (settle_s + measure_s), slope_deg.to_radians())?;
+    let context = |e: SimError| e.during(&format!("grade climb of {slope_deg} deg"));
+    let mut sim = setup
+        .sim(belt_speed * (settle_s + measure_s), slope_deg.to_radians())
+        .map_err(context)?;
     sim.command([TrackCommand::Speed(belt_speed); 4]);
+    sim.launch(belt_speed);
     let mut w = Window::new(observer, settle_s);
-    sim.run(settle_s + measure_s, &mut w)?;
+    sim.run(settle_s + measure_s, &mut w).map_err(context)?;
     let speed = w.mean(w.speed_x);
     Ok(ClimbPoint {
         slope_deg,

@@ -442,7 +442,8 @@ pub fn dem_drawbar_point(
         setup.config,
     )
     .with_track_soil(track, Box::new(shared.clone()));
-    sim.settle(SETTLE_RAMP_S, SETTLE_HOLD_S)?;
+    let context = |e: SimError| e.during(&format!("drawbar-pull rig at slip {slip}"));
+    sim.settle(SETTLE_RAMP_S, SETTLE_HOLD_S).map_err(context)?;
     sim.command([TrackCommand::Speed(belt_speed); 4]);
     sim.attach_rig((1.0 - slip) * belt_speed);
     let analytic = (track + 2) % 4;
@@ -455,7 +456,7 @@ pub fn dem_drawbar_point(
         sums: [0.0; 10],
         steadiness: LoadSteadiness::default(),
     };
-    sim.run(settle_s + measure_s, &mut w)?;
+    sim.run(settle_s + measure_s, &mut w).map_err(context)?;
     let (particles, substeps) = shared.with(|s| (s.patch.world().particles.len(), s.substeps));
     Ok(PatchedDrawbarPoint {
         point: DrawbarPoint {

@@ -89,6 +89,20 @@ pub enum SimError {
     },
 }
 
+impl SimError {
+    /// The error inside a named experiment: `context` (such as "drawbar-pull rig at slip 0.3")
+    /// heads a divergence's description; a stop passes unchanged.
+    pub fn during(self, context: &str) -> Self {
+        match self {
+            SimError::Diverged { time_s, what } => SimError::Diverged {
+                time_s,
+                what: format!("{context}: {what}"),
+            },
+            stopped => stopped,
+        }
+    }
+}
+
 /// Speed above which the state is taken as runaway, m/s (the vehicle tops out near 2 m/s).
 const RUNAWAY_SPEED_M_S: f32 = 50.0;
 /// Speed of a track in soil contact along the surface normal under it, beyond the free-fall
@@ -113,6 +127,8 @@ const CHATTER_LIMIT: f64 = 0.05;
 const RUNAWAY_SPIN_RAD_S: f32 = 10.0;
 
 struct TrackBody {
+    /// The track's label (`fl`, `fr`, `rl`, `rr`), for messages.
+    label: String,
     handle: RigidBodyHandle,
     belt: Belt,
     motor: Motor,
@@ -238,6 +254,7 @@ impl Sim {
                 .motor_velocity(0.0, config.pitch_damping_nms as f32);
             world.insert_impulse_joint(hull, handle, joint);
             tracks.push(TrackBody {
+                label: t.label().to_string(),
                 handle,
                 belt: Belt::new(geometry, config.stations, &config.contact),
                 motor: Motor::new(vehicle.sidecar.drivetrain),
@@ -398,6 +415,20 @@ impl Sim {
         self.world.insert_impulse_joint(self.hull, carriage, joint);
         self.rig = Some(carriage);
         // Start the vehicle at the carriage speed so the run begins near steady state.
+        self.set_body_speed(speed_m_s);
+    }
+
+    /// Sets the vehicle moving along +x at `speed_m_s`, m/s, with every belt running at the
+    /// same speed (zero slip), so a free run (a climb) starts near its steady state instead of
+    /// ringing in surge on the soil's shear compliance after a start from rest.
+    pub fn launch(&mut self, speed_m_s: f64) {
+        self.set_body_speed(speed_m_s);
+        for t in &mut self.tracks {
+            t.motor.set_belt_speed(speed_m_s);
+        }
+    }
+
+    fn set_body_speed(&mut self, speed_m_s: f64) {
         for h in std::iter::once(self.hull).chain(self.tracks.iter().map(|t| t.handle)) {
             self.world.bodies[h].set_linvel(Vec3::new(speed_m_s as f32, 0.0, 0.0), true);
         }
@@ -591,7 +622,7 @@ impl Sim {
     /// sinkage allows ([`BOUNCE_SPEED_M_S`]), sustained load chatter ([`CHATTER_LIMIT`]).
     fn check(&self) -> Result<(), SimError> {
         for (name, h) in std::iter::once(("hull", self.hull))
-            .chain(self.tracks.iter().map(|t| ("track", t.handle)))
+            .chain(self.tracks.iter().map(|t| (t.label.as_str(), t.handle)))
         {
             let rb = &self.world.bodies[h];
             let bad = |what: &str| SimError::Diverged {
@@ -605,14 +636,13 @@ impl Sim {
             let (v, w) = (rb.linvel(), rb.angvel().length());
             if v.length() > RUNAWAY_SPEED_M_S || w > RUNAWAY_SPIN_RAD_S {
                 return Err(bad(&format!(
-                    "runs away (speed {:.2} m/s, spin {:.2} rad/s); \
-                     is the step too large for the soil stiffness?",
+                    "runs away (speed {:.2} m/s, spin {:.2} rad/s): a numerical blow-up",
                     v.length(),
                     w
                 )));
             }
         }
-        for (k, t) in self.tracks.iter().enumerate() {
+        for t in &self.tracks {
             if t.sample.normal_n <= 0.0 {
                 continue;
             }
@@ -622,21 +652,23 @@ impl Sim {
                 return Err(SimError::Diverged {
                     time_s: self.time_s,
                     what: format!(
-                        "track {k} runs away: it bounces at {v_normal:.2} m/s along the surface \
+                        "track {} runs away: it bounces at {v_normal:.2} m/s along the surface \
                          normal, beyond {BOUNCE_SPEED_M_S} m/s + the free-fall speed {fall:.2} m/s \
-                         over its {:.1} mm sinkage; is the step too large for the soil stiffness?",
+                         over its {:.1} mm sinkage",
+                        t.label,
                         t.sample.sinkage_m * 1e3
                     ),
                 });
             }
         }
-        for (k, t) in self.tracks.iter().enumerate() {
+        for t in &self.tracks {
             if t.chatter > CHATTER_LIMIT {
                 return Err(SimError::Diverged {
                     time_s: self.time_s,
                     what: format!(
-                        "track {k}'s normal load chatters ({:.0} % of its weight per step on \
-                         average); is the step too large for the soil stiffness?",
+                        "track {}'s normal load chatters ({:.0} % of its weight per step on \
+                         average)",
+                        t.label,
                         t.chatter * 100.0
                     ),
                 });

@@ -180,8 +180,8 @@ fn skid_steer_turns_in_place() {
 #[test]
 fn a_too_large_step_is_caught_as_divergence() {
     let mut s = setup("post");
-    // 6 ms is past the stable step of the stiff soil contact (see SimConfig).
-    s.config.dt_s = 0.006;
+    // 15 ms is past the stable step of the stiff calibrated sand (10 ms runs, 12 ms chatters).
+    s.config.dt_s = 0.015;
     let err =
         sim::experiment::drawbar_point(&s, 0.2, 1.0, 2.0, 1.0, &mut sim::Discard).unwrap_err();
     println!("{err}");

@@ -149,7 +149,7 @@ fn a_diverging_run_stops_with_a_clear_error_and_keeps_partial_results() {
         std::fs::read_to_string(missions::mission::spec::assets_dir().join("drawbar-pull.toml"))
             .unwrap();
     let file = dir.path().join("unstable.toml");
-    std::fs::write(&file, text.replace("dt_s = 0.004", "dt_s = 0.006")).unwrap();
+    std::fs::write(&file, text.replace("dt_s = 0.004", "dt_s = 0.015")).unwrap();
     let out = dir.path().join("out");
     let err = cli(&[
         "uatv",

@@ -108,6 +108,14 @@ pub struct TrackModule {
     pub visuals: Vec<VisualBox>,
 }
 
+impl TrackModule {
+    /// The name used in messages, recordings and plots: the link name without its `track_`
+    /// prefix (`track_fl` → `fl`).
+    pub fn label(&self) -> &str {
+        self.name.strip_prefix("track_").unwrap_or(&self.name)
+    }
+}
+
 /// A loaded vehicle: hull, four track modules and the sidecar data.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Vehicle {
@@ -349,5 +357,12 @@ mod tests {
                 (d.grouser_spacing_mm, d.v_angle_deg)
             );
         }
+    }
+
+    #[test]
+    fn tracks_are_labelled_fl_fr_rl_rr() {
+        let v = resolve("post").unwrap();
+        let labels: Vec<_> = v.tracks.iter().map(TrackModule::label).collect();
+        assert_eq!(labels, ["fl", "fr", "rl", "rr"]);
     }
 }
