@@ -765,13 +765,16 @@ fn terramechanics(
         pressures.push((z, c));
     }
     t.belt.advance(belt_speed, &t.v_rel, &t.contact, dt);
-    // Heave damping c = 2ζ√(K·m) as a time constant on each station's stiffness (ContactParams).
+    // Heave damping c = 2ζ√(K·m) (ContactParams), shared over the stations by their load: a
+    // station just touching soil with n < 1 has an unbounded tangent (dp/dz ∝ z^(n−1)) but
+    // carries almost nothing, and must not get the damping of the whole track.
     let stiffness: f64 = pressures
         .iter()
         .map(|(_, c)| c.stiffness_pa_m * b * ds)
         .sum();
-    let damping_s = if stiffness > 0.0 {
-        2.0 * params.heave_damping_ratio * (sprung_kg / stiffness).sqrt()
+    let load: f64 = pressures.iter().map(|(_, c)| c.pressure_pa).sum();
+    let damping_per_pa = if stiffness > 0.0 && load > 0.0 {
+        2.0 * params.heave_damping_ratio * (sprung_kg * stiffness).sqrt() / load
     } else {
         0.0
     };
@@ -794,7 +797,7 @@ fn terramechanics(
         }
         let soil = bed.soil_at(f64::from(p.x), f64::from(p.y));
         let f = t.belt.station_force(k, soil, c.pressure_pa);
-        let damping = -damping_s * c.stiffness_pa_m * b * ds * f64::from(v.dot(up));
+        let damping = -damping_per_pa * c.pressure_pa * f64::from(v.dot(up));
         let fz = (f.normal + damping).max(0.0);
         let station = ex * f.x as f32 + ey * f.y as f32 + up * fz as f32;
         t.forces[k].force_n = v64(station);

@@ -1,0 +1,125 @@
+//! The drawbar-pull rig and the grade climb, pre and post, at the shipped missions' step on
+//! every soil preset and on further terrains of Wong's Table 2.3 (`assets/soils/wong/`): no
+//! divergence, steady windows, and the analytic model's drawbar pull and gradability.
+
+use std::path::PathBuf;
+
+use indicatif::ProgressBar;
+use missions::calibration::Calibration;
+use missions::mission::results::Results;
+use missions::mission::runner;
+use missions::mission::spec::{MissionFile, assets_dir};
+use rayon::prelude::*;
+
+/// Largest normal-load variation allowed in a measurement window (standard deviation / mean).
+const CV_LIMIT: f64 = 0.02;
+/// Drawbar pull against the model: 3 % of the model's value, and where the pull is a small
+/// difference of large terms (DP = H − R near zero: clay, pre, slip 0.05 gives −58 N) at least
+/// 0.5 % of the model's gross thrust H, so that a vanishing denominator does not judge it.
+const DP_TOLERANCE: f64 = 0.03;
+const DP_THRUST_FLOOR: f64 = 0.005;
+/// Maximum gradability against the model, degrees.
+const GRADE_TOLERANCE_DEG: f64 = 0.5;
+
+/// Every soil preset by name and every Wong terrain file by path.
+fn soils() -> Vec<String> {
+    let mut all: Vec<String> = terrain::soil::PRESET_NAMES
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    let dir = assets_dir().join("../soils/wong");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    files.sort();
+    assert!(files.len() >= 7, "{}", dir.display());
+    all.extend(files.iter().map(|p| p.display().to_string()));
+    all
+}
+
+fn outcome(name: &str, soil: &str, vehicle: &str) -> Results {
+    let mut m = MissionFile::load(&assets_dir().join(name)).unwrap();
+    m.soil = Some(soil.to_string());
+    let cal = Calibration::builtin().unwrap();
+    let v = missions::mission::vehicle(vehicle).unwrap();
+    let out = runner::run(&m, v, &cal, &ProgressBar::hidden()).unwrap();
+    assert!(
+        out.error.is_none(),
+        "{name} {soil} {vehicle}: {:?}",
+        out.error
+    );
+    out.results
+}
+
+fn cases() -> Vec<(String, &'static str)> {
+    soils()
+        .into_iter()
+        .flat_map(|s| [(s.clone(), "pre"), (s, "post")])
+        .collect()
+}
+
+#[test]
+fn drawbar_pull_is_steady_and_the_models_on_every_soil() {
+    let failures: Vec<String> = cases()
+        .par_iter()
+        .flat_map(|(soil, vehicle)| {
+            let Results::DrawbarPull(r) = outcome("drawbar-pull.toml", soil, vehicle) else {
+                panic!("not a drawbar result")
+            };
+            let mut bad = Vec::new();
+            assert_eq!(r.normal_load_cv.len(), r.dp_slip_curve.len());
+            let soil_model = terrain::Soil::resolve(soil).unwrap();
+            let cal = Calibration::builtin().unwrap();
+            let geometry = vehicle_models::TrackDesign::by_name(vehicle)
+                .unwrap()
+                .geometry(cal.grouser_base_m)
+                .unwrap();
+            for ((s, m), cv) in r
+                .dp_slip_curve
+                .iter()
+                .zip(&r.model_dp_slip_curve)
+                .zip(&r.normal_load_cv)
+            {
+                let op = terrain::performance::Operating::new(10_000.0, s[0], 0.0).unwrap();
+                let thrust = terrain::performance::evaluate(&soil_model, &geometry, &op).h_n;
+                let allowed = (DP_TOLERANCE * m[1].abs()).max(DP_THRUST_FLOOR * thrust);
+                if (s[1] - m[1]).abs() > allowed || *cv > CV_LIMIT {
+                    bad.push(format!(
+                        "{soil} {vehicle} i {}: sim {:.1} N, model {:.1} N, cv {cv:.4}",
+                        s[0], s[1], m[1]
+                    ));
+                }
+            }
+            if !r.warnings.is_empty() || r.drawbar_pull_n.is_none() {
+                bad.push(format!("{soil} {vehicle}: {:?}", r.warnings));
+            }
+            bad
+        })
+        .collect();
+    assert!(failures.is_empty(), "{failures:#?}");
+}
+
+#[test]
+fn gradability_is_steady_and_the_models_on_every_soil() {
+    let failures: Vec<String> = cases()
+        .par_iter()
+        .filter_map(|(soil, vehicle)| {
+            let Results::GradeClimb(r) = outcome("grade-climb.toml", soil, vehicle) else {
+                panic!("not a grade result")
+            };
+            let cv = r.normal_load_cv.iter().copied().fold(0.0, f64::max);
+            let ok = r.max_gradability_deg.is_some_and(|sim| {
+                (sim - r.model_max_gradability_deg).abs() <= GRADE_TOLERANCE_DEG
+            }) && cv <= CV_LIMIT
+                && !r.limited_by_ramps;
+            (!ok).then(|| {
+                format!(
+                    "{soil} {vehicle}: sim {:?}°, model {:.2}°, worst cv {cv:.4}, warnings {:?}",
+                    r.max_gradability_deg, r.model_max_gradability_deg, r.warnings
+                )
+            })
+        })
+        .collect();
+    assert!(failures.is_empty(), "{failures:#?}");
+}
