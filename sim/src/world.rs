@@ -202,6 +202,12 @@ impl Sim {
         position: [f64; 2],
         config: SimConfig,
     ) -> Self {
+        // The soil's tangent stiffness is explicit in the step: bounded so that a track's heave on
+        // it, with the track's share m of the vehicle mass, has ω·dt ≤ 1 (K ≤ m/dt² over the
+        // contact area). Only near-rigid soils reach the bound (`Heightfield::set_toe_stiffness`).
+        let mut bed = bed;
+        let sprung_kg = vehicle.mass_kg() / 4.0;
+        bed.set_toe_stiffness(sprung_kg / (config.dt_s.powi(2) * geometry.contact_area()));
         let mut world = PhysicsWorld::default();
         let g = terrain::GRAVITY as f32;
         world.gravity = Vec3::new(

@@ -15,6 +15,14 @@
 //! with A_u = 0); no measured k_u for the calibrated beach sand exists, so the default
 //! [`DEFAULT_UNLOADING_RATIO`] is a stated assumption, not a fit.
 //!
+//! Near-rigid soils: Bekker's p = k·zⁿ with n < 1 has an unbounded tangent n·k·z^(n−1) at
+//! z → 0, which no explicit contact step can follow once a track vibrates by more than its
+//! sinkage (Wong's heavy and lean clays, n = 0.11–0.15, sink micrometres under a track). A bed
+//! may bound the tangent with a linear toe ([`Heightfield::set_toe_stiffness`]): below the
+//! sinkage z_e where the secant k·z_e^(n−1) equals the bound k_t, p = k_t·z, which meets the
+//! Bekker curve at z_e (continuous, and steeper than it nowhere above). Only sinkages below
+//! z_e change; the simulation sets k_t from its step and the track's mass (`sim::world`).
+//!
 //! Zone edges: by default a zone's soil starts sharply at its edge. A bed may instead grade the
 //! pressure–sinkage law across every x edge over a band of width w ([`Heightfield::with_transition`]):
 //! within |x − x_edge| < w/2 the Bekker modulus k = kc/b + kφ is interpolated geometrically
@@ -89,6 +97,8 @@ pub struct Heightfield {
     revision: u64,
     /// Width of the band graded across each zone's x edges, m (0: sharp edges).
     transition_m: f64,
+    /// Bound on the loading branch's tangent stiffness (the linear toe), Pa/m.
+    toe_stiffness_pa_m: f64,
 }
 
 /// Layout of a bed's cell grid.
@@ -130,6 +140,7 @@ impl Heightfield {
             in_pass: Vec::new(),
             revision: 0,
             transition_m: 0.0,
+            toe_stiffness_pa_m: f64::INFINITY,
         }
     }
 
@@ -149,6 +160,26 @@ impl Heightfield {
     pub fn with_zone(mut self, zone: Zone) -> Self {
         self.zones.push(zone);
         self
+    }
+
+    /// Bounds the virgin curve's tangent stiffness by `stiffness_pa_m`, Pa/m, with a linear toe
+    /// at small sinkage (module notes); infinite (the default) keeps Bekker's curve throughout.
+    pub fn set_toe_stiffness(&mut self, stiffness_pa_m: f64) {
+        self.toe_stiffness_pa_m = stiffness_pa_m;
+    }
+
+    /// Pressure of the virgin curve k·zⁿ (with the linear toe) at sinkage `z`, Pa, and its
+    /// tangent dp/dz, Pa/m.
+    fn virgin(&self, k: f64, n: f64, z: f64) -> (f64, f64) {
+        if z <= 0.0 {
+            return (0.0, 0.0);
+        }
+        let kt = self.toe_stiffness_pa_m;
+        if n < 1.0 && kt.is_finite() && z < (k / kt).powf(1.0 / (1.0 - n)) {
+            return (kt * z, kt);
+        }
+        let p = k * z.powf(n);
+        (p, n * p / z)
     }
 
     /// Sets the unloading stiffness ratio k_u/(p_u/z_u) (dimensionless, > 1).
@@ -314,21 +345,16 @@ impl Heightfield {
     /// along the surface normal) below the original surface at (x, y), without changing the bed, Pa.
     pub fn pressure(&self, x: f64, y: f64, width_m: f64, sinkage_m: f64) -> Contact {
         let (k, n) = self.bekker_law(x, y, width_m);
-        let law = |z: f64| k * z.max(0.0).powf(n);
         let zu = self.max_sinkage(x, y);
         if sinkage_m >= zu {
-            let p = law(sinkage_m);
+            let (p, stiffness) = self.virgin(k, n, sinkage_m);
             return Contact {
                 pressure_pa: p,
                 virgin: sinkage_m > zu,
-                stiffness_pa_m: if sinkage_m > 0.0 {
-                    n * p / sinkage_m
-                } else {
-                    0.0
-                },
+                stiffness_pa_m: stiffness,
             };
         }
-        let pu = law(zu);
+        let pu = self.virgin(k, n, zu).0;
         let ku = self.unloading_ratio * pu / zu;
         let p = pu - ku * (zu - sinkage_m);
         Contact {

@@ -33,7 +33,7 @@ fn soils() -> Vec<String> {
         .map(|e| e.unwrap().path())
         .collect();
     files.sort();
-    assert!(files.len() >= 7, "{}", dir.display());
+    assert!(files.len() >= 12, "{}", dir.display());
     all.extend(files.iter().map(|p| p.display().to_string()));
     all
 }
@@ -75,23 +75,34 @@ fn drawbar_pull_is_steady_and_the_models_on_every_soil() {
                 .unwrap()
                 .geometry(cal.grouser_base_m)
                 .unwrap();
-            for ((s, m), cv) in r
+            // Where the motors cannot hold the imposed slip (their torque or power limit, as on
+            // the hard clays: the rig warns), the belts slow through the window and the slip is
+            // not steady: the model's assumption does not hold, and only steadiness is checked.
+            for ((s, i), cv) in r
                 .dp_slip_curve
                 .iter()
-                .zip(&r.model_dp_slip_curve)
+                .zip(&r.measured_slip)
                 .zip(&r.normal_load_cv)
             {
-                let op = terrain::performance::Operating::new(10_000.0, s[0], 0.0).unwrap();
-                let thrust = terrain::performance::evaluate(&soil_model, &geometry, &op).h_n;
-                let allowed = (DP_TOLERANCE * m[1].abs()).max(DP_THRUST_FLOOR * thrust);
-                if (s[1] - m[1]).abs() > allowed || *cv > CV_LIMIT {
+                if *cv > CV_LIMIT {
+                    bad.push(format!("{soil} {vehicle} i {}: cv {cv:.4}", s[0]));
+                }
+                if (i - s[0]).abs() > 0.01 {
+                    assert!(r.warnings.iter().any(|w| w.contains("drivetrain")));
+                    continue;
+                }
+                let op = terrain::performance::Operating::new(10_000.0, *i, 0.0).unwrap();
+                let model = terrain::performance::evaluate(&soil_model, &geometry, &op);
+                let allowed =
+                    (DP_TOLERANCE * model.drawbar_pull_n.abs()).max(DP_THRUST_FLOOR * model.h_n);
+                if (s[1] - model.drawbar_pull_n).abs() > allowed {
                     bad.push(format!(
-                        "{soil} {vehicle} i {}: sim {:.1} N, model {:.1} N, cv {cv:.4}",
-                        s[0], s[1], m[1]
+                        "{soil} {vehicle} i {}: sim {:.1} N, model {:.1} N",
+                        s[0], s[1], model.drawbar_pull_n
                     ));
                 }
             }
-            if !r.warnings.is_empty() || r.drawbar_pull_n.is_none() {
+            if r.warnings.iter().any(|w| w.contains("not a steady result")) {
                 bad.push(format!("{soil} {vehicle}: {:?}", r.warnings));
             }
             bad
@@ -109,10 +120,15 @@ fn gradability_is_steady_and_the_models_on_every_soil() {
                 panic!("not a grade result")
             };
             let cv = r.normal_load_cv.iter().copied().fold(0.0, f64::max);
+            // Where the vehicle climbs the mission's steepest ramp (the hard clays), the figure is
+            // a lower bound: the model must then not give less.
             let ok = r.max_gradability_deg.is_some_and(|sim| {
-                (sim - r.model_max_gradability_deg).abs() <= GRADE_TOLERANCE_DEG
-            }) && cv <= CV_LIMIT
-                && !r.limited_by_ramps;
+                if r.limited_by_ramps {
+                    r.model_max_gradability_deg >= sim
+                } else {
+                    (sim - r.model_max_gradability_deg).abs() <= GRADE_TOLERANCE_DEG
+                }
+            }) && cv <= CV_LIMIT;
             (!ok).then(|| {
                 format!(
                     "{soil} {vehicle}: sim {:?}°, model {:.2}°, worst cv {cv:.4}, warnings {:?}",

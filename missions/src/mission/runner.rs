@@ -122,6 +122,10 @@ fn sweep_slips(d: &DrawbarPullSection) -> Vec<f64> {
     slips
 }
 
+/// Difference between measured and imposed slip beyond which the rig did not impose its slip
+/// (the motors saturated), dimensionless.
+const SLIP_MISMATCH: f64 = 0.01;
+
 /// The warning for a measurement window whose normal loads were not steady.
 fn unsteady(what: &str, cv: f64) -> String {
     format!(
@@ -211,6 +215,13 @@ pub fn drawbar(
         if !steady {
             r.warnings
                 .push(unsteady(&format!("slip {i}"), p.normal_load_cv));
+        }
+        if (p.measured_slip - i).abs() > SLIP_MISMATCH {
+            r.warnings.push(format!(
+                "slip {i}: the drivetrain cannot hold the belts at this slip (torque or power \
+                 limit); the measured slip is {:.4}, and the pull is that slip's",
+                p.measured_slip
+            ));
         }
         if i == d.operating_slip && steady {
             r.drawbar_pull_n = Some(p.drawbar_pull_n);
