@@ -52,8 +52,8 @@ pub struct ContactParams {
     pub heave_damping_ratio: f64,
     /// Speed, m/s, over which motion resistances build up as tanh(v/v₀) (Coulomb regularised,
     /// zero at rest): bulldozing and compaction with the ground speed, rolling with the belt
-    /// speed. 0.02 m/s keeps them within 0.01 % of their full value at the rig's slowest
-    /// carriage (slip 0.9 at 1 m/s: 0.1 m/s).
+    /// speed. 0.03 m/s keeps them within 0.3 % of their full value at the rig's slowest
+    /// carriage (slip 0.9 at 1 m/s: 0.1 m/s); 0.02 m/s let a braked vehicle creep on a slope.
     pub resistance_speed_m_s: f64,
 }
 
@@ -62,7 +62,7 @@ impl Default for ContactParams {
         Self {
             passive_mobilisation_ratio: 0.02,
             heave_damping_ratio: 0.3,
-            resistance_speed_m_s: 0.05,
+            resistance_speed_m_s: 0.03,
         }
     }
 }

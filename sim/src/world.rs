@@ -103,6 +103,31 @@ impl SimError {
     }
 }
 
+/// The bound on the soil's tangent contact stiffness under a track of `geometry` on `vehicle`
+/// at step `dt_s`, s (the linear toe, `Heightfield::set_toe_stiffness`), Pa/m.
+///
+/// The soil force is explicit in the step, so it is bounded such that a track's heave on it,
+/// with the track's share m of the vehicle mass, has ω·dt ≤ 1: K ≤ m/dt² over the contact area.
+/// Near-rigid soils reach it (Wong's heavy clays); a soil whose Bekker tangent at the track's
+/// weight exceeds it sinks more than Bekker's at that step ([`bekker_step_limit`]).
+pub fn contact_stiffness_bound(vehicle: &Vehicle, geometry: &TrackGeometry, dt_s: f64) -> f64 {
+    vehicle.mass_kg() / 4.0 / (dt_s.powi(2) * geometry.contact_area())
+}
+
+/// The largest step, s, at which `soil`'s Bekker secant p/z at the track's weight share stays
+/// within [`contact_stiffness_bound`], so that the static sinkage is Bekker's; at larger steps
+/// it lies on the linear toe (for n < 1; infinite for n ≥ 1, which has no toe).
+pub fn bekker_step_limit(vehicle: &Vehicle, geometry: &TrackGeometry, soil: &terrain::Soil) -> f64 {
+    if soil.n() >= 1.0 {
+        return f64::INFINITY;
+    }
+    let m = vehicle.mass_kg() / 4.0;
+    let w = m * terrain::GRAVITY;
+    let z = resistance::track_sinkage(soil, geometry, w);
+    let secant = terrain::track::ground_pressure(geometry, w) / z;
+    (m / (geometry.contact_area() * secant)).sqrt()
+}
+
 /// Speed above which the state is taken as runaway, m/s (the vehicle tops out near 2 m/s).
 const RUNAWAY_SPEED_M_S: f32 = 50.0;
 /// Speed of a track in soil contact along the surface normal under it, beyond the free-fall
@@ -202,12 +227,8 @@ impl Sim {
         position: [f64; 2],
         config: SimConfig,
     ) -> Self {
-        // The soil's tangent stiffness is explicit in the step: bounded so that a track's heave on
-        // it, with the track's share m of the vehicle mass, has ω·dt ≤ 1 (K ≤ m/dt² over the
-        // contact area). Only near-rigid soils reach the bound (`Heightfield::set_toe_stiffness`).
         let mut bed = bed;
-        let sprung_kg = vehicle.mass_kg() / 4.0;
-        bed.set_toe_stiffness(sprung_kg / (config.dt_s.powi(2) * geometry.contact_area()));
+        bed.set_toe_stiffness(contact_stiffness_bound(vehicle, &geometry, config.dt_s));
         let mut world = PhysicsWorld::default();
         let g = terrain::GRAVITY as f32;
         world.gravity = Vec3::new(
@@ -713,17 +734,19 @@ fn press_footprint(
     depth: f32,
     up: Vec3,
 ) {
-    let cell = bed.grid().cell_m;
-    let spacing = 0.5 * cell[0].min(cell[1]);
     let length = geometry.length_m;
-    let points = (length / spacing).ceil() as usize + 1;
+    let front = pose.transform_point(Vec3::new((0.5 * length) as f32, 0.0, -depth));
+    let rear = pose.transform_point(Vec3::new((-0.5 * length) as f32, 0.0, -depth));
+    // Points along the ground run no more than one cell apart in x and in y, so no cell under
+    // the belt's centre line is skipped (each mark covers the rows across the belt's width).
+    let cell = bed.grid().cell_m;
+    let d = (rear - front).as_dvec3();
+    let points = (d.x.abs() / cell[0]).max(d.y.abs() / cell[1]).ceil() as usize + 1;
     for k in 0..points {
-        let x = 0.5 * length - length * k as f64 / (points - 1) as f64;
-        let p = pose.transform_point(Vec3::new(x as f32, 0.0, -depth));
-        let (px, py) = (f64::from(p.x), f64::from(p.y));
-        let z = (bed.surface(px, py).0 - f64::from(p.z)) * f64::from(up.z);
+        let p = front.as_dvec3() + d * (k as f64 / (points - 1) as f64);
+        let z = (bed.surface(p.x, p.y).0 - p.z) * f64::from(up.z);
         if z > 0.0 {
-            bed.press(px, py, geometry.width_m, z);
+            bed.press(p.x, p.y, geometry.width_m, z);
         }
     }
 }

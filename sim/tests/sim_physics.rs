@@ -129,7 +129,16 @@ fn held_tracks_hold_below_gradability_and_slide_above_the_friction_limit() {
 
 #[test]
 fn second_pass_over_the_ruts_sinks_less() {
-    let s = setup("post");
+    for soil in ["beach-sand", "dry-sand", "sandy-loam", "clay", "swash-sand"] {
+        second_pass_on(soil);
+    }
+}
+
+/// Drives the post vehicle twice over the same bed of `soil`: the second pass, on the ruts,
+/// runs steadily and sinks less below the rut floor than the first did below the surface.
+fn second_pass_on(soil: &str) {
+    let mut s = setup("post");
+    s.soil = Soil::preset(soil).unwrap();
     let drive = |sim: &mut Sim| {
         sim.command([TrackCommand::Speed(1.0); 4]);
         let samples = run(sim, 3.0);
@@ -141,13 +150,16 @@ fn second_pass_over_the_ruts_sinks_less() {
     let bed = first.into_bed();
     // The rut floor the second pass meets at the front-left track's path (x = 2.8 m, y = 0.85 m).
     let rut_floor = -bed.rut_surface(2.8, 0.85);
-    assert!(rut_floor > 0.5 * first_sinkage, "no rut left: {rut_floor}");
+    assert!(
+        rut_floor > 0.5 * first_sinkage,
+        "{soil}: no rut left: {rut_floor}"
+    );
     let mut second = Sim::new(&s.vehicle, s.geometry, bed, 0.0, [0.0, 0.0], s.config);
     second.settle(0.5, 0.25).unwrap();
     let second_sinkage = drive(&mut second) - rut_floor;
     assert!(
         second_sinkage < 0.5 * first_sinkage,
-        "second pass {:.4} mm vs first {:.4} mm",
+        "{soil}: second pass {:.4} mm vs first {:.4} mm",
         second_sinkage * 1e3,
         first_sinkage * 1e3
     );
@@ -178,10 +190,14 @@ fn skid_steer_turns_in_place() {
 }
 
 #[test]
-fn a_too_large_step_is_caught_as_divergence() {
+fn a_blow_up_is_caught_as_divergence() {
     let mut s = setup("post");
-    // 15 ms is past the stable step of the stiff calibrated sand (10 ms runs, 12 ms chatters).
-    s.config.dt_s = 0.015;
+    // Track modules with 1/500 of their rotational inertia: the soil contact's stiffness is bounded
+    // for the track's 1 t share of the vehicle in heave (`sim::world`), so the explicit pitch
+    // step of these is unstable (ω·dt ≈ 25).
+    for t in &mut s.vehicle.tracks {
+        t.inertial.inertia_kg_m2 = t.inertial.inertia_kg_m2.map(|i| i / 500.0);
+    }
     let err =
         sim::experiment::drawbar_point(&s, 0.2, 1.0, 2.0, 1.0, &mut sim::Discard).unwrap_err();
     println!("{err}");

@@ -174,11 +174,12 @@ impl Heightfield {
         if z <= 0.0 {
             return (0.0, 0.0);
         }
+        let p = k * z.powf(n);
+        // Below z_e the secant p/z exceeds the bound (for n < 1 it falls with z).
         let kt = self.toe_stiffness_pa_m;
-        if n < 1.0 && kt.is_finite() && z < (k / kt).powf(1.0 / (1.0 - n)) {
+        if n < 1.0 && p > kt * z {
             return (kt * z, kt);
         }
-        let p = k * z.powf(n);
         (p, n * p / z)
     }
 
@@ -324,10 +325,11 @@ impl Heightfield {
     }
 
     fn index(&self, x: f64, y: f64) -> Option<usize> {
-        let i = ((x - self.origin[0]) / self.cell_m[0]).floor();
-        let j = ((y - self.origin[1]) / self.cell_m[1]).floor();
-        let inside = i >= 0.0 && j >= 0.0 && (i as usize) < self.nx && (j as usize) < self.ny;
-        inside.then(|| j as usize * self.nx + i as usize)
+        let u = (x - self.origin[0]) / self.cell_m[0];
+        let v = (y - self.origin[1]) / self.cell_m[1];
+        let inside = u >= 0.0 && v >= 0.0 && u < self.nx as f64 && v < self.ny as f64;
+        // Truncation is the floor for u, v ≥ 0 (and, unlike `floor`, no libm call).
+        inside.then(|| v as usize * self.nx + u as usize)
     }
 
     /// Largest sinkage reached at (x, y) so far, m (0 outside the grid or on untouched soil).
@@ -367,29 +369,25 @@ impl Heightfield {
     /// Records that a plate of width `width_m` centred at (x, y) reached `sinkage_m` in the pass
     /// under way: every cell across the plate keeps the largest such sinkage until the pass ends.
     pub fn press(&mut self, x: f64, y: f64, width_m: f64, sinkage_m: f64) {
-        let i = ((x - self.origin[0]) / self.cell_m[0]).floor();
-        if i < 0.0 || i as usize >= self.nx {
+        let u = (x - self.origin[0]) / self.cell_m[0];
+        if !(u >= 0.0 && u < self.nx as f64) {
             return;
         }
+        let i = u as usize;
         // Rows whose centres lie under the plate (at least the one under its centre line).
         let row = |yy: f64| (yy - self.origin[1]) / self.cell_m[1] - 0.5;
         let half = 0.5 * width_m;
-        let (lo, hi) = (row(y - half).ceil().max(0.0), row(y + half).floor());
-        let centre = row(y).round();
-        let (lo, hi) = (
-            lo.min(centre).max(0.0),
-            hi.max(centre).min(self.ny as f64 - 1.0),
-        );
-        let mut j = lo;
-        while j <= hi {
-            let k = j as usize * self.nx + i as usize;
+        let centre = round_i(row(y));
+        let lo = ceil_i(row(y - half)).max(0).min(centre).max(0);
+        let hi = floor_i(row(y + half)).max(centre).min(self.ny as i64 - 1);
+        for j in lo..=hi {
+            let k = j as usize * self.nx + i;
             let c = &mut self.cells[k];
             if c.touched == 0 {
                 self.in_pass.push(k);
             }
             c.pending_m = c.pending_m.max(sinkage_m);
             c.touched = self.step;
-            j += 1.0;
         }
     }
 
@@ -415,6 +413,25 @@ impl Heightfield {
     }
 }
 
+/// ⌊v⌋ without a libm call (the hot path marks cells every step), for |v| < 2⁶³.
+fn floor_i(v: f64) -> i64 {
+    let t = v as i64;
+    t - i64::from(t as f64 > v)
+}
+
+/// ⌈v⌉, as [`floor_i`].
+fn ceil_i(v: f64) -> i64 {
+    let t = v as i64;
+    t + i64::from((t as f64) < v)
+}
+
+/// v rounded half away from zero (as `f64::round`), as [`floor_i`].
+fn round_i(v: f64) -> i64 {
+    let a = floor_i(v.abs());
+    let r = a + i64::from(v.abs() - a as f64 >= 0.5);
+    if v < 0.0 { -r } else { r }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -428,6 +445,17 @@ mod tests {
             0.0,
             Soil::preset("dry-sand").unwrap(),
         )
+    }
+
+    #[test]
+    fn integer_rounding_matches_f64() {
+        for v in [
+            -2.5, -1.5, -1.0, -0.7, -0.5, -0.2, 0.0, 0.2, 0.5, 0.7, 1.0, 1.5, 2.5, 3.49,
+        ] {
+            assert_eq!(floor_i(v) as f64, v.floor(), "{v}");
+            assert_eq!(ceil_i(v) as f64, v.ceil(), "{v}");
+            assert_eq!(round_i(v) as f64, v.round(), "{v}");
+        }
     }
 
     #[test]

@@ -1,6 +1,7 @@
-//! The drawbar-pull rig and the grade climb, pre and post, at the shipped missions' step on
-//! every soil preset and on further terrains of Wong's Table 2.3 (`assets/soils/wong/`): no
-//! divergence, steady windows, and the analytic model's drawbar pull and gradability.
+//! The drawbar-pull rig (slips 0 to 0.9) and the grade climb, pre and post, at the shipped
+//! missions' step on every soil preset and on further terrains of Wong's Table 2.3
+//! (`assets/soils/wong/`): no divergence, steady windows, and the analytic model's drawbar pull
+//! and gradability.
 
 use std::path::PathBuf;
 
@@ -38,9 +39,15 @@ fn soils() -> Vec<String> {
     all
 }
 
+/// Slips of the rig: the shipped mission's 0.05–0.7 and the ends of the range, 0 and 0.9.
+const SLIPS: [f64; 10] = [0.0, 0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.9];
+
 fn outcome(name: &str, soil: &str, vehicle: &str) -> Results {
     let mut m = MissionFile::load(&assets_dir().join(name)).unwrap();
     m.soil = Some(soil.to_string());
+    if let Some(d) = m.drawbar_pull.as_mut() {
+        d.slips = SLIPS.to_vec();
+    }
     let cal = Calibration::builtin().unwrap();
     let v = missions::mission::vehicle(vehicle).unwrap();
     let out = runner::run(&m, v, &cal, &ProgressBar::hidden()).unwrap();
@@ -89,6 +96,12 @@ fn drawbar_pull_is_steady_and_the_models_on_every_soil() {
                 }
                 if (i - s[0]).abs() > 0.01 {
                     assert!(r.warnings.iter().any(|w| w.contains("drivetrain")));
+                    continue;
+                }
+                // At zero slip the model counts the grouser and flank thrust (F2 + F3) in full;
+                // the sim mobilises it with the shear displacement, so there is none without
+                // slip: the model's assumption does not hold, and only steadiness is checked.
+                if s[0] == 0.0 {
                     continue;
                 }
                 let op = terrain::performance::Operating::new(10_000.0, *i, 0.0).unwrap();

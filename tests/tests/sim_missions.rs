@@ -145,15 +145,33 @@ fn same_mission_twice_gives_identical_results_json() {
 #[test]
 fn a_diverging_run_stops_with_a_clear_error_and_keeps_partial_results() {
     let dir = tempfile::tempdir().unwrap();
+    // Every soil and step the mission files accept is stable for the shipped vehicles. A real
+    // blow-up: the post vehicle with track modules of 1/500 of their pitch inertia, far too
+    // light in rotation for the soil contact the step allows (`sim::world`).
+    let vehicles = vehicle_models::urdf::assets_dir();
+    let urdf = std::fs::read_to_string(vehicles.join("post.urdf"))
+        .unwrap()
+        .replace(
+            r#"ixx="7.936667" ixy="0" ixz="0" iyy="49.713333" iyz="0" izz="49.483333""#,
+            r#"ixx="0.015873" ixy="0" ixz="0" iyy="0.099427" iyz="0" izz="0.098967""#,
+        );
+    std::fs::write(dir.path().join("light.urdf"), urdf).unwrap();
+    std::fs::copy(
+        vehicles.join("post.tracks.toml"),
+        dir.path().join("post.tracks.toml"),
+    )
+    .unwrap();
     let text =
-        std::fs::read_to_string(missions::mission::spec::assets_dir().join("grade-climb.toml"))
-            .unwrap();
+        std::fs::read_to_string(missions::mission::spec::assets_dir().join("drawbar-pull.toml"))
+            .unwrap()
+            .replace(
+                r#"vehicle = "post""#,
+                &format!(
+                    "vehicle = {:?}",
+                    dir.path().join("light.urdf").display().to_string()
+                ),
+            );
     let file = dir.path().join("unstable.toml");
-    // Every step the mission files accept is stable on the shipped soils; the near-rigid heavy
-    // clay (a known limit, `assets/soils/wong-stiff/`) still chatters at the shipped step.
-    let stiff =
-        missions::mission::spec::assets_dir().join("../soils/wong-stiff/heavy-clay-40.toml");
-    let text = format!("soil = {:?}\n{text}", stiff.display().to_string());
     std::fs::write(&file, text).unwrap();
     let out = dir.path().join("out");
     let err = cli(&[
@@ -174,10 +192,10 @@ fn a_diverging_run_stops_with_a_clear_error_and_keeps_partial_results() {
     let json: serde_json::Value =
         serde_json::from_slice(&std::fs::read(out.join("results.json")).unwrap()).unwrap();
     assert!(json["error"].as_str().unwrap().contains("diverged"));
-    // The time series is written (this soil diverges within the first ramp's settling, before
-    // the first recorded sample, so it holds only its header).
+    // The time series is written (this vehicle diverges while it settles, before the first
+    // recorded sample, so it holds only its header).
     let csv = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
-    assert!(csv.starts_with("slope_deg,time_s"), "{csv}");
+    assert!(csv.starts_with("slip,time_s"), "{csv}");
 }
 
 #[test]

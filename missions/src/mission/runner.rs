@@ -126,6 +126,21 @@ fn sweep_slips(d: &DrawbarPullSection) -> Vec<f64> {
 /// (the motors saturated), dimensionless.
 const SLIP_MISMATCH: f64 = 0.01;
 
+/// The warning for a soil too stiff for the step: its contact stiffness is bounded
+/// (`sim::world::contact_stiffness_bound`), so the track sinks more than Bekker's.
+fn toe_warning(setup: &Setup) -> Option<String> {
+    let dt = setup.config.dt_s;
+    let limit = sim::world::bekker_step_limit(&setup.vehicle, &setup.geometry, &setup.soil);
+    (dt > limit).then(|| {
+        format!(
+            "{} is too stiff for dt_s = {dt} s: its contact stiffness is bounded for a stable \
+             step, so the track sinks more than Bekker's (bulldozing and compaction follow); \
+             dt_s ≤ {limit:.2e} s keeps Bekker's sinkage",
+            setup.soil.name()
+        )
+    })
+}
+
 /// The warning for a measurement window whose normal loads were not steady.
 fn unsteady(what: &str, cv: f64) -> String {
     format!(
@@ -162,6 +177,7 @@ pub fn drawbar(
         warnings: Vec::new(),
         dem_patch: Vec::new(),
     };
+    r.warnings.extend(toe_warning(setup));
     let mut traces = Vec::new();
     let mut error = None;
     for &i in &slips {
@@ -265,6 +281,7 @@ pub fn grade(
         warnings: Vec::new(),
         limited_by_ramps: false,
     };
+    r.warnings.extend(toe_warning(setup));
     let mut traces = Vec::new();
     let bisections = ((g
         .slopes_deg
@@ -338,7 +355,8 @@ pub fn grade(
     let error = match search {
         // A gradability bracketed by unsteady climbs is not a steady result.
         Ok(v) => {
-            r.max_gradability_deg = v.filter(|_| r.warnings.is_empty());
+            let steady = r.normal_load_cv.iter().all(|&cv| cv <= STEADY_CV_LIMIT);
+            r.max_gradability_deg = v.filter(|_| steady);
             None
         }
         Err(e) => Some(e),
