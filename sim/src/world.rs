@@ -30,11 +30,10 @@ use crate::water::{BoxHull, Propulsor, Water};
 ///
 /// The defaults are chosen for speed at a stated accuracy (measured on the drawbar-pull rig,
 /// pre and post, i = 0.05–0.5, against dt = 1 ms, 4 iterations, 20 stations):
-/// - dt = 4 ms: the soil contact is stiff (Bekker tangent n·W/z ≈ 10–20 MN/m per track at
-///   sub-millimetre sinkage) and the soil forces are explicit. 5 ms still gives the steady
-///   figures but the post vehicle's start on a ramp chatters; 6 ms and more diverge (caught
-///   by the runaway and chatter checks). Cost at 5 ms: steady drawbar pull +0.1 % (pre) to
-///   +0.4 % (post) high, sinkage +0.6 % (post); 4 ms is between that and 1 ms.
+/// - dt = 4 ms: the soil forces are explicit and the contact's tangent stiffness is bounded
+///   for the step ([`contact_stiffness_bound`], ω·dt ≤ 1), so every soil runs stably; against
+///   1 ms the steady drawbar pull moves by at most 0.1 % on every preset. The calibrated sand
+///   keeps Bekker's sinkage up to 6.9 ms (post, [`bekker_step_limit`]) and runs up to 10 ms.
 /// - 2 solver iterations: the joints only carry the hull on its four pivots; more iterations
 ///   change nothing measurable in steady state.
 /// - 10 stations per track: each station's mobilisation is the exact mean over a linear
@@ -108,8 +107,8 @@ impl SimError {
 ///
 /// The soil force is explicit in the step, so it is bounded such that a track's heave on it,
 /// with the track's share m of the vehicle mass, has ω·dt ≤ 1: K ≤ m/dt² over the contact area.
-/// Near-rigid soils reach it (Wong's heavy clays); a soil whose Bekker tangent at the track's
-/// weight exceeds it sinks more than Bekker's at that step ([`bekker_step_limit`]).
+/// Near-rigid soils reach it (Wong's heavy clays); a soil whose Bekker secant p/z at the
+/// track's weight exceeds it sinks more than Bekker's at that step ([`bekker_step_limit`]).
 pub fn contact_stiffness_bound(vehicle: &Vehicle, geometry: &TrackGeometry, dt_s: f64) -> f64 {
     vehicle.mass_kg() / 4.0 / (dt_s.powi(2) * geometry.contact_area())
 }
