@@ -86,7 +86,8 @@ fn simulated_gradability_within_one_degree_of_the_model() {
 #[test]
 fn table6_from_the_simulation_reproduces_the_model_and_the_paper_deltas() {
     let cal = Calibration::builtin().unwrap();
-    let sim = table6::simulated(&cal, &Default::default()).unwrap();
+    let (sim, warnings) = table6::simulated(&cal, &Default::default()).unwrap();
+    assert!(warnings.is_empty(), "{warnings:?}");
     let model = missions::table6::model(&cal).unwrap();
     let pairs = [
         (sim.drawbar_pull_n.pre, model.drawbar_pull_n.pre),

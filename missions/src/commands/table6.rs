@@ -27,15 +27,19 @@ struct Table6Report {
     model: Table6,
     /// From the simulated drawbar-pull and grade-climb missions.
     sim: Table6,
+    /// What the simulated runs warn of: their `sim` figures are then not the model's case.
+    warnings: Vec<String>,
 }
 
 /// Runs `uatv table6`.
 pub fn run(args: &Table6Args) -> Result<(), CliError> {
     let cal = args.soil.resolve()?;
+    let (sim, warnings) = crate::mission::table6::simulated(&cal, &args.record)?;
     let report = Table6Report {
         paper: Targets::builtin()?.paper,
         model: table6::model(&cal)?,
-        sim: crate::mission::table6::simulated(&cal, &args.record)?,
+        sim,
+        warnings,
     };
     if args.json {
         return print_json(&report);
@@ -48,6 +52,9 @@ pub fn run(args: &Table6Args) -> Result<(), CliError> {
     );
     compare(("paper", &report.paper), ("model", &report.model), true);
     compare(("model", &report.model), ("sim", &report.sim), false);
+    for w in &report.warnings {
+        println!("  warning: {w}");
+    }
     Ok(())
 }
 

@@ -37,6 +37,12 @@ enum Metric {
     Grade(f64),
 }
 
+/// A run's figure and what its results warn of (labelled with the run).
+struct Run {
+    metric: Metric,
+    warnings: Vec<String>,
+}
+
 /// One mission run, recorded as `record` asks under the run name `run` (`FILE.<run>.rrd`).
 fn one(
     mission: &MissionFile,
@@ -44,7 +50,7 @@ fn one(
     cal: &Calibration,
     record: &RecordArgs,
     run: &str,
-) -> Result<Metric, CliError> {
+) -> Result<Run, CliError> {
     let name = vehicle.name.clone();
     let mut sink = record.open(Some(run), &vehicle, &format!("{} {run}", mission.name))?;
     let outcome = runner::run_observed(mission, vehicle, cal, &ProgressBar::hidden(), &mut sink);
@@ -53,11 +59,16 @@ fn one(
     if let Some(e) = outcome.error {
         return Err(CliError::Usage(format!("{} on {name}: {e}", mission.name)));
     }
-    let warnings = match &outcome.results {
-        Results::DrawbarPull(r) => r.warnings.join("; "),
-        Results::GradeClimb(r) => r.warnings.join("; "),
-        Results::BeachTow(_) => String::new(),
+    let mut warnings = match &outcome.results {
+        Results::DrawbarPull(r) => r.warnings.clone(),
+        Results::GradeClimb(r) => r.warnings.clone(),
+        Results::BeachTow(_) => Vec::new(),
     };
+    if let Results::GradeClimb(r) = &outcome.results
+        && r.limited_by_ramps
+    {
+        warnings.push("the steepest ramp was climbed: the gradability is a lower bound".into());
+    }
     let missing = || {
         CliError::Usage(format!(
             "{} on {name} gave no figure{}",
@@ -65,18 +76,25 @@ fn one(
             if warnings.is_empty() {
                 String::new()
             } else {
-                format!(": {warnings}")
+                format!(": {}", warnings.join("; "))
             }
         ))
     };
-    match outcome.results {
-        Results::DrawbarPull(r) => Ok(Metric::Drawbar(
+    let metric = match outcome.results {
+        Results::DrawbarPull(r) => Metric::Drawbar(
             r.drawbar_pull_n.ok_or_else(missing)?,
             r.ground_pressure_pa.ok_or_else(missing)?,
-        )),
-        Results::GradeClimb(r) => Ok(Metric::Grade(r.max_gradability_deg.ok_or_else(missing)?)),
-        Results::BeachTow(_) => Err(missing()),
-    }
+        ),
+        Results::GradeClimb(r) => Metric::Grade(r.max_gradability_deg.ok_or_else(missing)?),
+        Results::BeachTow(_) => return Err(missing()),
+    };
+    Ok(Run {
+        metric,
+        warnings: warnings
+            .into_iter()
+            .map(|w| format!("{run} on {name}: {w}"))
+            .collect(),
+    })
 }
 
 /// The shipped missions set to the calibration's operating slip, the rig at that slip only.
@@ -117,7 +135,7 @@ pub fn verify_design(
         .into_par_iter()
         .map(|(mission, v)| {
             let run = format!("{label}-{}", mission.name);
-            one(mission, v, cal, record, &run)
+            one(mission, v, cal, record, &run).map(|r| r.metric)
         })
         .collect::<Result<_, _>>()?;
     match (&m[0], &m[1]) {
@@ -126,9 +144,13 @@ pub fn verify_design(
     }
 }
 
-/// Table 6 from the simulation, at the calibration's soil, grouser base and operating slip;
-/// `record` records each run as `FILE.<vehicle>-<mission>.rrd`.
-pub fn simulated(cal: &Calibration, record: &RecordArgs) -> Result<Table6, CliError> {
+/// Table 6 from the simulation, at the calibration's soil, grouser base and operating slip,
+/// with what the runs warn of (a drivetrain-limited rig, a ramp-limited climb, a soil too stiff
+/// for the step); `record` records each run as `FILE.<vehicle>-<mission>.rrd`.
+pub fn simulated(
+    cal: &Calibration,
+    record: &RecordArgs,
+) -> Result<(Table6, Vec<String>), CliError> {
     let (dp, grade) = missions_at(cal)?;
     let jobs = [
         (&dp, "pre"),
@@ -137,13 +159,15 @@ pub fn simulated(cal: &Calibration, record: &RecordArgs) -> Result<Table6, CliEr
         (&grade, "pre"),
         (&grade, "post"),
     ];
-    let m: Vec<Metric> = jobs
+    let runs: Vec<Run> = jobs
         .par_iter()
         .map(|(mission, v)| {
             let run = format!("{v}-{}", mission.name);
             one(mission, super::vehicle(v)?, cal, record, &run)
         })
         .collect::<Result<_, _>>()?;
+    let warnings = runs.iter().flat_map(|r| r.warnings.clone()).collect();
+    let m: Vec<Metric> = runs.into_iter().map(|r| r.metric).collect();
     let dp = |k: usize| match m[k] {
         Metric::Drawbar(d, p) => (d, p),
         Metric::Grade(_) => unreachable!("jobs 0–2 are drawbar runs"),
@@ -152,19 +176,22 @@ pub fn simulated(cal: &Calibration, record: &RecordArgs) -> Result<Table6, CliEr
         Metric::Grade(g) => g,
         Metric::Drawbar(..) => unreachable!("jobs 3–4 are grade runs"),
     };
-    Ok(Table6 {
-        ground_pressure_pa: PrePost {
-            pre: dp(0).1,
-            post: dp(2).1,
+    Ok((
+        Table6 {
+            ground_pressure_pa: PrePost {
+                pre: dp(0).1,
+                post: dp(2).1,
+            },
+            drawbar_pull_n: PreMidPost {
+                pre: dp(0).0,
+                mid: dp(1).0,
+                post: dp(2).0,
+            },
+            max_gradability_deg: PrePost {
+                pre: gr(3),
+                post: gr(4),
+            },
         },
-        drawbar_pull_n: PreMidPost {
-            pre: dp(0).0,
-            mid: dp(1).0,
-            post: dp(2).0,
-        },
-        max_gradability_deg: PrePost {
-            pre: gr(3),
-            post: gr(4),
-        },
-    })
+        warnings,
+    ))
 }
