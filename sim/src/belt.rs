@@ -45,8 +45,8 @@ pub struct ContactParams {
     pub passive_mobilisation_ratio: f64,
     /// Damping ratio ζ of each track's heave on the soil (dimensionless): the soil's
     /// Kelvin–Voigt damping is c = 2ζ·√(K·m) with K the track's tangent normal stiffness this
-    /// step and m its share of the vehicle mass, spread over the stations in proportion to
-    /// their stiffness. It only damps bounce and is zero in static equilibrium. Assumed: sand
+    /// step and m its share of the vehicle mass, shared over the stations by their load (a
+    /// station just touching n < 1 soil has an unbounded tangent but carries almost nothing). It only damps bounce and is zero in static equilibrium. Assumed: sand
     /// dissipates most of a load cycle's work plastically; ζ = 0.3 takes the heave ringing set
     /// off by a start down to 1 % within 0.5 s on the softest preset (ω ≈ 19 rad/s).
     pub heave_damping_ratio: f64,

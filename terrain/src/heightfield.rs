@@ -378,7 +378,7 @@ impl Heightfield {
         let row = |yy: f64| (yy - self.origin[1]) / self.cell_m[1] - 0.5;
         let half = 0.5 * width_m;
         let centre = round_i(row(y));
-        let lo = ceil_i(row(y - half)).max(0).min(centre).max(0);
+        let lo = ceil_i(row(y - half)).min(centre).max(0);
         let hi = floor_i(row(y + half)).max(centre).min(self.ny as i64 - 1);
         for j in lo..=hi {
             let k = j as usize * self.nx + i;
