@@ -1,12 +1,20 @@
 use clap::Parser;
+use missions::error::exit;
 
 fn main() -> std::process::ExitCode {
     let cli = missions::commands::Cli::parse();
     match missions::commands::run(cli) {
-        Ok(()) => std::process::ExitCode::SUCCESS,
+        // A command that stops early on Ctrl-C keeps what it has done and says so.
+        Ok(()) if recording::interrupt::requested() => {
+            eprintln!("interrupted: what is written covers the part that ran");
+            std::process::ExitCode::from(exit::INTERRUPTED)
+        }
+        Ok(()) => std::process::ExitCode::from(exit::SUCCESS),
         Err(e) => {
-            eprintln!("error: {e}");
-            std::process::ExitCode::FAILURE
+            if !matches!(e, missions::CliError::BrokenPipe) {
+                eprintln!("error: {e}");
+            }
+            std::process::ExitCode::from(e.exit_status())
         }
     }
 }

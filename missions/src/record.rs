@@ -107,7 +107,7 @@ pub fn print_written(
     files: Result<Vec<PathBuf>, recording::RecordingError>,
 ) -> Result<(), CliError> {
     for f in files.map_err(|e| CliError::Recording(e.to_string()))? {
-        println!("wrote recording {}", f.display());
+        crate::say!("wrote recording {}", f.display());
     }
     Ok(())
 }

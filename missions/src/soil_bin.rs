@@ -210,7 +210,7 @@ pub fn run(args: &SoilBinArgs) -> Result<(), CliError> {
     if args.json {
         return print_json(&report);
     }
-    println!(
+    crate::say!(
         "DEM soil bin ({} mode): {} particles of {:.1} mm, bulk density {:.0} kg/m³, Δt = {:.2e} s",
         report.mode,
         report.particles,
@@ -218,9 +218,9 @@ pub fn run(args: &SoilBinArgs) -> Result<(), CliError> {
         report.bulk_density_kg_m3,
         report.time_step_s
     );
-    println!("  h/mm  l/mm   n  α/°   W/N   DEM/N  (σ/N)  model/N");
+    crate::say!("  h/mm  l/mm   n  α/°   W/N   DEM/N  (σ/N)  model/N");
     for r in &report.rows {
-        println!(
+        crate::say!(
             "  {:4.0} {:5.0} {:3} {:4.0} {:6.0} {:7.1} ({:5.1}) {:7.1}",
             r.grouser_height_mm,
             r.grouser_spacing_mm,

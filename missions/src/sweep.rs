@@ -32,7 +32,24 @@ pub enum Axis {
     },
 }
 
+/// Most cases a plan may hold: its rows (about 200 B each) stay well inside memory, and a
+/// vehicle-mode plan at about a second a case is already days of work.
+pub const MAX_CASES: usize = 1_000_000;
+
 impl Axis {
+    /// Number of values, without building them.
+    pub fn len(&self) -> usize {
+        match self {
+            Axis::Values(v) => v.len(),
+            Axis::Range { steps, .. } => *steps,
+        }
+    }
+
+    /// Whether the axis has no value.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
     /// The axis values.
     pub fn values(&self) -> Vec<f64> {
         match *self {
@@ -182,7 +199,14 @@ pub struct SweepOutput {
     pub total_cases: usize,
     /// The rows, by increasing index.
     pub rows: Vec<Row>,
+    /// Whether the sweep was interrupted (Ctrl-C): the rows after the interrupt carry
+    /// [`INTERRUPTED`] as their error.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub interrupted: bool,
 }
+
+/// The error of a case left unevaluated by an interrupt.
+pub const INTERRUPTED: &str = "not evaluated: the sweep was interrupted";
 
 fn input_error(path: &Path, message: String) -> CliError {
     CliError::Input {
@@ -200,27 +224,59 @@ impl Plan {
         Ok(plan)
     }
 
-    fn axes(&self) -> [Vec<f64>; 8] {
+    fn axis_specs(&self) -> [&Axis; 8] {
         let g = &self.grid;
         [
-            g.track_width_mm.values(),
-            g.track_length_mm.values(),
-            g.grouser_height_mm.values(),
-            g.grouser_spacing_mm.values(),
-            g.v_angle_deg.values(),
-            g.grouser_base_mm.values(),
-            g.load_n.values(),
-            g.slip.values(),
+            &g.track_width_mm,
+            &g.track_length_mm,
+            &g.grouser_height_mm,
+            &g.grouser_spacing_mm,
+            &g.v_angle_deg,
+            &g.grouser_base_mm,
+            &g.load_n,
+            &g.slip,
         ]
     }
 
-    /// Checks axes are non-empty and finite, soils resolve and the plot names real axes.
+    fn axes(&self) -> [Vec<f64>; 8] {
+        self.axis_specs().map(Axis::values)
+    }
+
+    /// Number of cases, `None` when it overflows.
+    fn case_count(&self) -> Option<usize> {
+        self.axis_specs()
+            .iter()
+            .try_fold(self.soils.len(), |n, a| n.checked_mul(a.len()))
+    }
+
+    /// Checks the plan's size (before building any axis), axes non-empty and finite, soils
+    /// resolve and the plot names real axes.
     pub fn validate(&self, path: &Path) -> Result<(), CliError> {
         if self.soils.is_empty() {
             return Err(input_error(
                 path,
                 "field `soils`: list at least one soil".into(),
             ));
+        }
+        match self.case_count() {
+            Some(n) if n <= MAX_CASES => {}
+            n => {
+                let sizes: Vec<String> = AXES
+                    .iter()
+                    .zip(self.axis_specs())
+                    .map(|(name, a)| format!("{name} {}", a.len()))
+                    .collect();
+                return Err(input_error(
+                    path,
+                    format!(
+                        "field `grid`: {} cases ({} soils × {}): allowed at most {MAX_CASES}; \
+                         split the plan",
+                        n.map_or("more than 2^64".to_string(), |n| n.to_string()),
+                        self.soils.len(),
+                        sizes.join(" × ")
+                    ),
+                ));
+            }
         }
         for s in &self.soils {
             Soil::resolve(s).map_err(|e| input_error(path, format!("field `soils`: {e}")))?;
@@ -258,9 +314,9 @@ impl Plan {
         Ok(())
     }
 
-    /// Number of cases.
+    /// Number of cases (saturating; [`Self::validate`] bounds it by [`MAX_CASES`]).
     pub fn total_cases(&self) -> usize {
-        self.soils.len() * self.axes().iter().map(Vec::len).product::<usize>()
+        self.case_count().unwrap_or(usize::MAX)
     }
 
     /// Soil index and axis values of case `index`.
@@ -342,12 +398,17 @@ pub fn run(
         .collect::<Result<Vec<_>, _>>()?;
     let total = plan.total_cases();
     let indices: Vec<usize> = (shard.k - 1..total).step_by(shard.n).collect();
-    let rows = indices
+    recording::interrupt::install();
+    let rows: Vec<Row> = indices
         .into_par_iter()
         .map(|index| {
             let (s, inputs) = plan.case(index);
             let soil = &soils[s];
-            let result = evaluate(plan.mode, soil, &inputs, index, record);
+            let result = if recording::interrupt::requested() {
+                Err(CliError::Incomplete(INTERRUPTED.into()))
+            } else {
+                evaluate(plan.mode, soil, &inputs, index, record)
+            };
             let ok = result.as_ref().ok();
             let row = Row {
                 index,
@@ -368,6 +429,7 @@ pub fn run(
         shard,
         total_cases: total,
         rows,
+        interrupted: recording::interrupt::requested(),
     })
 }
 
@@ -377,8 +439,23 @@ pub fn merge(parts: Vec<(std::path::PathBuf, SweepOutput)>) -> Result<SweepOutpu
         .first()
         .ok_or_else(|| CliError::Usage("sweep merge: give at least one shard file".into()))?;
     let n = first.shard.n;
+    if !(1..=first.total_cases.clamp(1, MAX_CASES)).contains(&n) {
+        return Err(input_error(
+            first_path,
+            format!(
+                "field `shard.n` = {n}: allowed 1 ..= {} (the plan's case count)",
+                first.total_cases.clamp(1, MAX_CASES)
+            ),
+        ));
+    }
     let mut seen = vec![false; n];
     for (path, p) in &parts {
+        if !(1..=n).contains(&p.shard.k) {
+            return Err(input_error(
+                path,
+                format!("field `shard.k` = {}: allowed 1 ..= {n}", p.shard.k),
+            ));
+        }
         if p.plan != first.plan || p.shard.n != n {
             return Err(input_error(
                 path,
@@ -399,6 +476,7 @@ pub fn merge(parts: Vec<(std::path::PathBuf, SweepOutput)>) -> Result<SweepOutpu
         )));
     }
     let (plan, total_cases) = (first.plan.clone(), first.total_cases);
+    let interrupted = parts.iter().any(|(_, p)| p.interrupted);
     let mut rows: Vec<Row> = parts.into_iter().flat_map(|(_, p)| p.rows).collect();
     rows.sort_by_key(|r| r.index);
     Ok(SweepOutput {
@@ -406,6 +484,7 @@ pub fn merge(parts: Vec<(std::path::PathBuf, SweepOutput)>) -> Result<SweepOutpu
         shard: Shard { k: 1, n: 1 },
         total_cases,
         rows,
+        interrupted,
     })
 }
 

@@ -25,38 +25,40 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
     if args.json {
         return print_json(&b);
     }
-    println!(
+    crate::say!(
         "real-time factor, headless, one thread (dt {} s, {} solver iterations, {} stations/track):",
-        b.dt_s, b.solver_iterations, b.stations
+        b.dt_s,
+        b.solver_iterations,
+        b.stations
     );
     for (k, v) in &b.rtf {
-        println!("  {k:<14} {v:>8.0}×");
+        crate::say!("  {k:<14} {v:>8.0}×");
     }
     for (k, v) in &b.rtf_recording {
         let off = b.rtf.get(k).copied().unwrap_or(f64::NAN);
-        println!(
+        crate::say!(
             "  {k:<14} {v:>8.0}× with .rrd and .mcap on ({:.0} % of headless)",
             100.0 * v / off
         );
     }
     let beach = b.rtf.get("beach-tow").copied().unwrap_or(f64::NAN);
     for (k, v) in &b.rtf_beach_tow_one_recording {
-        println!(
+        crate::say!(
             "  beach-tow      {v:>8.0}× with only .{k} on ({:.0} % of headless)",
             100.0 * v / beach
         );
     }
     for (k, v) in &b.recording_bytes_per_sim_minute {
-        println!("  .{k} size: {:.1} MB per simulated minute", v / 1e6);
+        crate::say!("  .{k} size: {:.1} MB per simulated minute", v / 1e6);
     }
-    println!("  drawbar-pull step: {:.1} µs", b.step_us);
-    println!("  drawbar-pull against stations per track:");
+    crate::say!("  drawbar-pull step: {:.1} µs", b.step_us);
+    crate::say!("  drawbar-pull against stations per track:");
     for p in &b.rtf_drawbar_pull_by_stations {
-        println!("    {:>4} stations {:>8.0}×", p[0], p[1]);
+        crate::say!("    {:>4} stations {:>8.0}×", p[0], p[1]);
     }
-    println!("DEM, full contact model, all cores:");
+    crate::say!("DEM, full contact model, all cores:");
     for [n, rate] in &b.dem_particle_steps_per_s_by_particles {
-        println!("  {n:>8} particles {:>8.2} M particle-steps/s", rate / 1e6);
+        crate::say!("  {n:>8} particles {:>8.2} M particle-steps/s", rate / 1e6);
     }
     Ok(())
 }

@@ -61,9 +61,12 @@ pub fn run(args: &CalibrateArgs) -> Result<(), CliError> {
         return print_json(&fit);
     }
     let values = fit.parameter_values();
-    println!(
+    crate::say!(
         "calibration ({:?}) from {} starts: sum of squared normalised residuals {:.4}, largest |residual|/tolerance {:.3}",
-        fit.objective, fit.starts, fit.cost, fit.max_normalised_residual
+        fit.objective,
+        fit.starts,
+        fit.cost,
+        fit.max_normalised_residual
     );
     for (name, v) in PARAMETERS.iter().zip(values) {
         let flag = if fit.at_bounds.iter().any(|b| b == name) {
@@ -71,16 +74,16 @@ pub fn run(args: &CalibrateArgs) -> Result<(), CliError> {
         } else {
             ""
         };
-        println!("  {name:<20} {v:>14.6}{flag}");
+        crate::say!("  {name:<20} {v:>14.6}{flag}");
     }
-    println!("  residual                            value   /tolerance");
+    crate::say!("  residual                            value   /tolerance");
     for (name, r) in &fit.residuals {
         let n = fit.normalised_residuals[name];
         let ok = if n.abs() <= 1.0 { "ok" } else { "MISSES" };
-        println!("  {name:<30} {r:>+10.3} {n:>+10.3}  {ok}");
+        crate::say!("  {name:<30} {r:>+10.3} {n:>+10.3}  {ok}");
     }
     if !args.dry_run {
-        println!(
+        crate::say!(
             "wrote {} and {}; rebuild to make them the built-in default",
             args.soil_out.display(),
             args.calibration_out.display()

@@ -72,22 +72,20 @@ pub fn run(args: &CompareArgs) -> Result<(), CliError> {
     if args.json {
         print_json(&c)?;
     } else {
-        print!("{}", compare::markdown(&c));
+        crate::say!("{}", compare::markdown(&c).trim_end());
     }
-    println!(
+    crate::say!(
         "wrote {}/compare.json, compare.md, timeseries.csv and plots",
         out.display()
     );
     match c.runs.iter().find(|r| r.results.header.error.is_some()) {
-        Some(r) => Err(CliError::Input {
-            path: mission.path.clone(),
-            message: format!(
-                "{}: run stopped: {}; partial results kept in {}",
-                r.name,
-                r.results.header.error.as_deref().unwrap_or(""),
-                out.display()
-            ),
-        }),
+        Some(r) => Err(CliError::Incomplete(format!(
+            "{}: {}: run stopped: {}; partial results kept in {}",
+            mission.path.display(),
+            r.name,
+            r.results.header.error.as_deref().unwrap_or(""),
+            out.display()
+        ))),
         None => Ok(()),
     }
 }

@@ -70,7 +70,7 @@ pub fn run(args: &DpCurveArgs) -> Result<(), CliError> {
     for ext in ["png", "svg"] {
         plot::write(&args.out.join(format!("dp-slip.{ext}")), &chart)?;
     }
-    println!(
+    crate::say!(
         "wrote dp-slip.csv, dp-slip.png, dp-slip.svg to {}",
         args.out.display()
     );

@@ -1,5 +1,15 @@
 //! The `uatv` subcommands.
 
+/// `println!` for the commands: a closed standard output (`uatv … | head`) returns
+/// [`CliError::BrokenPipe`] from the enclosing function instead of panicking.
+#[macro_export]
+macro_rules! say {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        writeln!(std::io::stdout(), $($arg)*).map_err($crate::CliError::stdout)?
+    }};
+}
+
 use std::path::{Path, PathBuf};
 
 use clap::{Args, Parser, Subcommand};
@@ -101,7 +111,7 @@ impl SoilArgs {
 /// Prints `value` as pretty JSON on stdout.
 pub fn print_json<T: serde::Serialize>(value: &T) -> Result<(), CliError> {
     let text = serde_json::to_string_pretty(value).map_err(|e| CliError::Usage(e.to_string()))?;
-    println!("{text}");
+    crate::say!("{text}");
     Ok(())
 }
 

@@ -169,7 +169,7 @@ pub fn run(args: &ModelArgs) -> Result<(), CliError> {
         return print_json(&report);
     }
     let b = &report.breakdown;
-    println!(
+    crate::say!(
         "track {} (b {:.0} mm, L {:.0} mm, h {:.2} mm, l {:.1} mm, V {:.1}°, d {:.1} mm) on {} at slip {:.3}, W {:.0} N, slope {:.1}°",
         args.track.design,
         geometry.width_m * 1e3,
@@ -197,7 +197,7 @@ pub fn run(args: &ModelArgs) -> Result<(), CliError> {
         ("drawbar pull (eq 28)", b.drawbar_pull_n, "N"),
         ("max gradability", report.max_gradability_deg, "deg"),
     ] {
-        println!("  {name:<28} {v:>12.3} {unit}");
+        crate::say!("  {name:<28} {v:>12.3} {unit}");
     }
     Ok(())
 }

@@ -359,11 +359,13 @@ pub fn run(args: &OptimizeArgs) -> Result<(), CliError> {
     }
     let o = &report.optimum;
     let t5 = &report.table5;
-    println!(
+    crate::say!(
         "{} in {:.3} s ({} evaluations)",
-        report.run.method, report.run.wall_time_s, report.run.evaluations
+        report.run.method,
+        report.run.wall_time_s,
+        report.run.evaluations
     );
-    println!("  {:<22} {:>10} {:>10}", "", "optimum", "Table 5");
+    crate::say!("  {:<22} {:>10} {:>10}", "", "optimum", "Table 5");
     for (name, a, b) in [
         (
             "track width / mm",
@@ -388,10 +390,10 @@ pub fn run(args: &OptimizeArgs) -> Result<(), CliError> {
         ("V-angle / deg", o.v_angle_deg, t5.design.v_angle_deg),
         ("drawbar pull / N", report.drawbar_pull_n, t5.drawbar_pull_n),
     ] {
-        println!("  {name:<22} {a:>10.3} {b:>10.3}");
+        crate::say!("  {name:<22} {a:>10.3} {b:>10.3}");
     }
     for (name, c) in &report.constraints {
-        println!(
+        crate::say!(
             "  constraint {name:<22} {:>10.4} ≤ {:<10.4} slack {:+.4} {}",
             c.value,
             c.limit,
@@ -399,7 +401,7 @@ pub fn run(args: &OptimizeArgs) -> Result<(), CliError> {
             if c.satisfied { "ok" } else { "VIOLATED" }
         );
     }
-    println!(
+    crate::say!(
         "  cross-check ({}): {:.3} N, difference {:+.3} N ({})",
         report.cross_check.method,
         report.cross_check.drawbar_pull_n,
@@ -412,7 +414,7 @@ pub fn run(args: &OptimizeArgs) -> Result<(), CliError> {
     );
     if let Some(v) = &report.verify {
         for (name, r) in [("optimum", &v.optimum), ("Table 5", &v.table5)] {
-            println!(
+            crate::say!(
                 "  full vehicle, {name}: drawbar pull sim {:.1} N / model {:.1} N ({:+.2} %), \
                  gradability sim {:.2}° / model {:.2}°",
                 r.sim_drawbar_pull_n,
@@ -423,7 +425,7 @@ pub fn run(args: &OptimizeArgs) -> Result<(), CliError> {
             );
         }
     }
-    println!(
+    crate::say!(
         "wrote optimize.json and convergence.png to {}",
         args.out.display()
     );

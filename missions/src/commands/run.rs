@@ -81,45 +81,50 @@ pub fn run_with(args: &RunArgs, sink: &mut dyn sim::Observer) -> Result<(), CliE
             .expect("the template is valid"),
     );
     if args.mission.is_none() {
-        println!(
+        crate::say!(
             "default job: {} (assets/missions/beach-tow.toml) on {}",
-            mission.name, vehicle.name
+            mission.name,
+            vehicle.name
         );
     }
     let outcome = runner::run_observed(&mission, vehicle, &cal, &progress, sink)?;
     progress.finish_and_clear();
     results::write(&out, &outcome.results, &outcome.traces)?;
-    summary(&outcome.results);
-    println!(
+    summary(&outcome.results)?;
+    crate::say!(
         "wrote {}/results.json, timeseries.csv and plots",
         out.display()
     );
     match outcome.error {
-        Some(e) => Err(CliError::Input {
+        Some(source) => Err(CliError::Simulation {
             path: mission.path.clone(),
-            message: format!(
-                "run stopped: {e}; partial results kept in {}",
-                out.display()
-            ),
+            source,
+            kept: out,
         }),
         None => Ok(()),
     }
 }
 
-fn warnings(list: &[String]) {
+fn warnings(list: &[String]) -> Result<(), CliError> {
     for w in list {
-        println!("  warning: {w}");
+        crate::say!("  warning: {w}");
     }
+    Ok(())
 }
 
-fn summary(results: &Results) {
+fn summary(results: &Results) -> Result<(), CliError> {
     match results {
         Results::DrawbarPull(r) => {
             let h = &r.header;
-            println!("{} — {} on {} (per track)", h.mission, h.vehicle, h.soil);
-            println!(
+            crate::say!("{} — {} on {} (per track)", h.mission, h.vehicle, h.soil);
+            crate::say!(
                 "  {:>6} {:>12} {:>12} {:>8} {:>10} {:>9}",
-                "slip", "sim DP / N", "model / N", "error", "sinkage/mm", "load cv"
+                "slip",
+                "sim DP / N",
+                "model / N",
+                "error",
+                "sinkage/mm",
+                "load cv"
             );
             for (k, (s, m)) in r
                 .dp_slip_curve
@@ -129,7 +134,7 @@ fn summary(results: &Results) {
             {
                 let cv = r.normal_load_cv[k];
                 if cv > STEADY_CV_LIMIT {
-                    println!(
+                    crate::say!(
                         "  {:>6.3} {:>12} {:>12.1} {:>8} {:>10} {:>8.2}%",
                         s[0],
                         "unsteady",
@@ -140,7 +145,7 @@ fn summary(results: &Results) {
                     );
                     continue;
                 }
-                println!(
+                crate::say!(
                     "  {:>6.3} {:>12.1} {:>12.1} {:>+7.2}% {:>10.3} {:>8.2}%",
                     s[0],
                     s[1],
@@ -151,27 +156,27 @@ fn summary(results: &Results) {
                 );
             }
             if let Some(dp) = r.drawbar_pull_n {
-                println!("  drawbar pull at slip {:.3}: {dp:.1} N", r.operating_slip);
+                crate::say!("  drawbar pull at slip {:.3}: {dp:.1} N", r.operating_slip);
             }
-            println!("  Bekker sinkage (eq 1): {:.3} mm", r.model_sinkage_m * 1e3);
-            warnings(&r.warnings);
+            crate::say!("  Bekker sinkage (eq 1): {:.3} mm", r.model_sinkage_m * 1e3);
+            warnings(&r.warnings)?;
         }
         Results::GradeClimb(r) => {
             let h = &r.header;
-            println!("{} — {} on {}", h.mission, h.vehicle, h.soil);
+            crate::say!("{} — {} on {}", h.mission, h.vehicle, h.soil);
             for (c, cv) in r.climbs.iter().zip(&r.normal_load_cv) {
                 if *cv > STEADY_CV_LIMIT {
-                    println!(
+                    crate::say!(
                         "  slope {:>6.2}°  unsteady (load cv {:.1} %)",
                         c[0],
                         cv * 100.0
                     );
                 } else {
-                    println!("  slope {:>6.2}°  steady slip {:.4}", c[0], c[1]);
+                    crate::say!("  slope {:>6.2}°  steady slip {:.4}", c[0], c[1]);
                 }
             }
             match r.max_gradability_deg {
-                Some(g) => println!(
+                Some(g) => crate::say!(
                     "  max gradability at slip ≤ {:.3}: {g:.2}° (model {:.2}°){}",
                     r.operating_slip,
                     r.model_max_gradability_deg,
@@ -182,20 +187,23 @@ fn summary(results: &Results) {
                     }
                 ),
                 None if !r.warnings.is_empty() => {
-                    println!("  max gradability: no steady result (warnings below)")
+                    crate::say!("  max gradability: no steady result (warnings below)")
                 }
-                None => println!("  max gradability: not reached"),
+                None => crate::say!("  max gradability: not reached"),
             }
-            warnings(&r.warnings);
+            warnings(&r.warnings)?;
         }
         Results::BeachTow(r) => {
             let h = &r.header;
-            println!("{} — {} on {}", h.mission, h.vehicle, h.soil);
-            println!(
+            crate::say!("{} — {} on {}", h.mission, h.vehicle, h.soil);
+            crate::say!(
                 "  {} after {:.2} s, {:.2} m travelled (to x = {:.2} m)",
-                r.outcome, r.time_s, r.distance_m, r.final_x_m
+                r.outcome,
+                r.time_s,
+                r.distance_m,
+                r.final_x_m
             );
-            println!(
+            crate::say!(
                 "  hitch tension mean {:.0} N, peak {:.0} N{}; energy {:.0} kJ",
                 r.hitch_tension_n.mean,
                 r.hitch_tension_n.peak,
@@ -205,14 +213,15 @@ fn summary(results: &Results) {
                 )),
                 r.energy_j / 1e3
             );
-            println!(
+            crate::say!(
                 "  slip {} ; sinkage {} mm (fl, fr, rl, rr, aground)",
                 r.slip.map(|i| format!("{i:.3}")).join(", "),
                 r.sinkage_m.map(|z| format!("{:.1}", z * 1e3)).join(", ")
             );
             if let (Some(x), Some(z)) = (r.stalled_at_x_m, &r.stalled_zone) {
-                println!("  stalled at x = {x:.2} m ({z})");
+                crate::say!("  stalled at x = {x:.2} m ({z})");
             }
         }
     }
+    Ok(())
 }

@@ -161,15 +161,18 @@ pub fn run(args: &ShoeArgs) -> Result<(), CliError> {
         if args.json {
             return print_json(&report);
         }
-        println!(
+        crate::say!(
             "Table 2 on {} (shoe width {} mm, d {:.1} mm, slip {})",
-            report.soil, args.width_mm, base_mm, args.slip
+            report.soil,
+            args.width_mm,
+            base_mm,
+            args.slip
         );
-        println!(
+        crate::say!(
             "  set              h/mm  V/deg  l/mm  load/N   T1/N    T2/N  T3+T4/N   T5/N  thrust/N"
         );
         for r in &report.rows {
-            println!(
+            crate::say!(
                 "  {:<16} {:>4} {:>6} {:>5} {:>7} {:>7.1} {:>7.1} {:>7.1} {:>7.1} {:>8.1}",
                 r.row.set,
                 r.row.grouser_height_mm,
@@ -214,7 +217,7 @@ pub fn run(args: &ShoeArgs) -> Result<(), CliError> {
     if args.json {
         return print_json(&report);
     }
-    println!(
+    crate::say!(
         "shoe b {} mm, l {} mm, h {} mm, V {}°, d {:.1} mm, load {:.0} N on {} at slip {}",
         args.width_mm,
         args.spacing_mm,
@@ -232,7 +235,7 @@ pub fn run(args: &ShoeArgs) -> Result<(), CliError> {
         ("T5 passive (eq 17)", t.t5),
         ("T soil thrust (eq 18)", t.thrust_n),
     ] {
-        println!("  {name:<24} {v:>10.2} N");
+        crate::say!("  {name:<24} {v:>10.2} N");
     }
     Ok(())
 }

@@ -56,13 +56,32 @@ fn write_outputs(out: &SweepOutput, dir: &Path, stem: &str) -> Result<(), CliErr
         plot::write(&dir.join(format!("{stem}.png")), &chart)?;
     }
     let failed = out.rows.iter().filter(|r| r.error.is_some()).count();
-    println!(
+    crate::say!(
         "{} of {} cases ({} could not be evaluated) → {}/{stem}.json, .csv",
         out.rows.len(),
         out.total_cases,
         failed,
         dir.display()
     );
+    if out.interrupted {
+        let left = out
+            .rows
+            .iter()
+            .filter(|r| r.error.as_deref() == Some(sweep::INTERRUPTED))
+            .count();
+        return Err(CliError::Incomplete(format!(
+            "sweep interrupted: {left} of {} cases not evaluated (marked in {}/{stem}.json)",
+            out.rows.len(),
+            dir.display()
+        )));
+    }
+    if failed > 0 {
+        return Err(CliError::Incomplete(format!(
+            "{failed} of {} cases could not be evaluated (their `error` in {}/{stem}.json says why)",
+            out.rows.len(),
+            dir.display()
+        )));
+    }
     Ok(())
 }
 

@@ -44,16 +44,16 @@ pub fn run(args: &Table6Args) -> Result<(), CliError> {
     if args.json {
         return print_json(&report);
     }
-    println!(
+    crate::say!(
         "Table 6 on {} (slip {:.3}, grouser base d {:.1} mm, W 10 kN per track)",
         cal.soil.name(),
         cal.operating_slip,
         cal.grouser_base_m * 1e3
     );
-    compare(("paper", &report.paper), ("model", &report.model), true);
-    compare(("model", &report.model), ("sim", &report.sim), false);
+    compare(("paper", &report.paper), ("model", &report.model), true)?;
+    compare(("model", &report.model), ("sim", &report.sim), false)?;
     for w in &report.warnings {
-        println!("  warning: {w}");
+        crate::say!("  warning: {w}");
     }
     Ok(())
 }
@@ -61,10 +61,15 @@ pub fn run(args: &Table6Args) -> Result<(), CliError> {
 /// Prints table `b` beside table `a`: each metric with its relative error, then the variation
 /// column with the difference in percentage points. The paper gives pressure directly, so its
 /// rows appear only when `with_pressure`.
-fn compare((name_a, a): (&str, &Table6), (name_b, b): (&str, &Table6), with_pressure: bool) {
-    println!(
+fn compare(
+    (name_a, a): (&str, &Table6),
+    (name_b, b): (&str, &Table6),
+    with_pressure: bool,
+) -> Result<(), CliError> {
+    crate::say!(
         "  {:<34} {name_a:>10} {name_b:>10} {:>8}",
-        "metric", "error"
+        "metric",
+        "error"
     );
     let mut rows = Vec::new();
     if with_pressure {
@@ -107,15 +112,16 @@ fn compare((name_a, a): (&str, &Table6), (name_b, b): (&str, &Table6), with_pres
         ),
     ]);
     for (name, x, y) in rows {
-        println!(
+        crate::say!(
             "  {name:<34} {x:>10.2} {y:>10.2} {:>+7.2}%",
             (y / x - 1.0) * 100.0
         );
     }
     let (da, db) = (a.deltas(), b.deltas());
-    println!(
+    crate::say!(
         "  {:<34} {name_a:>10} {name_b:>10} {:>8}",
-        "variation / %", "diff/pp"
+        "variation / %",
+        "diff/pp"
     );
     let mut deltas = Vec::new();
     if with_pressure {
@@ -143,6 +149,7 @@ fn compare((name_a, a): (&str, &Table6), (name_b, b): (&str, &Table6), with_pres
         ),
     ]);
     for (name, x, y) in deltas {
-        println!("  {name:<34} {x:>+10.2} {y:>+10.2} {:>+8.2}", y - x);
+        crate::say!("  {name:<34} {x:>+10.2} {y:>+10.2} {:>+8.2}", y - x);
     }
+    Ok(())
 }
