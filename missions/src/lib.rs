@@ -7,6 +7,7 @@ pub mod error;
 pub mod fit;
 pub mod mission;
 pub mod optimize;
+pub mod output;
 pub mod plot;
 pub mod record;
 pub mod soil_bin;

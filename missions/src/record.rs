@@ -29,6 +29,7 @@ pub fn run_path(path: &Path, run: Option<&str>) -> PathBuf {
     let stem = path
         .file_stem()
         .map_or_else(String::new, |s| s.to_string_lossy().into_owned());
+    let run = crate::output::file_part(run);
     let name = match path.extension() {
         Some(ext) => format!("{stem}.{run}.{}", ext.to_string_lossy()),
         None => format!("{stem}.{run}"),
@@ -54,7 +55,8 @@ impl RecordArgs {
             title,
             Rates::default(),
         )
-        .map_err(|e| CliError::Recording(e.to_string()))
+        // Opening is before anything runs: a file that cannot be created is a bad output path.
+        .map_err(|e| CliError::Usage(e.to_string()))
     }
 
     /// The files of run `run` (see [`run_path`]), their folders created; also arms Ctrl-C.
@@ -62,6 +64,9 @@ impl RecordArgs {
         recording::interrupt::install();
         let rrd = self.rrd.as_deref().map(|p| run_path(p, run));
         let mcap = self.mcap.as_deref().map(|p| run_path(p, run));
+        if let (Some(r), Some(m)) = (&rrd, &mcap) {
+            crate::output::check_distinct(&[("--rrd", r), ("--mcap", m)])?;
+        }
         for p in rrd.iter().chain(&mcap) {
             if let Some(dir) = p.parent().filter(|d| !d.as_os_str().is_empty()) {
                 crate::commands::create_dir(dir)?;
@@ -93,7 +98,8 @@ impl RecordArgs {
             shoe,
             Rates::default(),
         )
-        .map_err(|e| CliError::Recording(e.to_string()))
+        // Opening is before anything runs: a file that cannot be created is a bad output path.
+        .map_err(|e| CliError::Usage(e.to_string()))
     }
 }
 

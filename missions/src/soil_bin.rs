@@ -167,6 +167,9 @@ pub fn run(args: &SoilBinArgs) -> Result<(), CliError> {
             Ok(n * grouser::shoe_thrust(&soil, &g, w / n, slip).thrust_n)
         })
         .collect::<Result<Vec<f64>, CliError>>()?;
+    if let Some(dir) = &args.out {
+        crate::output::prepare_dir("--out", dir)?;
+    }
     let campaign = if args.record.any() {
         recorded_campaign(&test, &shoes, &args.record)?
     } else {

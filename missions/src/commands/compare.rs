@@ -42,16 +42,27 @@ pub fn run(args: &CompareArgs) -> Result<(), CliError> {
     let mission = match &args.mission {
         Some(p) => MissionFile::load(p)?,
         None => spec::default_beach_tow()?,
-    };
-    if args.vehicles.is_empty() {
-        return Err(CliError::Usage(
-            "--vehicles needs at least one vehicle".into(),
-        ));
+    }
+    .with_soil_flag(args.soil.soil.as_deref())?;
+    if args.vehicles.is_empty() || args.vehicles.iter().any(|v| v.trim().is_empty()) {
+        return Err(CliError::Usage(format!(
+            "--vehicles {:?}: allowed a comma-separated list of pre, mid, post or URDF paths, \
+             none empty",
+            args.vehicles.join(",")
+        )));
+    }
+    for v in &args.vehicles {
+        crate::mission::vehicle(v).map_err(|e| {
+            CliError::Usage(format!(
+                "--vehicles: {v:?}: {e}; allowed pre, mid, post or a URDF file"
+            ))
+        })?;
     }
     let out = args
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("out").join(format!("compare-{}", mission.name)));
+    crate::output::prepare_dir("--out", &out)?;
     let cal = args.soil.resolve()?;
     let progress =
         ProgressBar::new(args.vehicles.len() as u64 * if args.no_capacity { 1 } else { 9 });

@@ -31,6 +31,7 @@ pub fn run(args: &DpCurveArgs) -> Result<(), CliError> {
         return Err(CliError::Usage("--steps must be at least 2".into()));
     }
     let cal = args.soil.resolve()?;
+    crate::output::prepare_dir("--out", &args.out)?;
     let geometries = TABLE6
         .iter()
         .map(|d| d.geometry(cal.grouser_base_m))

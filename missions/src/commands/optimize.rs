@@ -316,6 +316,7 @@ pub fn run(args: &OptimizeArgs) -> Result<(), CliError> {
         iterations: args.iterations,
         seed: args.seed,
     };
+    crate::output::prepare_dir("--out", &args.out)?;
     let (mut report, histories) = optimize(&problem, args.algo, &settings, args.runs)?;
     if args.verify {
         let o = report.optimum;

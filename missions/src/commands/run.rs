@@ -34,15 +34,21 @@ pub struct RunArgs {
     /// Recordings; the default job records `<out>/beach-tow.rrd` unless `--rrd` says where.
     #[command(flatten)]
     pub record: RecordArgs,
+    /// Exit with status 1 when a beach tow ends without arriving (stalled, timed out); without
+    /// it such a run is a result, reported with status 0.
+    #[arg(long)]
+    pub fail_on_stall: bool,
 }
 
 impl RunArgs {
-    /// The mission to run: the file given, or the built-in beach tow.
+    /// The mission to run: the file given, or the built-in beach tow, with `--soil` in place
+    /// of its soil (an explicit flag always overrides the file).
     pub fn mission(&self) -> Result<MissionFile, CliError> {
         match &self.mission {
             Some(p) => MissionFile::load(p),
             None => spec::default_beach_tow(),
-        }
+        }?
+        .with_soil_flag(self.soil.soil.as_deref())
     }
 
     /// The output folder for `mission`.
@@ -58,23 +64,30 @@ impl RunArgs {
 /// interrupted by Ctrl-C.
 pub fn run(args: &RunArgs) -> Result<(), CliError> {
     let mission = args.mission()?;
+    let out = args.out_dir(&mission);
+    crate::output::prepare_dir("--out", &out)?;
     let mut record = args.record.clone();
     if args.mission.is_none() && record.rrd.is_none() {
-        record.rrd = Some(args.out_dir(&mission).join(format!("{}.rrd", mission.name)));
+        record.rrd = Some(out.join(format!("{}.rrd", mission.name)));
     }
-    let vehicle = crate::mission::vehicle(args.vehicle.as_deref().unwrap_or(&mission.vehicle))?;
+    let vehicle = crate::mission::vehicle_for(args.vehicle.as_deref(), &mission)?;
+    let cal = args.soil.resolve()?;
     let mut sink = record.open(None, &vehicle, &mission.name)?;
-    let outcome = run_with(args, &mut sink);
+    let outcome = run_with(args, &mission, vehicle, &cal, &out, &mut sink);
     crate::record::finish(sink)?;
     outcome
 }
 
-/// Runs `uatv run`, feeding every step and mission event to `sink` (a recording) as well.
-pub fn run_with(args: &RunArgs, sink: &mut dyn sim::Observer) -> Result<(), CliError> {
-    let mission = args.mission()?;
-    let out = args.out_dir(&mission);
-    let cal = args.soil.resolve()?;
-    let vehicle = crate::mission::vehicle(args.vehicle.as_deref().unwrap_or(&mission.vehicle))?;
+/// Runs `mission` on `vehicle` into `out`, feeding every step and mission event to `sink` (a
+/// recording) as well.
+fn run_with(
+    args: &RunArgs,
+    mission: &MissionFile,
+    vehicle: vehicle_models::Vehicle,
+    cal: &crate::calibration::Calibration,
+    out: &std::path::Path,
+    sink: &mut dyn sim::Observer,
+) -> Result<(), CliError> {
     let progress = ProgressBar::new(1);
     progress.set_style(
         ProgressStyle::with_template("{bar:30} {pos}/{len} {msg} [{elapsed}]")
@@ -87,9 +100,9 @@ pub fn run_with(args: &RunArgs, sink: &mut dyn sim::Observer) -> Result<(), CliE
             vehicle.name
         );
     }
-    let outcome = runner::run_observed(&mission, vehicle, &cal, &progress, sink)?;
+    let outcome = runner::run_observed(mission, vehicle, cal, &progress, sink)?;
     progress.finish_and_clear();
-    results::write(&out, &outcome.results, &outcome.traces)?;
+    results::write(out, &outcome.results, &outcome.traces)?;
     summary(&outcome.results)?;
     crate::say!(
         "wrote {}/results.json, timeseries.csv and plots",
@@ -99,8 +112,18 @@ pub fn run_with(args: &RunArgs, sink: &mut dyn sim::Observer) -> Result<(), CliE
         Some(source) => Err(CliError::Simulation {
             path: mission.path.clone(),
             source,
-            kept: out,
+            kept: out.to_path_buf(),
         }),
+        None if args.fail_on_stall => match &outcome.results {
+            Results::BeachTow(r) if r.outcome != crate::mission::beach_tow::End::Arrived.name() => {
+                Err(CliError::MissionFailed(format!(
+                    "{}: the beach tow {} (--fail-on-stall)",
+                    mission.path.display(),
+                    r.outcome
+                )))
+            }
+            _ => Ok(()),
+        },
         None => Ok(()),
     }
 }

@@ -122,6 +122,7 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
                 Ok((f, part))
             })
             .collect::<Result<Vec<_>, CliError>>()?;
+        crate::output::prepare_dir("--out", out)?;
         return write_outputs(&sweep::merge(parts)?, out, "sweep");
     }
     let path = args
@@ -135,6 +136,7 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
             path.display()
         )));
     }
+    crate::output::prepare_dir("--out", &args.out)?;
     let shard = args.shard.unwrap_or(Shard { k: 1, n: 1 });
     let cases = (plan.total_cases() + shard.n - shard.k) / shard.n;
     let bar = ProgressBar::new(cases as u64).with_style(

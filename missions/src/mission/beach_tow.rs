@@ -149,33 +149,44 @@ fn input(path: &Path, message: String) -> CliError {
 }
 
 impl BeachTowSection {
-    /// The beach file as resolved against the mission file at `mission`.
-    pub fn beach_path(&self, mission: &Path) -> Option<PathBuf> {
-        self.beach.as_ref().map(|b| {
-            let beside = mission.parent().map(|d| d.join(b));
-            match beside {
-                Some(p) if b.is_relative() && p.exists() => p,
-                _ => b.clone(),
-            }
-        })
+    /// The beach file (made relative to the mission file's folder when the mission is read).
+    pub fn beach_path(&self) -> Option<PathBuf> {
+        self.beach.clone()
     }
 
-    /// The beach (undulation removed unless the mission keeps it).
-    pub fn load_beach(&self, mission: &Path) -> Result<Beach, CliError> {
-        let path = self.beach_path(mission);
+    /// The beach (undulation removed unless the mission keeps it); `soil` (a preset name or
+    /// a soil file) replaces the soil of every zone when given. Errors name the mission file
+    /// `mission` and the field.
+    pub fn load_beach(&self, mission: &Path, soil: Option<&str>) -> Result<Beach, CliError> {
+        let path = self.beach_path();
         let beach = match &path {
-            Some(p) => Beach::from_toml_file(p)?,
-            None => Beach::builtin()?,
-        };
-        if self.undulation || beach.spec().undulation.is_none() {
+            Some(p) => Beach::from_toml_file(p),
+            None => Beach::builtin(),
+        }
+        .map_err(|e| input(mission, format!("field `beach_tow.beach`: {e}")))?;
+        if soil.is_none() && (self.undulation || beach.spec().undulation.is_none()) {
             return Ok(beach);
         }
+        let mut spec = beach.spec().clone();
+        if !self.undulation {
+            spec.undulation = None;
+        }
+        if let Some(s) = soil {
+            // Zone soils resolve against the beach file: an override file is made absolute
+            // so that it still names the file the user meant.
+            let s = if terrain::soil::PRESET_NAMES.contains(&s) {
+                s.to_string()
+            } else {
+                std::path::absolute(s)
+                    .map_or_else(|_| s.to_string(), |p| p.to_string_lossy().into_owned())
+            };
+            spec.name = format!("{} (soil {s} in every zone)", spec.name);
+            for z in &mut spec.zones {
+                z.soil.clone_from(&s);
+            }
+        }
         let origin = path.unwrap_or_else(|| "built-in beach".into());
-        let spec = terrain::beach::BeachSpec {
-            undulation: None,
-            ..beach.spec().clone()
-        };
-        Ok(Beach::new(spec, &origin)?)
+        Beach::new(spec, &origin).map_err(|e| input(mission, format!("field `soil`: {e}")))
     }
 
     /// Checks every field, naming it and its range, and the course against the beach.
@@ -221,11 +232,11 @@ impl BeachTowSection {
             .map_err(w)?;
         }
         // The course against the beach.
-        let beach = self.load_beach(path)?;
+        let beach = self.load_beach(path, None)?;
         let (x0, x1) = beach.x_range();
         let half = 0.5 * beach.spec().width_m - EDGE_CLEARANCE_M;
         let name = self
-            .beach_path(path)
+            .beach_path()
             .map_or("the built-in beach".to_string(), |p| {
                 p.display().to_string()
             });
@@ -408,8 +419,10 @@ impl PathFollower {
 
 /// What a beach-tow run needs besides the mission section.
 pub struct RunOptions<'a> {
-    /// The mission file (names it in errors, anchors a relative beach path).
+    /// The mission file (names it in errors).
     pub mission_path: &'a Path,
+    /// The soil of every zone in place of the beach's (the mission's `soil` or `--soil`).
+    pub soil: Option<&'a str>,
     /// Start (x, y), m, in place of the section's; the path is then the section's waypoints
     /// inland of it.
     pub start_m: Option<[f64; 2]>,
@@ -427,7 +440,7 @@ pub fn run(
     options: &RunOptions<'_>,
     sink: &mut dyn Observer,
 ) -> Result<Outcome, CliError> {
-    let beach = b.load_beach(options.mission_path)?;
+    let beach = b.load_beach(options.mission_path, options.soil)?;
     header.soil = beach.spec().name.clone();
     let start = options.start_m.unwrap_or(b.start_m);
     let pipeline = PipelineSection {

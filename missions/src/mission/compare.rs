@@ -116,6 +116,7 @@ pub fn capacity(
             cal,
             &RunOptions {
                 mission_path: &mission.path,
+                soil: mission.soil.as_deref(),
                 start_m: Some(c.start_m),
                 segments: Some(n),
             },
@@ -191,6 +192,7 @@ pub fn compare(
             cal,
             &RunOptions {
                 mission_path: &mission.path,
+                soil: mission.soil.as_deref(),
                 start_m: None,
                 segments: None,
             },

@@ -14,6 +14,26 @@ use vehicle_models::{Vehicle, VehicleError};
 
 use crate::error::CliError;
 
+/// The vehicle of a run: `--vehicle` when given (it overrides the file), else the mission's
+/// `vehicle`; errors name the flag, or the mission file and its field.
+pub fn vehicle_for(flag: Option<&str>, mission: &spec::MissionFile) -> Result<Vehicle, CliError> {
+    match flag {
+        Some(v) => vehicle(v).map_err(|e| {
+            CliError::Usage(format!(
+                "--vehicle {v:?}: {e}; allowed pre, mid, post or a URDF file"
+            ))
+        }),
+        None => vehicle(&mission.vehicle).map_err(|e| CliError::Input {
+            path: mission.path.clone(),
+            message: format!(
+                "field `vehicle` = {:?}: {e}; allowed pre, mid, post or a URDF file (relative to \
+                 the mission file)",
+                mission.vehicle
+            ),
+        }),
+    }
+}
+
 /// A shipped vehicle (`pre`, `mid`, `post`) or a URDF path, with errors naming file and element.
 pub fn vehicle(name_or_path: &str) -> Result<Vehicle, CliError> {
     vehicle_models::urdf::resolve(name_or_path).map_err(|e| match e {

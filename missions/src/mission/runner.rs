@@ -5,7 +5,7 @@ use indicatif::ProgressBar;
 use sim::experiment::{STEADY_CV_LIMIT, Setup, climb_point};
 use sim::{Discard, Observer, Recorder, SimError, Tee};
 use terrain::performance::{self, Operating};
-use terrain::{Soil, resistance, track};
+use terrain::{resistance, track};
 use vehicle_models::Vehicle;
 
 use super::results::{DrawbarResults, GradeResults, Header, Results, RunTrace};
@@ -71,6 +71,7 @@ pub fn run_observed(
             progress,
             &super::beach_tow::RunOptions {
                 mission_path: &mission.path,
+                soil: mission.soil.as_deref(),
                 start_m: None,
                 segments: None,
             },
@@ -85,8 +86,8 @@ pub fn prepare(
     vehicle: Vehicle,
     calibration: &Calibration,
 ) -> Result<(Setup, Header), CliError> {
-    let soil = match &mission.soil {
-        Some(s) => Soil::resolve(s)?,
+    let soil = match mission.soil()? {
+        Some(s) => s,
         None => calibration.soil.clone(),
     };
     let vehicle_path = vehicle.path.clone();

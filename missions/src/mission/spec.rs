@@ -153,11 +153,74 @@ impl MissionFile {
             message: e.to_string(),
         })?;
         file.path = origin.to_path_buf();
+        file.anchor_paths();
         file.validate(origin)?;
         Ok(file)
     }
 
+    /// One rule for every file a mission names (`vehicle`, `soil`, `beach_tow.beach`): a
+    /// relative path is relative to the mission file's folder, not to the working directory;
+    /// preset names (`post`, `dry-sand`) stay names.
+    fn anchor_paths(&mut self) {
+        let Some(dir) = self.path.parent() else {
+            return;
+        };
+        let anchor = |p: &str| -> String {
+            let path = Path::new(p);
+            if path.is_relative() {
+                dir.join(path).to_string_lossy().into_owned()
+            } else {
+                p.to_string()
+            }
+        };
+        if vehicle_models::TrackDesign::by_name(&self.vehicle).is_none() {
+            self.vehicle = anchor(&self.vehicle);
+        }
+        if let Some(s) = &self.soil
+            && !terrain::soil::PRESET_NAMES.contains(&s.as_str())
+        {
+            self.soil = Some(anchor(s));
+        }
+        if let Some(b) = self.beach_tow.as_mut().and_then(|b| b.beach.as_mut())
+            && b.is_relative()
+        {
+            *b = dir.join(&*b);
+        }
+    }
+
+    /// The mission with an explicit `--soil` flag in place of its `soil` (a flag always
+    /// overrides the file; the flag's path is the user's, relative to the working directory).
+    pub fn with_soil_flag(mut self, flag: Option<&str>) -> Result<Self, CliError> {
+        if let Some(f) = flag {
+            terrain::Soil::resolve(f).map_err(|e| CliError::Usage(format!("--soil {f}: {e}")))?;
+            self.soil = Some(f.to_string());
+        }
+        Ok(self)
+    }
+
+    /// The mission's soil, when it names one (`soil = …`), read and checked, the error naming
+    /// the mission file and the field.
+    pub fn soil(&self) -> Result<Option<terrain::Soil>, CliError> {
+        self.soil
+            .as_deref()
+            .map(|s| {
+                terrain::Soil::resolve(s).map_err(|e| CliError::Input {
+                    path: self.path.clone(),
+                    message: format!(
+                        "field `soil` = {s:?}: {e}; allowed a soil preset ({}) or a soil TOML \
+                         file (relative to the mission file)",
+                        terrain::soil::PRESET_NAMES.join(", ")
+                    ),
+                })
+            })
+            .transpose()
+    }
+
     fn validate(&self, path: &Path) -> Result<(), CliError> {
+        crate::output::check_name("name", &self.name).map_err(|message| CliError::Input {
+            path: path.to_path_buf(),
+            message,
+        })?;
         let w = |e| field(path, e);
         let s = &self.sim;
         check_range("sim", "dt_s", s.dt_s, 1e-4, 0.01, "s").map_err(w)?;
@@ -205,6 +268,28 @@ impl MissionFile {
                     check_range(o, "slips", i, 0.0, 0.9, "(each)").map_err(w)?;
                 }
                 times(o, d.settle_s, d.measure_s)?;
+                if let Some(p) = &d.dem_patch {
+                    let o = "drawbar_pull.dem_patch";
+                    check_range(
+                        o,
+                        "track",
+                        p.track as f64,
+                        0.0,
+                        3.0,
+                        "(0 fl, 1 fr, 2 rl, 3 rr)",
+                    )
+                    .map_err(w)?;
+                    // The coarse-graining range of `terrain::dem::CoarseGraining::table1`.
+                    check_range(
+                        o,
+                        "scale",
+                        p.scale,
+                        1.0,
+                        20.0,
+                        "(× Table 1's 3 mm particle)",
+                    )
+                    .map_err(w)?;
+                }
             }
             Kind::GradeClimb => {
                 let g = self
@@ -246,6 +331,7 @@ impl MissionFile {
                 .ok_or_else(|| missing("beach_tow"))?
                 .validate(path)?,
         }
+        self.soil()?;
         Ok(())
     }
 }
