@@ -18,12 +18,17 @@ pub struct CalibrateArgs {
     /// Number of Nelder–Mead starting points (Halton sequence).
     #[arg(long, default_value_t = 48)]
     starts: usize,
-    /// Where to write the fitted soil.
-    #[arg(long, default_value = "assets/soils/beach-sand.toml")]
+    /// Where to write the fitted soil (a new file unless `--replace`).
+    #[arg(long, default_value = "out/calibrate/beach-sand.toml")]
     soil_out: PathBuf,
-    /// Where to write the calibration (grouser base, operating slip, fit summary).
-    #[arg(long, default_value = "assets/calibration/beach-sand.toml")]
+    /// Where to write the calibration (grouser base, operating slip, fit summary; a new file
+    /// unless `--replace`).
+    #[arg(long, default_value = "out/calibrate/beach-sand.calibration.toml")]
     calibration_out: PathBuf,
+    /// Replace existing output files (such as the shipped `assets/soils/beach-sand.toml`),
+    /// and only with a fit that meets every tolerance.
+    #[arg(long)]
+    replace: bool,
     /// What to minimise over the tolerance-normalised residuals.
     #[arg(long, value_enum, default_value = "minimax")]
     objective: Objective,
@@ -41,8 +46,29 @@ pub fn run(args: &CalibrateArgs) -> Result<(), CliError> {
         Some(p) => Targets::load(p)?,
         None => Targets::builtin()?,
     };
-    let fit = fit::calibrate(&targets, args.starts, args.objective)?;
+    let outputs = [
+        ("--soil-out", args.soil_out.as_path()),
+        ("--calibration-out", args.calibration_out.as_path()),
+    ];
     if !args.dry_run {
+        crate::output::check_distinct(&outputs)?;
+        for (flag, path) in outputs {
+            if path.exists() && !args.replace {
+                return Err(CliError::Usage(format!(
+                    "{flag} {}: the file exists; give a new file, or --replace to overwrite it \
+                     (only a fit within every tolerance replaces a file)",
+                    path.display()
+                )));
+            }
+            if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+                crate::output::prepare_dir(flag, dir)?;
+            }
+        }
+    }
+    let fit = fit::calibrate(&targets, args.starts, args.objective)?;
+    let replaces = outputs.iter().any(|(_, p)| p.exists());
+    let refused = !args.dry_run && replaces && fit.max_normalised_residual > 1.0;
+    if !args.dry_run && !refused {
         let header = "# Written by `uatv calibrate` (bounded least-squares fit to the paper's Table 6).\n\
                       # Do not edit by hand: change assets/calibration/table6-targets.toml and re-run.\n";
         let soil_text = toml::to_string(&fit.soil).map_err(|e| CliError::Usage(e.to_string()))?;
@@ -57,8 +83,18 @@ pub fn run(args: &CalibrateArgs) -> Result<(), CliError> {
         write_file(&args.soil_out, &format!("{header}{soil_text}"))?;
         write_file(&args.calibration_out, &format!("{header}{cal_text}"))?;
     }
+    let refusal = || {
+        CliError::MissionFailed(format!(
+            "the fit misses its tolerances (largest |residual|/tolerance {:.3} > 1): {} and {} \
+             were not replaced",
+            fit.max_normalised_residual,
+            args.soil_out.display(),
+            args.calibration_out.display()
+        ))
+    };
     if args.json {
-        return print_json(&fit);
+        print_json(&fit)?;
+        return if refused { Err(refusal()) } else { Ok(()) };
     }
     let values = fit.parameter_values();
     crate::say!(
@@ -82,9 +118,14 @@ pub fn run(args: &CalibrateArgs) -> Result<(), CliError> {
         let ok = if n.abs() <= 1.0 { "ok" } else { "MISSES" };
         crate::say!("  {name:<30} {r:>+10.3} {n:>+10.3}  {ok}");
     }
+    if refused {
+        return Err(refusal());
+    }
     if !args.dry_run {
         crate::say!(
-            "wrote {} and {}; rebuild to make them the built-in default",
+            "wrote {} and {}; to make them the built-in default, write them over \
+             assets/soils/beach-sand.toml and assets/calibration/beach-sand.toml (--replace) \
+             and rebuild",
             args.soil_out.display(),
             args.calibration_out.display()
         );
