@@ -2,6 +2,7 @@
 //! model commands, reports and plots.
 
 pub mod calibration;
+pub mod checkpoint;
 pub mod commands;
 pub mod error;
 pub mod fit;

@@ -55,6 +55,23 @@ pub fn prepare_dir(flag: &str, dir: &Path) -> Result<(), CliError> {
     std::fs::remove_file(&probe).map_err(refuse)
 }
 
+/// Writes `text` to `path` through a temporary file in the same folder and an atomic rename:
+/// a reader (or a kill) sees the old file or the new one, never half of one.
+pub fn write_atomic(path: &Path, text: &str) -> Result<(), CliError> {
+    use std::io::Write as _;
+    let dir = path
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let mut temp = tempfile::NamedTempFile::new_in(dir).map_err(|e| CliError::io(path, e))?;
+    recording::make_readable(temp.as_file()).map_err(|e| CliError::io(path, e))?;
+    temp.write_all(text.as_bytes())
+        .map_err(|e| CliError::io(path, e))?;
+    temp.persist(path)
+        .map_err(|e| CliError::io(path, e.error))?;
+    Ok(())
+}
+
 /// The path as compared for sameness: absolute, with `.` and `..` folded, symlinks resolved
 /// where the file's folder exists.
 fn identity(p: &Path) -> PathBuf {

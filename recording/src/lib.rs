@@ -12,6 +12,7 @@ pub mod foxglove;
 pub mod interrupt;
 pub mod mcap_sink;
 pub mod mcap_thread;
+pub mod recover;
 pub mod rerun_sink;
 pub mod terrain_mesh;
 
@@ -23,6 +24,19 @@ use vehicle_models::Vehicle;
 
 pub use mcap_sink::McapSink;
 pub use rerun_sink::RerunSink;
+
+/// Gives a temporary file (created owner-only) the usual rw-r--r-- of an output file, before
+/// it is renamed into place.
+pub fn make_readable(file: &std::fs::File) -> std::io::Result<()> {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        file.set_permissions(std::fs::Permissions::from_mode(0o644))?;
+    }
+    #[cfg(not(unix))]
+    let _ = file;
+    Ok(())
+}
 
 /// A recording that could not be written.
 #[derive(Debug, thiserror::Error)]

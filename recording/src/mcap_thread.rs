@@ -20,6 +20,12 @@ use crate::foxglove::Time;
 
 /// Messages handed over at once.
 const BATCH: usize = 64;
+/// Simulated time after which a batch is handed over even when not full, s.
+const HANDOVER_S: f64 = 0.1;
+/// Simulated time after which the writer closes its chunk and flushes the file, s: a process
+/// killed outright (SIGKILL, power cut) leaves a file whose messages a reader recovers to
+/// within `HANDOVER_S + FLUSH_S` of simulated time before the kill (`recover`).
+const FLUSH_S: f64 = 0.25;
 /// Batches queued for the writer thread before the simulation waits for it.
 const QUEUE: usize = 16;
 
@@ -81,6 +87,7 @@ impl McapSetup {
             batch: Vec::with_capacity(BATCH),
             path: self.path,
             sequence: 0,
+            handed_at: 0,
             stopped: false,
         }
     }
@@ -97,10 +104,17 @@ struct Job {
 
 fn run(mut writer: Writer, batches: Receiver<Vec<Job>>) -> Result<(), McapError> {
     let mut buffer = Vec::new();
+    let flush_ns = Time::from_secs(FLUSH_S).nanos();
+    let mut flushed_to = 0;
     for job in batches.into_iter().flatten() {
         buffer.clear();
         (job.encode)(&mut buffer);
         writer.write_to_known_channel(&job.header, &buffer)?;
+        if job.header.log_time >= flushed_to + flush_ns {
+            // Ends the chunk and flushes the file: what is on disk is readable to here.
+            writer.flush()?;
+            flushed_to = job.header.log_time;
+        }
     }
     writer.finish().map(drop)
 }
@@ -115,6 +129,8 @@ pub struct McapThread {
     batch: Vec<Job>,
     path: PathBuf,
     sequence: u32,
+    /// Log time of the last hand-over, ns.
+    handed_at: u64,
     /// The thread stopped on a write error (which [`Self::finish`] returns).
     stopped: bool,
 }
@@ -135,8 +151,12 @@ impl McapThread {
         let encode = Box::new(move |buffer: &mut Vec<u8>| {
             serde_json::to_writer(buffer, &message).expect("messages serialise");
         });
+        let log_time = header.log_time;
         self.batch.push(Job { header, encode });
-        if self.batch.len() >= BATCH {
+        if self.batch.len() >= BATCH
+            || log_time >= self.handed_at + Time::from_secs(HANDOVER_S).nanos()
+        {
+            self.handed_at = log_time;
             self.hand_over();
         }
     }

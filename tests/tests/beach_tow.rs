@@ -233,6 +233,7 @@ fn post_tows_a_longer_pipeline_up_the_dune_than_pre() {
         &ProgressBar::hidden(),
         &RunOptions {
             mission_path: &m.path,
+            soil: None,
             start_m: Some(b.capacity.unwrap().start_m),
             segments: Some(pre.segments + 1),
         },

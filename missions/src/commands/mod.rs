@@ -24,6 +24,7 @@ pub mod compare;
 pub mod dp_curve;
 pub mod model;
 pub mod optimize;
+pub mod recover;
 pub mod run;
 pub mod shoe;
 pub mod sweep;
@@ -31,7 +32,16 @@ pub mod table6;
 
 /// UATV terrain-mission simulator.
 #[derive(Debug, Parser)]
-#[command(name = "uatv", version, about)]
+#[command(
+    name = "uatv",
+    version,
+    about,
+    after_help = "Exit status: 0 success; 1 a run failed (diverged, a sweep case failed, a \
+                  beach tow that did not arrive under --fail-on-stall); 2 bad input (a file, \
+                  field, flag or output path refused before anything ran); 130 interrupted \
+                  (Ctrl-C, SIGTERM: what ran is written and closed); 141 standard output \
+                  closed by its reader."
+)]
 pub struct Cli {
     /// What to run.
     #[command(subcommand)]
@@ -63,6 +73,8 @@ pub enum Command {
     Bench(bench::BenchArgs),
     /// Vehicles side by side on a beach-tow mission, and their towing capacities.
     Compare(compare::CompareArgs),
+    /// Rewrite an MCAP recording cut short (a killed run) with the summary readers need.
+    Recover(recover::RecoverArgs),
 }
 
 /// Runs one parsed command line.
@@ -79,6 +91,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Run(a) => run::run(&a),
         Command::Bench(a) => bench::run(&a),
         Command::Compare(a) => compare::run(&a),
+        Command::Recover(a) => recover::run(&a),
     }
 }
 

@@ -73,9 +73,25 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     let vehicle = crate::mission::vehicle_for(args.vehicle.as_deref(), &mission)?;
     let cal = args.soil.resolve()?;
     let mut sink = record.open(None, &vehicle, &mission.name)?;
-    let outcome = run_with(args, &mission, vehicle, &cal, &out, &mut sink);
+    let mut checkpoint = crate::checkpoint::Checkpoint::start(
+        &out,
+        &mission.name,
+        spec::kind_name(mission.kind),
+        &vehicle.name,
+    )?;
+    let outcome = run_with(
+        args,
+        &mission,
+        vehicle,
+        &cal,
+        &out,
+        &mut sim::Tee(&mut checkpoint, &mut sink),
+    );
     crate::record::finish(sink)?;
-    outcome
+    match (outcome, checkpoint.into_error()) {
+        (Ok(()), Some(e)) => Err(e),
+        (outcome, _) => outcome,
+    }
 }
 
 /// Runs `mission` on `vehicle` into `out`, feeding every step and mission event to `sink` (a

@@ -213,7 +213,8 @@ fn pairs(v: &[[f64; 2]]) -> Vec<(f64, f64)> {
 pub fn write(dir: &Path, results: &Results, traces: &[RunTrace]) -> Result<(), CliError> {
     create_dir(dir)?;
     let json = serde_json::to_string_pretty(results).map_err(|e| CliError::Usage(e.to_string()))?;
-    write_file(&dir.join("results.json"), &(json + "\n"))?;
+    // Atomic: it replaces the run's last checkpoint (`crate::checkpoint`).
+    crate::output::write_atomic(&dir.join("results.json"), &(json + "\n"))?;
     let (label, charts) = match results {
         Results::DrawbarPull(r) => (
             "slip",
