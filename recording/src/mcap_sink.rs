@@ -20,8 +20,8 @@ use serde_json::json;
 use sim::observer::Sample;
 use sim::scene::{BodyPose, Load, Scene};
 use terrain::dem::ParticleSnapshot;
-use vehicle_models::Vehicle;
 use vehicle_models::urdf::VisualBox;
+use vehicle_models::{TRACKS, Track, Vehicle};
 
 use crate::foxglove::{
     self as fg, Arrow, Color, Cube, Cylinder, FrameTransform, FrameTransforms, PointCloud, Pose,
@@ -165,7 +165,7 @@ struct Channels {
     model: u16,
     terrain: u16,
     vehicle: u16,
-    tracks: Vec<u16>,
+    tracks: [u16; TRACKS],
     events: u16,
     particles: u16,
 }
@@ -174,9 +174,8 @@ struct Channels {
 pub struct McapSink {
     writer: McapThread,
     channels: Channels,
-    frames: Vec<String>,
     hull_cubes: Vec<Cube>,
-    track_cubes: Vec<Vec<Cube>>,
+    track_cubes: [Vec<Cube>; TRACKS],
     terrain: Option<TerrainTiles>,
     scene: Every,
     series_every: Every,
@@ -189,11 +188,6 @@ impl McapSink {
         let mut file = McapSetup::create(path)?;
         let mut channel =
             |schema: &str, body: serde_json::Value, topic: &str| file.channel(schema, &body, topic);
-        let frames: Vec<String> = vehicle
-            .tracks
-            .iter()
-            .map(|t| t.label().to_string())
-            .collect();
         let tf = channel(
             "foxglove.FrameTransforms",
             fg::frame_transforms_schema(),
@@ -215,13 +209,13 @@ impl McapSink {
             vehicle_state_schema(),
             "/vehicle/state",
         )?;
-        let mut tracks = Vec::new();
-        for f in &frames {
-            tracks.push(channel(
+        let mut tracks = [0; TRACKS];
+        for track in Track::ALL {
+            tracks[track] = channel(
                 "uatv.TrackState",
                 track_state_schema(),
-                &format!("/tracks/{f}"),
-            )?);
+                &format!("/tracks/{track}"),
+            )?;
         }
         let events = channel("foxglove.Log", fg::log_schema(), "/events")?;
         let particles = channel(
@@ -244,10 +238,8 @@ impl McapSink {
             hull_cubes: cubes(&vehicle.hull_visuals, [70, 90, 110]),
             track_cubes: vehicle
                 .tracks
-                .iter()
-                .map(|t| cubes(&t.visuals, [40, 40, 40]))
-                .collect(),
-            frames,
+                .each_ref()
+                .map(|t| cubes(&t.visuals, [40, 40, 40])),
             terrain: None,
             scene: Every::new(rates.mcap_scene_hz),
             series_every: Every::new(rates.mcap_series_hz),
@@ -295,8 +287,8 @@ impl McapSink {
             rotation: rot(p.rotation_xyzw),
         };
         let mut transforms = vec![transform("hull", &scene.hull)];
-        for (f, tr) in self.frames.iter().zip(&scene.tracks) {
-            transforms.push(transform(f, &tr.pose));
+        for track in Track::ALL {
+            transforms.push(transform(track.label(), &scene.tracks[track].pose));
         }
         self.write(self.channels.tf, t, FrameTransforms { transforms });
 
@@ -378,9 +370,9 @@ impl McapSink {
         let mut hull = SceneEntity::new(t, "hull", "hull");
         hull.cubes = self.hull_cubes.clone();
         entities.push(hull);
-        for (k, f) in self.frames.iter().enumerate() {
-            let mut e = SceneEntity::new(t, f, f);
-            e.cubes = self.track_cubes[k].clone();
+        for track in Track::ALL {
+            let mut e = SceneEntity::new(t, track.label(), track.label());
+            e.cubes = self.track_cubes[track].clone();
             entities.push(e);
         }
         if let Some(level) = scene.water_level_m {
@@ -423,18 +415,19 @@ impl McapSink {
         };
         self.write(self.channels.vehicle, t, state);
         let slips = s.slips();
-        for (k, tr) in s.tracks.iter().enumerate() {
+        for track in Track::ALL {
+            let tr = &s.tracks[track];
             let state = TrackState {
                 timestamp: t,
                 normal_n: tr.normal_n,
                 tractive_n: tr.tractive_n,
                 sinkage_m: tr.sinkage_m,
                 belt_speed_m_s: tr.belt_speed_m_s,
-                slip: slips[k],
+                slip: slips[track],
                 torque_nm: tr.torque_nm,
                 power_w: tr.power_w,
             };
-            self.write(self.channels.tracks[k], t, state);
+            self.write(self.channels.tracks[track], t, state);
         }
     }
 

@@ -31,8 +31,8 @@ use rerun::{
 };
 use sim::observer::Sample;
 use sim::scene::{BodyPose, Load, Scene};
-use vehicle_models::Vehicle;
 use vehicle_models::urdf::VisualBox;
+use vehicle_models::{TRACKS, Track, Vehicle};
 
 use crate::columns::Rows;
 use crate::terrain_mesh::{TerrainTiles, TileMesh};
@@ -102,7 +102,6 @@ const LOAD_COLOR: [u8; 3] = [230, 120, 20];
 pub struct RerunSink {
     rec: RecordingStream,
     path: PathBuf,
-    labels: Vec<String>,
     terrain: Option<TerrainTiles>,
     scene: Every,
     series_every: Every,
@@ -111,7 +110,7 @@ pub struct RerunSink {
     /// The hull's transform, then each track's.
     poses: Vec<Rows<Pose>>,
     /// Each track's contact arrows.
-    arrows: Vec<Rows<Arrow>>,
+    arrows: [Rows<Arrow>; TRACKS],
     load: Option<LoadRows>,
     error: Option<RecordingError>,
 }
@@ -234,28 +233,20 @@ impl RerunSink {
         title: &str,
         rates: Rates,
     ) -> Result<Self, RecordingError> {
-        let labels: Vec<String> = vehicle
-            .tracks
-            .iter()
-            .map(|t| t.label().to_string())
-            .collect();
         let rec = RecordingStreamBuilder::new("uatv")
             .recording_name(title)
             .with_blueprint(blueprint())
             .save(path)
             .map_err(|e| RecordingError::open(path, e))?;
         let poses = std::iter::once("world/vehicle/hull".to_string())
-            .chain(labels.iter().map(|l| format!("world/vehicle/{l}")))
+            .chain(Track::ALL.map(|t| format!("world/vehicle/{t}")))
             .map(|p| Rows::new(p, TIMELINE, encode_transforms))
             .collect();
-        let arrows = labels
-            .iter()
-            .map(|l| Rows::new(format!("world/contact/{l}"), TIMELINE, encode_arrows))
-            .collect();
+        let arrows =
+            Track::ALL.map(|t| Rows::new(format!("world/contact/{t}"), TIMELINE, encode_arrows));
         let mut sink = Self {
             rec,
             path: path.to_path_buf(),
-            labels,
             poses,
             arrows,
             load: None,
@@ -280,14 +271,14 @@ impl RerunSink {
             &boxes(&vehicle.hull_visuals, [70, 90, 110]),
         )
         .map_err(wrap)?;
-        for (t, label) in vehicle.tracks.iter().zip(&self.labels) {
+        for track in Track::ALL {
             rec.log_static(
-                format!("world/vehicle/{label}/shape"),
-                &boxes(&t.visuals, [40, 40, 40]),
+                format!("world/vehicle/{track}/shape"),
+                &boxes(&vehicle.tracks[track].visuals, [40, 40, 40]),
             )
             .map_err(wrap)?;
             rec.log_static(
-                format!("world/contact/{label}"),
+                format!("world/contact/{track}"),
                 &rerun::Arrows3D::update_fields()
                     .with_colors([rerun::Color::from_rgb(220, 60, 40)]),
             )
@@ -302,8 +293,8 @@ impl RerunSink {
         line("plots/water/buoyancy_n".into(), "buoyancy").map_err(wrap)?;
         line("plots/water/thrust_n".into(), "propulsor thrust").map_err(wrap)?;
         for q in ["slip", "sinkage_mm", "torque_nm", "power_w"] {
-            for label in &self.labels {
-                line(format!("plots/{q}/{label}"), label).map_err(wrap)?;
+            for track in Track::ALL {
+                line(format!("plots/{q}/{track}"), track.label()).map_err(wrap)?;
             }
         }
         Ok(())
@@ -486,16 +477,16 @@ impl RerunSink {
             k += 1;
         }
         let slips = s.slips();
-        for (j, tr) in s.tracks.iter().enumerate() {
+        for track in Track::ALL {
+            let tr = &s.tracks[track];
             let quantities = [
-                ("slip", slips[j]),
+                ("slip", slips[track]),
                 ("sinkage_mm", tr.sinkage_m * 1e3),
                 ("torque_nm", tr.torque_nm),
                 ("power_w", tr.power_w),
             ];
             for (q, v) in quantities {
-                let label = &self.labels[j];
-                let path = format!("plots/{q}/{label}");
+                let path = format!("plots/{q}/{track}");
                 self.push(k, || path, t, v);
                 k += 1;
             }

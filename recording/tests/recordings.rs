@@ -11,6 +11,7 @@ use reference::{reader, verify_rrd};
 use sim::experiment::Setup;
 use sim::{Observer, Recorder, SimConfig, TrackCommand};
 use terrain::Soil;
+use vehicle_models::TRACKS;
 
 /// The calibrated grouser base d of `assets/calibration/beach-sand.toml`, m.
 const GROUSER_BASE_M: f64 = 0.049991439760705435;
@@ -27,7 +28,7 @@ fn setup() -> Setup {
 fn run(observer: &mut dyn Observer) -> Vec<sim::Sample> {
     let s = setup();
     let mut sim = s.sim(RUN_S + 2.0, 0.0).unwrap();
-    sim.command([TrackCommand::Speed(1.0); 4]);
+    sim.command([TrackCommand::Speed(1.0); TRACKS]);
     sim.attach_rig(0.8);
     observer.event(0.0, "rig attached at 0.8 m/s (slip 0.2)");
     let mut kept = Recorder::new(1);

@@ -3,11 +3,13 @@
 
 use terrain::heightfield::Heightfield;
 use terrain::{ParamError, Soil, TrackGeometry};
-use vehicle_models::Vehicle;
+use vehicle_models::{TRACKS, Vehicle};
 
+use crate::config::SimConfig;
 use crate::drivetrain::TrackCommand;
+use crate::error::SimError;
 use crate::observer::{Observer, Sample};
-use crate::world::{Sim, SimConfig, SimError};
+use crate::world::Sim;
 
 /// Soil-bed cell size along x, m: smaller than a station, so no cell is shared by two
 /// stations of a track; across (y) the ruts need less detail.
@@ -52,7 +54,7 @@ impl Setup {
 
     /// Per-track weight W = vehicle weight / 4, N.
     pub fn track_weight_n(&self) -> f64 {
-        self.vehicle.mass_kg() * terrain::GRAVITY / 4.0
+        self.vehicle.mass_kg() * terrain::GRAVITY / TRACKS as f64
     }
 
     /// A fresh flat bed long enough for `length_m` of travel, m.
@@ -90,8 +92,8 @@ impl Setup {
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct LoadSteadiness {
     n: usize,
-    mean: [f64; 4],
-    m2: [f64; 4],
+    mean: [f64; TRACKS],
+    m2: [f64; TRACKS],
 }
 
 impl LoadSteadiness {
@@ -112,7 +114,7 @@ impl LoadSteadiness {
         if self.n == 0 {
             return 0.0;
         }
-        (0..4)
+        (0..TRACKS)
             .map(|k| {
                 let sd = (self.m2[k] / self.n as f64).sqrt();
                 if self.mean[k] > 0.0 {
@@ -149,9 +151,10 @@ impl Observer for Window<'_> {
             self.n += 1;
             self.force_x += s.terrain_force_x_n;
             self.speed_x += s.velocity_m_s[0];
-            self.belt_speed += s.tracks.iter().map(|t| t.belt_speed_m_s).sum::<f64>() / 4.0;
-            self.sinkage += s.tracks.iter().map(|t| t.sinkage_m).sum::<f64>() / 4.0;
-            self.normal += s.tracks.iter().map(|t| t.normal_n).sum::<f64>() / 4.0;
+            self.belt_speed +=
+                s.tracks.iter().map(|t| t.belt_speed_m_s).sum::<f64>() / TRACKS as f64;
+            self.sinkage += s.tracks.iter().map(|t| t.sinkage_m).sum::<f64>() / TRACKS as f64;
+            self.normal += s.tracks.iter().map(|t| t.normal_n).sum::<f64>() / TRACKS as f64;
             self.steadiness.add(s);
         }
     }
@@ -225,14 +228,14 @@ pub fn drawbar_point(
     let mut sim = setup
         .sim(belt_speed * (settle_s + measure_s), 0.0)
         .map_err(context)?;
-    sim.command([TrackCommand::Speed(belt_speed); 4]);
+    sim.command([TrackCommand::Speed(belt_speed); TRACKS]);
     sim.attach_rig((1.0 - slip) * belt_speed);
     let mut w = Window::new(observer, settle_s);
     sim.run(settle_s + measure_s, &mut w).map_err(context)?;
     Ok(DrawbarPoint {
         slip,
         measured_slip: 1.0 - w.mean(w.speed_x) / w.mean(w.belt_speed),
-        drawbar_pull_n: w.mean(w.force_x) / 4.0,
+        drawbar_pull_n: w.mean(w.force_x) / TRACKS as f64,
         sinkage_m: w.mean(w.sinkage),
         normal_n: w.mean(w.normal),
         normal_load_cv: w.steadiness.cv(),
@@ -266,7 +269,7 @@ pub fn climb_point(
     let mut sim = setup
         .sim(belt_speed * (settle_s + measure_s), slope_deg.to_radians())
         .map_err(context)?;
-    sim.command([TrackCommand::Speed(belt_speed); 4]);
+    sim.command([TrackCommand::Speed(belt_speed); TRACKS]);
     sim.launch(belt_speed);
     let mut w = Window::new(observer, settle_s);
     sim.run(settle_s + measure_s, &mut w).map_err(context)?;

@@ -4,17 +4,22 @@
 //! state lives in `terrain`; the vehicle description in `vehicle-models`.
 
 pub mod belt;
+pub mod config;
 pub mod drivetrain;
+pub mod error;
 pub mod experiment;
 pub mod observer;
 pub mod pipeline;
 pub mod scene;
+pub mod station_soil;
 pub mod track_soil;
 pub mod water;
 pub mod world;
 
 pub use belt::ContactParams;
+pub use config::SimConfig;
 pub use drivetrain::TrackCommand;
+pub use error::SimError;
 pub use observer::{Discard, Observer, Recorder, Sample, Tee};
 pub use scene::Scene;
-pub use world::{Sim, SimConfig, SimError};
+pub use world::Sim;

@@ -4,6 +4,8 @@
 //! [`Recorder`] here, Rerun and MCAP in the `recording` crate) implement the trait, so the world
 //! does not depend on any of them.
 
+use vehicle_models::TRACKS;
+
 use crate::scene::Scene;
 
 /// Per-track state in one sample.
@@ -40,8 +42,8 @@ pub struct Sample {
     pub roll_rad: f64,
     /// Sum of terrain forces on the vehicle along world x, N.
     pub terrain_force_x_n: f64,
-    /// The four tracks, in vehicle order.
-    pub tracks: [TrackSample; 4],
+    /// The four tracks, in vehicle order (index with a `Track`).
+    pub tracks: [TrackSample; TRACKS],
     /// Buoyancy on the hull, N (0 without water).
     pub buoyancy_n: f64,
     /// Propulsor thrust, N (0 without a propulsor or aground).
@@ -64,7 +66,7 @@ impl Sample {
 
     /// Each track's longitudinal slip i = (u_t − v)/u_t (paper eq 5, with v the hull's
     /// forward speed and u_t the belt speed); 0 while |u_t| < 0.05 m/s.
-    pub fn slips(&self) -> [f64; 4] {
+    pub fn slips(&self) -> [f64; TRACKS] {
         let v = self.forward_speed_m_s();
         self.tracks.map(|t| {
             if t.belt_speed_m_s.abs() < MIN_SLIP_BELT_SPEED_M_S {

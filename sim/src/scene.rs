@@ -3,7 +3,14 @@
 //! [`crate::Observer::scene_due`] returns `None` by default, so a run without a recorder never
 //! builds a scene: recording off costs one virtual call per step.
 
+use glam::Vec3;
 use terrain::heightfield::Heightfield;
+use vehicle_models::TRACKS;
+
+/// A world-frame vector in the f64 arrays that scenes and samples carry.
+pub(crate) fn v64(v: Vec3) -> [f64; 3] {
+    [f64::from(v.x), f64::from(v.y), f64::from(v.z)]
+}
 
 /// A rigid body's pose in the world frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -60,8 +67,8 @@ pub struct Scene<'a> {
     pub time_s: f64,
     /// Hull pose (origin at the hull body frame).
     pub hull: BodyPose,
-    /// The four track modules, in vehicle order.
-    pub tracks: Vec<TrackScene<'a>>,
+    /// The four track modules, in vehicle order (index with a `Track`).
+    pub tracks: [TrackScene<'a>; TRACKS],
     /// The towed load.
     pub load: Load,
     /// The soil bed with its ruts.

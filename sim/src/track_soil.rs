@@ -14,12 +14,14 @@ use rapier3d::prelude::RigidBody;
 use terrain::dem::patch::{BeltSpec, BeltState, DemPatch, PatchSpec};
 use terrain::dem::{Rot3, V3};
 use terrain::{ParamError, TrackGeometry};
+use vehicle_models::{TRACKS, Track};
 
-use crate::drivetrain::{Motor, TrackCommand};
+use crate::drivetrain::TrackCommand;
+use crate::error::SimError;
 use crate::experiment::{DrawbarPoint, LoadSteadiness, Setup};
 use crate::observer::{Observer, Sample, TrackSample};
-use crate::scene::Scene;
-use crate::world::{Sim, SimError};
+use crate::scene::{Scene, v64};
+use crate::world::Sim;
 
 /// One track module's state at the start of a vehicle step, world frame, SI units.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -43,6 +45,28 @@ pub struct TrackState {
 }
 
 impl TrackState {
+    /// The state of module `rb` with its belt of `geometry` running at `belt_speed_m_s`, m/s,
+    /// its ground run `belt_depth_m` m below the module origin.
+    pub(crate) fn of(
+        rb: &RigidBody,
+        belt_speed_m_s: f64,
+        geometry: &TrackGeometry,
+        belt_depth_m: f32,
+    ) -> Self {
+        let p = rb.position();
+        let q = p.rotation;
+        Self {
+            position_m: v64(p.translation),
+            rotation_xyzw: [q.x, q.y, q.z, q.w].map(f64::from),
+            com_m: v64(rb.center_of_mass()),
+            velocity_m_s: v64(rb.linvel()),
+            angular_velocity_rad_s: v64(rb.angvel()),
+            belt_speed_m_s,
+            belt_depth_m: f64::from(belt_depth_m),
+            geometry: *geometry,
+        }
+    }
+
     /// The module's forward axis, world frame.
     pub fn forward(&self) -> [f64; 3] {
         let m = self.matrix();
@@ -209,59 +233,22 @@ impl<S: TrackSoil> TrackSoil for SharedTrackSoil<S> {
     }
 }
 
-/// Steps an overriding soil for one track: its state from the rapier body and the motor,
-/// the soil's load, the motor loaded by the tractive force, the track's sample filled.
-/// Returns the world force, the torque about the centre of mass and the force's x, as the
-/// analytic `terramechanics` does.
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn step_override(
-    soil: &mut dyn TrackSoil,
-    rb: &RigidBody,
-    motor: &mut Motor,
-    command: TrackCommand,
-    geometry: &TrackGeometry,
-    belt_depth_m: f32,
-    sample: &mut TrackSample,
-    dt: f64,
-) -> (Vec3, Vec3, f64) {
-    let p = rb.position();
-    let q = p.rotation;
-    let f3 = |v: Vec3| [v.x, v.y, v.z].map(f64::from);
-    let state = TrackState {
-        position_m: f3(p.translation),
-        rotation_xyzw: [q.x, q.y, q.z, q.w].map(f64::from),
-        com_m: f3(rb.center_of_mass()),
-        velocity_m_s: f3(rb.linvel()),
-        angular_velocity_rad_s: f3(rb.angvel()),
-        belt_speed_m_s: motor.belt_speed(),
-        belt_depth_m: f64::from(belt_depth_m),
-        geometry: *geometry,
-    };
-    let load = soil.step(&state, dt);
-    motor.step(command, load.tractive_n, dt);
-    *sample = TrackSample {
-        normal_n: load.normal_n,
-        tractive_n: load.tractive_n,
-        sinkage_m: load.sinkage_m,
-        belt_speed_m_s: motor.belt_speed(),
-        torque_nm: motor.torque(),
-        power_w: motor.electrical_power(),
-    };
-    let g = |a: [f64; 3]| Vec3::new(a[0] as f32, a[1] as f32, a[2] as f32);
-    (g(load.force_n), g(load.torque_nm), load.force_n[0])
-}
-
 /// A DEM patch under one track of the drawbar-pull rig (mission files'
 /// `[drawbar_pull.dem_patch]`).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DemPatchOptions {
-    /// The patched track, vehicle order (0 front left, 1 front right, 2 rear left, 3 rear right).
-    #[serde(default)]
-    pub track: usize,
+    /// The patched track: `"fl"` (default), `"fr"`, `"rl"` or `"rr"` (or its vehicle-order
+    /// index 0–3).
+    #[serde(default = "default_track")]
+    pub track: Track,
     /// Particle radius over Table 1's 3 mm (coarse graining), ≥ 1.
     #[serde(default = "default_scale")]
     pub scale: f64,
+}
+
+fn default_track() -> Track {
+    Track::Fl
 }
 
 fn default_scale() -> f64 {
@@ -322,11 +309,11 @@ pub struct PatchedDrawbarPoint {
     /// Commanded slip.
     pub slip: f64,
     /// The track on the patch.
-    pub track: usize,
+    pub track: Track,
     /// Mean tractive force of the patched track, N.
     pub patch_tractive_n: f64,
-    /// The analytic track compared: the one on the same side at the other end.
-    pub analytic_track: usize,
+    /// The analytic track compared: its side partner ([`Track::side_partner`]).
+    pub analytic_track: Track,
     /// Mean tractive force of the analytic track, N.
     pub analytic_tractive_n: f64,
     /// Mean normal load of the patched track, N.
@@ -345,8 +332,8 @@ pub struct PatchedDrawbarPoint {
 struct PatchWindow<'a> {
     inner: &'a mut dyn Observer,
     from_s: f64,
-    patched: usize,
-    analytic: usize,
+    patched: Track,
+    analytic: Track,
     n: usize,
     /// Rig force x, hull speed x, mean belt speed, mean sinkage, mean normal load, patched
     /// tractive, analytic tractive, patched normal, patched sinkage, analytic normal.
@@ -367,7 +354,7 @@ impl Observer for PatchWindow<'_> {
             return;
         }
         let (p, a) = (&s.tracks[self.patched], &s.tracks[self.analytic]);
-        let mean = |f: fn(&TrackSample) -> f64| s.tracks.iter().map(f).sum::<f64>() / 4.0;
+        let mean = |f: fn(&TrackSample) -> f64| s.tracks.iter().map(f).sum::<f64>() / TRACKS as f64;
         let add = [
             s.terrain_force_x_n,
             s.velocity_m_s[0],
@@ -408,7 +395,7 @@ impl Observer for PatchWindow<'_> {
 /// `belt_speed` m/s, carriage at (1 − `slip`)·`belt_speed`, mean over `measure_s` after
 /// `settle_s`, s) with track `track` on a DEM patch of `scale` × 3 mm particles, comparing
 /// its tractive force with the analytic track at the other end of the same side
-/// (tracks in vehicle order: 0 ↔ 2, 1 ↔ 3).
+/// ([`Track::side_partner`]: fl ↔ rl, fr ↔ rr).
 #[allow(clippy::too_many_arguments)]
 pub fn dem_drawbar_point(
     setup: &Setup,
@@ -416,22 +403,16 @@ pub fn dem_drawbar_point(
     belt_speed: f64,
     settle_s: f64,
     measure_s: f64,
-    track: usize,
+    track: Track,
     scale: f64,
     observer: &mut dyn Observer,
 ) -> Result<PatchedDrawbarPoint, SimError> {
     let bad = |what: String| SimError::Diverged { time_s: 0.0, what };
-    if track >= setup.vehicle.tracks.len() {
-        return Err(bad(format!(
-            "DEM patch track {track}: the vehicle has {} tracks",
-            setup.vehicle.tracks.len()
-        )));
-    }
     // `Sim::new` at [0, 0] on the flat bed (surface z = 0) puts each ground run's centre
     // under its pivot, on the surface.
     let pivot = setup.vehicle.tracks[track].pivot_m;
     let soil = DemTrackSoil::new(&setup.geometry, scale, [pivot[0], pivot[1], 0.0])
-        .map_err(|e| bad(format!("DEM patch: {e}")))?;
+        .map_err(|e| bad(format!("DEM patch under track {track}: {e}")))?;
     let shared = SharedTrackSoil::new(soil);
     let mut sim = Sim::new(
         &setup.vehicle,
@@ -444,9 +425,9 @@ pub fn dem_drawbar_point(
     .with_track_soil(track, Box::new(shared.clone()));
     let context = |e: SimError| e.during(&format!("drawbar-pull rig at slip {slip}"));
     sim.settle(SETTLE_RAMP_S, SETTLE_HOLD_S).map_err(context)?;
-    sim.command([TrackCommand::Speed(belt_speed); 4]);
+    sim.command([TrackCommand::Speed(belt_speed); TRACKS]);
     sim.attach_rig((1.0 - slip) * belt_speed);
-    let analytic = (track + 2) % 4;
+    let analytic = track.side_partner();
     let mut w = PatchWindow {
         inner: observer,
         from_s: settle_s,
@@ -462,7 +443,7 @@ pub fn dem_drawbar_point(
         point: DrawbarPoint {
             slip,
             measured_slip: 1.0 - w.mean(1) / w.mean(2),
-            drawbar_pull_n: w.mean(0) / 4.0,
+            drawbar_pull_n: w.mean(0) / TRACKS as f64,
             sinkage_m: w.mean(3),
             normal_n: w.mean(4),
             normal_load_cv: w.steadiness.cv(),

@@ -7,6 +7,7 @@ use sim::pipeline::{PipelineNumerics, PipelineSpec};
 use sim::water::{BoxHull, Propulsor, Water};
 use sim::{Recorder, Sim, SimConfig, TrackCommand};
 use terrain::Soil;
+use vehicle_models::TRACKS;
 
 /// The calibrated grouser base d of `assets/calibration/beach-sand.toml`, m.
 const GROUSER_BASE_M: f64 = 0.049991439760705435;
@@ -35,7 +36,7 @@ fn afloat() -> (Setup, Sim, f64) {
     .with_water(water, BoxHull::new(HULL_M));
     // Spawned on the bed at z = 0 with the hull origin (the box centre) at the track pivot
     // depth plus the belt depth; lift it 30 m to 5 cm above its floating draft.
-    let spawn_z = -s.vehicle.tracks[0].pivot_m[2] + s.vehicle.sidecar.track.belt_depth_m;
+    let spawn_z = s.vehicle.ground_depth_m();
     let bottom = spawn_z - 0.5 * HULL_M[2];
     sim.lift(water.level_m - draft - bottom + 0.05);
     (s, sim, draft)
@@ -85,7 +86,7 @@ fn towing_a_pipeline_on_flat_sand_needs_mu_times_weight() {
     };
     // Hitch at the rear of the URDF hull box (2.4 m long), at the pipe's centre height above
     // the ground under the hull.
-    let ground_depth = -s.vehicle.tracks[0].pivot_m[2] + s.vehicle.sidecar.track.belt_depth_m;
+    let ground_depth = s.vehicle.ground_depth_m();
     let hitch = [-1.2, 0.0, -ground_depth + 0.5 * spec.outer_diameter_m];
     let mut sim = Sim::new(
         &s.vehicle,
@@ -98,7 +99,7 @@ fn towing_a_pipeline_on_flat_sand_needs_mu_times_weight() {
     .with_pipeline(spec, PipelineNumerics::default(), hitch)
     .unwrap();
     sim.settle(0.5, 0.25).unwrap();
-    sim.command([TrackCommand::Speed(0.5); 4]);
+    sim.command([TrackCommand::Speed(0.5); TRACKS]);
     sim.run(6.0, &mut sim::Discard).unwrap();
     let mut steady = Recorder::new(1);
     sim.run(6.0, &mut steady).unwrap();
@@ -171,7 +172,7 @@ fn crossing_from_wet_into_dry_sand_sinks_as_bekker_on_each_side() {
         .with_transition(2.0);
     let mut sim = Sim::new(&s.vehicle, s.geometry, bed, 0.0, [0.0, 0.0], s.config);
     sim.settle(0.5, 0.25).unwrap();
-    sim.command([TrackCommand::Speed(1.0); 4]);
+    sim.command([TrackCommand::Speed(1.0); TRACKS]);
     let mut rec = Recorder::new(10);
     sim.run(14.0, &mut rec)
         .expect("a legitimate sinkage is not a divergence");

@@ -5,6 +5,7 @@ use sim::experiment::{Setup, drawbar_point};
 use sim::track_soil::dem_drawbar_point;
 use sim::{Discard, Recorder, SimConfig};
 use terrain::Soil;
+use vehicle_models::{TRACKS, Track};
 
 /// The calibrated grouser base d of `assets/calibration/beach-sand.toml`, m.
 const GROUSER_BASE_M: f64 = 0.049991439760705435;
@@ -38,7 +39,7 @@ fn patched_track_against_analytic_experiment() {
     let t_base = t0.elapsed().as_secs_f64();
     let window: Vec<_> = rec.samples.iter().filter(|x| x.time_s > settle).collect();
     let fl = |f: fn(&sim::observer::TrackSample) -> f64| {
-        window.iter().map(|x| f(&x.tracks[0])).sum::<f64>() / window.len() as f64
+        window.iter().map(|x| f(&x.tracks[Track::Fl])).sum::<f64>() / window.len() as f64
     };
     eprintln!(
         "analytic-only FL track: tractive {:.0} N, normal {:.0} N, sinkage {:.1} mm",
@@ -47,7 +48,17 @@ fn patched_track_against_analytic_experiment() {
         fl(|t| t.sinkage_m) * 1e3
     );
     let t0 = std::time::Instant::now();
-    let p = dem_drawbar_point(&s, slip, 1.0, settle, measure, 0, scale, &mut Discard).unwrap();
+    let p = dem_drawbar_point(
+        &s,
+        slip,
+        1.0,
+        settle,
+        measure,
+        Track::Fl,
+        scale,
+        &mut Discard,
+    )
+    .unwrap();
     let t_dem = t0.elapsed().as_secs_f64();
     eprintln!(
         "slip {slip}: analytic-only rig DP/track {:.0} N ({t_base:.1} s wall); patched rig \
@@ -73,9 +84,9 @@ fn patched_track_against_analytic_experiment() {
 #[test]
 fn patched_vehicle_stays_in_vertical_equilibrium() {
     let s = setup();
-    let p = dem_drawbar_point(&s, 0.2, 1.0, 0.25, 0.25, 0, 8.0, &mut Discard).unwrap();
+    let p = dem_drawbar_point(&s, 0.2, 1.0, 0.25, 0.25, Track::Fl, 8.0, &mut Discard).unwrap();
     let weight = s.vehicle.mass_kg() * terrain::GRAVITY;
-    let carried = 4.0 * p.point.normal_n;
+    let carried = TRACKS as f64 * p.point.normal_n;
     eprintln!(
         "patched track: normal {:.0} N, tractive {:.0} N, sinkage {:.1} mm; analytic rear-left: \
          normal {:.0} N, tractive {:.0} N; all four carry {carried:.0} N of {weight:.0} N; \
@@ -93,7 +104,7 @@ fn patched_vehicle_stays_in_vertical_equilibrium() {
         "tracks carry {carried} N of {weight} N"
     );
     assert!(
-        p.patch_normal_n > 0.1 * weight / 4.0,
+        p.patch_normal_n > 0.1 * weight / TRACKS as f64,
         "{} N",
         p.patch_normal_n
     );

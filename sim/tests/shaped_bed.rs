@@ -4,12 +4,13 @@
 use sim::experiment::Setup;
 use sim::{Recorder, Sim, SimConfig, TrackCommand};
 use terrain::Soil;
+use vehicle_models::{TRACKS, Track};
 
 /// The calibrated grouser base d of `assets/calibration/beach-sand.toml`, m.
 const GROUSER_BASE_M: f64 = 0.049991439760705435;
 
 fn mean_sinkage(sim: &Sim) -> f64 {
-    sim.sample().tracks.iter().map(|t| t.sinkage_m).sum::<f64>() / 4.0
+    sim.sample().tracks.iter().map(|t| t.sinkage_m).sum::<f64>() / TRACKS as f64
 }
 
 #[test]
@@ -24,7 +25,7 @@ fn parked_on_a_shaped_slope_as_under_tilted_gravity() {
     let park = |bed: terrain::heightfield::Heightfield, slope: f64| {
         let mut sim = Sim::new(&s.vehicle, s.geometry, bed, slope, [0.0, 0.0], s.config);
         sim.settle(0.5, 0.25).unwrap();
-        sim.command([TrackCommand::Hold; 4]);
+        sim.command([TrackCommand::Hold; TRACKS]);
         let start = sim.sample().position_m;
         sim.run(3.0, &mut Recorder::new(10)).unwrap();
         let end = sim.sample().position_m;
@@ -38,22 +39,20 @@ fn parked_on_a_shaped_slope_as_under_tilted_gravity() {
     // Each track sinks and carries as the same track under tilted gravity. (Held on a slope,
     // both sink about 4 % more than Bekker at their mean pressure: the locked belt shear makes
     // the pressure non-uniform along the track.)
-    for (k, (t, u)) in shaped
-        .sample()
-        .tracks
-        .iter()
-        .zip(&tilted.sample().tracks)
-        .enumerate()
-    {
+    for track in Track::ALL {
+        let (t, u) = (
+            &shaped.sample().tracks[track],
+            &tilted.sample().tracks[track],
+        );
         assert!(
             (t.sinkage_m / u.sinkage_m - 1.0).abs() < 0.01,
-            "track {k}: {} m vs tilted {} m",
+            "track {track}: {} m vs tilted {} m",
             t.sinkage_m,
             u.sinkage_m
         );
         assert!(
             (t.normal_n / u.normal_n - 1.0).abs() < 0.01,
-            "track {k}: {} N vs tilted {} N",
+            "track {track}: {} N vs tilted {} N",
             t.normal_n,
             u.normal_n
         );
@@ -76,7 +75,7 @@ fn parked_on_a_shaped_slope_as_under_tilted_gravity() {
     );
     // The soil carries the weight's normal component.
     let carried: f64 = shaped.sample().tracks.iter().map(|t| t.normal_n).sum();
-    let expected = 4.0 * s.track_weight_n() * theta.cos();
+    let expected = TRACKS as f64 * s.track_weight_n() * theta.cos();
     assert!(
         (carried / expected - 1.0).abs() < 0.01,
         "{carried} N vs {expected} N"

@@ -4,6 +4,7 @@
 use sim::experiment::Setup;
 use sim::{Recorder, Sample, Sim, SimConfig, SimError, TrackCommand};
 use terrain::{Soil, resistance, shear, track};
+use vehicle_models::{Side, TRACKS, Track};
 
 /// The calibrated grouser base d of `assets/calibration/beach-sand.toml`, m.
 const GROUSER_BASE_M: f64 = 0.049991439760705435;
@@ -39,7 +40,7 @@ fn static_sinkage_is_bekkers() {
         }
         // ... and the vehicle's mean sinkage against Bekker at W = 10 kN per track.
         let bekker = resistance::track_sinkage(&s.soil, &s.geometry, s.track_weight_n());
-        let mean = sim.sample().tracks.iter().map(|t| t.sinkage_m).sum::<f64>() / 4.0;
+        let mean = sim.sample().tracks.iter().map(|t| t.sinkage_m).sum::<f64>() / TRACKS as f64;
         assert!(
             (mean / bekker - 1.0).abs() < 0.02,
             "{name}: mean {mean} vs {bekker}"
@@ -47,7 +48,7 @@ fn static_sinkage_is_bekkers() {
         // The soil carries the whole weight.
         let carried: f64 = sim.sample().tracks.iter().map(|t| t.normal_n).sum();
         assert!(
-            (carried / (4.0 * s.track_weight_n()) - 1.0).abs() < 0.005,
+            (carried / (TRACKS as f64 * s.track_weight_n()) - 1.0).abs() < 0.005,
             "{name}: {carried} N"
         );
     }
@@ -57,7 +58,7 @@ fn static_sinkage_is_bekkers() {
 fn parked_vehicle_creeps_less_than_a_millimetre_in_ten_seconds() {
     let s = setup("post");
     let mut sim = s.sim(2.0, 0.0).unwrap();
-    sim.command([TrackCommand::Hold; 4]);
+    sim.command([TrackCommand::Hold; TRACKS]);
     let start = sim.sample().clone();
     let samples = run(&mut sim, 10.0);
     let end = samples.last().unwrap();
@@ -65,7 +66,7 @@ fn parked_vehicle_creeps_less_than_a_millimetre_in_ten_seconds() {
     let dy = end.position_m[1] - start.position_m[1];
     assert!(dx.hypot(dy) < 1e-3, "crept {:.3} mm", dx.hypot(dy) * 1e3);
     // Nor does it keep sinking: parked, the soil does not ratchet.
-    let sink = |s: &Sample| s.tracks.iter().map(|t| t.sinkage_m).sum::<f64>() / 4.0;
+    let sink = |s: &Sample| s.tracks.iter().map(|t| t.sinkage_m).sum::<f64>() / TRACKS as f64;
     assert!((sink(end) / sink(&start) - 1.0).abs() < 0.01);
 }
 
@@ -99,7 +100,7 @@ fn held_tracks_hold_below_gradability_and_slide_above_the_friction_limit() {
     assert!(limit > grade);
 
     let mut held = s.sim(2.0, grade - 2f64.to_radians()).unwrap();
-    held.command([TrackCommand::Hold; 4]);
+    held.command([TrackCommand::Hold; TRACKS]);
     let x0 = held.sample().position_m[0];
     let samples = run(&mut held, 5.0);
     let end = samples.last().unwrap();
@@ -111,7 +112,7 @@ fn held_tracks_hold_below_gradability_and_slide_above_the_friction_limit() {
     assert!(end.velocity_m_s[0].abs() < 1e-4);
 
     let mut slide = s.sim(2.0, limit + 3f64.to_radians()).unwrap();
-    slide.command([TrackCommand::Hold; 4]);
+    slide.command([TrackCommand::Hold; TRACKS]);
     let x0 = slide.sample().position_m[0];
     let samples = run(&mut slide, 3.0);
     let end = samples.last().unwrap();
@@ -140,10 +141,10 @@ fn second_pass_on(soil: &str) {
     let mut s = setup("post");
     s.soil = Soil::preset(soil).unwrap();
     let drive = |sim: &mut Sim| {
-        sim.command([TrackCommand::Speed(1.0); 4]);
+        sim.command([TrackCommand::Speed(1.0); TRACKS]);
         let samples = run(sim, 3.0);
         // Front-left track half-way through, well clear of the start.
-        samples.iter().find(|x| x.time_s >= 2.0).unwrap().tracks[0].sinkage_m
+        samples.iter().find(|x| x.time_s >= 2.0).unwrap().tracks[Track::Fl].sinkage_m
     };
     let mut first = s.sim(5.0, 0.0).unwrap();
     let first_sinkage = drive(&mut first);
@@ -169,13 +170,11 @@ fn second_pass_on(soil: &str) {
 fn skid_steer_turns_in_place() {
     let s = setup("post");
     let mut sim = s.sim(2.0, 0.0).unwrap();
-    // Vehicle order fl, fr, rl, rr: left tracks back, right tracks forward turns left (+yaw).
-    sim.command([
-        TrackCommand::Speed(-0.5),
-        TrackCommand::Speed(0.5),
-        TrackCommand::Speed(-0.5),
-        TrackCommand::Speed(0.5),
-    ]);
+    // Left tracks back, right tracks forward turns left (+yaw).
+    sim.command(Track::ALL.map(|t| match t.side() {
+        Side::Left => TrackCommand::Speed(-0.5),
+        Side::Right => TrackCommand::Speed(0.5),
+    }));
     let samples = run(&mut sim, 4.0);
     let end = samples.last().unwrap();
     assert!(end.yaw_rad > 0.2, "yaw {:.3} rad", end.yaw_rad);
@@ -193,7 +192,7 @@ fn skid_steer_turns_in_place() {
 fn a_blow_up_is_caught_as_divergence() {
     let mut s = setup("post");
     // Track modules with 1/500 of their rotational inertia: the soil contact's stiffness is bounded
-    // for the track's 1 t share of the vehicle in heave (`sim::world`), so the explicit pitch
+    // for the track's 1 t share of the vehicle in heave (`sim::station_soil`), so the explicit pitch
     // step of these is unstable (ω·dt ≈ 25).
     for t in &mut s.vehicle.tracks {
         t.inertial.inertia_kg_m2 = t.inertial.inertia_kg_m2.map(|i| i / 500.0);

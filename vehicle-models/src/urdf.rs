@@ -9,6 +9,8 @@
 use std::path::{Path, PathBuf};
 
 use crate::sidecar::Sidecar;
+pub use crate::track::Side;
+use crate::track::{TRACKS, Track};
 
 /// Everything that can be wrong with a vehicle file; each names the file and the element.
 #[derive(Debug, thiserror::Error)]
@@ -82,22 +84,11 @@ fn visual_boxes(link: &urdf_rs::Link) -> Vec<VisualBox> {
         .collect()
 }
 
-/// Which side of the hull a track runs on.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Side {
-    /// +y.
-    Left,
-    /// −y.
-    Right,
-}
-
 /// One track module: a rigid body pitching about a lateral pivot on the hull.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TrackModule {
-    /// Link name.
-    pub name: String,
-    /// Side of the hull (from the sign of the pivot's y).
-    pub side: Side,
+    /// Which track it is (its link is named `track_` and the label, `track_fl`).
+    pub track: Track,
     /// Pivot position in the hull frame, m.
     pub pivot_m: [f64; 3],
     /// Pitch limits (lower, upper), rad.
@@ -109,10 +100,9 @@ pub struct TrackModule {
 }
 
 impl TrackModule {
-    /// The name used in messages, recordings and plots: the link name without its `track_`
-    /// prefix (`track_fl` → `fl`).
-    pub fn label(&self) -> &str {
-        self.name.strip_prefix("track_").unwrap_or(&self.name)
+    /// The name used in messages, recordings and plots (`fl`), [`Track::label`].
+    pub fn label(&self) -> &'static str {
+        self.track.label()
     }
 }
 
@@ -127,8 +117,8 @@ pub struct Vehicle {
     pub hull: Inertial,
     /// Hull visual geometry in the hull frame.
     pub hull_visuals: Vec<VisualBox>,
-    /// The track modules, in URDF order.
-    pub tracks: Vec<TrackModule>,
+    /// The track modules, in vehicle order (index with a [`Track`]).
+    pub tracks: [TrackModule; TRACKS],
     /// Track, grouser and drivetrain data.
     pub sidecar: Sidecar,
 }
@@ -137,6 +127,12 @@ impl Vehicle {
     /// Total mass, kg.
     pub fn mass_kg(&self) -> f64 {
         self.hull.mass_kg + self.tracks.iter().map(|t| t.inertial.mass_kg).sum::<f64>()
+    }
+
+    /// Depth of the belts' ground run below the hull origin, m: the front-left pivot's depth
+    /// plus the belt's below its pivot (the shipped vehicles have all four pivots at one height).
+    pub fn ground_depth_m(&self) -> f64 {
+        -self.tracks[Track::Fl].pivot_m[2] + self.sidecar.track.belt_depth_m
     }
 
     /// Loads and validates a URDF and the sidecar it names.
@@ -163,7 +159,7 @@ impl Vehicle {
         };
         let hull_inertial =
             inertial(&hull.name, &hull.inertial).map_err(|m| invalid(&link_el(&hull.name), m))?;
-        let mut tracks = Vec::new();
+        let mut tracks: [Option<TrackModule>; TRACKS] = Default::default();
         for link in robot.links.iter().filter(|l| l.name != hull.name) {
             let joint = child_of(&link.name).expect("non-root links have a parent joint");
             let el = format!("<joint name=\"{}\">", joint.name);
@@ -199,20 +195,38 @@ impl Vehicle {
                     format!("need lower < 0 < upper, span < π rad, got {lo}..{hi}"),
                 ));
             }
+            let track = link
+                .name
+                .strip_prefix("track_")
+                .and_then(Track::from_label)
+                .ok_or_else(|| {
+                    invalid(
+                        &format!("<link name=\"{}\">", link.name),
+                        format!("a track link must be named {}", link_names(&Track::ALL)),
+                    )
+                })?;
             let pivot = *joint.origin.xyz;
-            if pivot[1] == 0.0 {
+            let (side_ok, sign, side) = match track.side() {
+                Side::Left => (pivot[1] > 0.0, "> 0", "left"),
+                Side::Right => (pivot[1] < 0.0, "< 0", "right"),
+            };
+            if !side_ok {
                 return Err(invalid(
                     &format!("{el}<origin>"),
-                    "y must be non-zero (left > 0, right < 0)".into(),
+                    format!(
+                        "y must be {sign} (track {track} runs on the {side}), got {}",
+                        pivot[1]
+                    ),
                 ));
             }
-            tracks.push(TrackModule {
-                name: link.name.clone(),
-                side: if pivot[1] > 0.0 {
-                    Side::Left
-                } else {
-                    Side::Right
-                },
+            if tracks[track].is_some() {
+                return Err(invalid(
+                    &format!("<link name=\"{}\">", link.name),
+                    format!("track {track} is given twice"),
+                ));
+            }
+            tracks[track] = Some(TrackModule {
+                track,
                 pivot_m: pivot,
                 pitch_limits_rad: (lo, hi),
                 inertial: inertial(&link.name, &link.inertial)
@@ -220,15 +234,21 @@ impl Vehicle {
                 visuals: visual_boxes(link),
             });
         }
-        if tracks.len() != 4 || tracks.iter().filter(|t| t.side == Side::Left).count() != 2 {
+        let missing: Vec<Track> = Track::ALL
+            .into_iter()
+            .filter(|&t| tracks[t].is_none())
+            .collect();
+        if !missing.is_empty() {
             return Err(invalid(
                 "<robot>",
                 format!(
-                    "needs four track links, two per side, found {}",
-                    tracks.len()
+                    "needs the four track links {}, missing {}",
+                    link_names(&Track::ALL),
+                    link_names(&missing)
                 ),
             ));
         }
+        let tracks = tracks.map(|t| t.expect("every track was checked present"));
         let sidecar_path = sidecar_path(path, &text).map_err(|m| invalid("<uatv_tracks>", m))?;
         let sidecar = load_sidecar(&sidecar_path)?;
         Ok(Self {
@@ -240,6 +260,12 @@ impl Vehicle {
             sidecar,
         })
     }
+}
+
+/// Link names of `tracks`, `track_fl, track_fr`.
+fn link_names(tracks: &[Track]) -> String {
+    let names: Vec<String> = tracks.iter().map(|t| format!("track_{t}")).collect();
+    names.join(", ")
 }
 
 fn link_el(name: &str) -> String {
@@ -364,5 +390,60 @@ mod tests {
         let v = resolve("post").unwrap();
         let labels: Vec<_> = v.tracks.iter().map(TrackModule::label).collect();
         assert_eq!(labels, ["fl", "fr", "rl", "rr"]);
+        assert_eq!(v.tracks.each_ref().map(|t| t.track), Track::ALL);
+        assert_eq!(v.tracks[Track::Rl].pivot_m, [-0.8, 0.45, -0.5]);
+        // Pivots 0.5 m below the hull origin, the belt's ground run at the pivot.
+        assert_eq!(v.ground_depth_m(), 0.5);
+    }
+
+    /// The post vehicle with `edit` applied to its URDF text, loaded from a scratch folder.
+    fn load_edited(case: &str, edit: impl Fn(String) -> String) -> Result<Vehicle, VehicleError> {
+        let dir = std::env::temp_dir().join(format!("uatv-urdf-{}-{case}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let sidecar = "post.tracks.toml";
+        std::fs::copy(assets_dir().join(sidecar), dir.join(sidecar)).unwrap();
+        let text = std::fs::read_to_string(assets_dir().join("post.urdf")).unwrap();
+        let path = dir.join("v.urdf");
+        std::fs::write(&path, edit(text)).unwrap();
+        let v = Vehicle::load(&path);
+        std::fs::remove_dir_all(&dir).unwrap();
+        v
+    }
+
+    #[test]
+    fn tracks_load_in_vehicle_order_whatever_the_urdf_order() {
+        // Swap the names of the front-left and rear-right links (and their joints' children),
+        // with their pivots: the URDF then lists rr first.
+        let v = load_edited("order", |t| {
+            t.replace("track_fl", "track_tmp")
+                .replace("track_rr", "track_fl")
+                .replace("track_tmp", "track_rr")
+                .replace("0.8 0.85 -0.5", "tmp")
+                .replace("-0.8 -0.45 -0.5", "0.8 0.85 -0.5")
+                .replace("tmp", "-0.8 -0.45 -0.5")
+        })
+        .unwrap();
+        let post = resolve("post").unwrap();
+        assert_eq!(v.tracks.each_ref().map(|t| t.track), Track::ALL);
+        for t in Track::ALL {
+            assert_eq!(v.tracks[t].pivot_m, post.tracks[t].pivot_m, "{t}");
+        }
+    }
+
+    #[test]
+    fn track_links_must_be_named_and_on_their_side() {
+        let e = load_edited("name", |t| t.replace("track_rl", "track_x")).unwrap_err();
+        let e = e.to_string();
+        assert!(
+            e.contains("<link name=\"track_x\">")
+                && e.contains("track_fl, track_fr, track_rl, track_rr"),
+            "{e}"
+        );
+        let e = load_edited("side", |t| t.replace("-0.8 0.45 -0.5", "-0.8 -0.45 -0.5"));
+        let e = e.unwrap_err().to_string();
+        assert!(
+            e.contains("<origin>") && e.contains("y must be > 0 (track rl runs on the left)"),
+            "{e}"
+        );
     }
 }

@@ -22,7 +22,7 @@ use sim::{Observer, Recorder, Sample, Sim, SimError, Tee, TrackCommand};
 use terrain::beach::Beach;
 use terrain::error::check_range;
 use terrain::heightfield::Heightfield;
-use vehicle_models::urdf::Side;
+use vehicle_models::{Side, TRACKS, Track};
 
 use super::results::{BeachTowResults, Header, Results, RunTrace, TensionStats};
 use super::runner::{Outcome, TRACE_EVERY};
@@ -327,7 +327,7 @@ impl BeachTowSection {
 }
 /// Mean of the four tracks' slips.
 pub fn mean_slip(sample: &Sample) -> f64 {
-    sample.slips().iter().sum::<f64>() / 4.0
+    sample.slips().iter().sum::<f64>() / TRACKS as f64
 }
 
 /// Hull speed over the ground (horizontal), m/s.
@@ -444,8 +444,8 @@ pub fn run(
     // Afloat where the water is deeper than the floating draft m/(ρ·L·B) (Archimedes, the
     // track modules carrying no buoyancy): lift the vehicle to that draft.
     let draft = vehicle.mass_kg() / (water.density_kg_m3 * b.hull_size_m[0] * b.hull_size_m[1]);
-    let ground_depth = -vehicle.tracks[0].pivot_m[2] + vehicle.sidecar.track.belt_depth_m;
-    let bottom = beach.height(start[0], start[1]) + ground_depth - 0.5 * b.hull_size_m[2];
+    let bottom =
+        beach.height(start[0], start[1]) + vehicle.ground_depth_m() - 0.5 * b.hull_size_m[2];
     let lift = water.level_m - draft - bottom;
     if lift > 0.0 {
         sim.lift(lift);
@@ -475,7 +475,7 @@ pub fn run(
     let mut path = PathFollower::new(start, &waypoints, b.lookahead_m);
     let (mut tension_sum, mut peak, mut energy) = (0.0, 0.0_f64, 0.0);
     let (mut steady_sum, mut steady_n) = (0.0, 0usize);
-    let (mut slip_sum, mut sinkage_sum, mut aground) = ([0.0; 4], [0.0; 4], 0usize);
+    let (mut slip_sum, mut sinkage_sum, mut aground) = ([0.0; TRACKS], [0.0; TRACKS], 0usize);
     let (mut stalling_s, mut end, mut steps_run) = (0.0, End::Timeout, 0usize);
     let (mut distance, mut last_xy) = (0.0, [x0[0], x0[1]]);
     let (mut max_cross, mut stalled_at) = (0.0_f64, None);
@@ -503,15 +503,10 @@ pub fn run(
         // Skid steering: to turn left (+) the right tracks run faster than the left.
         let u = b.belt_speed_m_s;
         let turn = (b.heading_gain_m_s_rad * wrap(heading - s.yaw_rad)).clamp(-u, u);
-        let commands: Vec<TrackCommand> = vehicle
-            .tracks
-            .iter()
-            .map(|t| match t.side {
-                Side::Left => TrackCommand::Speed(u - 0.5 * turn),
-                Side::Right => TrackCommand::Speed(u + 0.5 * turn),
-            })
-            .collect();
-        sim.command(commands.try_into().expect("four tracks"));
+        sim.command(Track::ALL.map(|t| match t.side() {
+            Side::Left => TrackCommand::Speed(u - 0.5 * turn),
+            Side::Right => TrackCommand::Speed(u + 0.5 * turn),
+        }));
         if let Err(e) = sim.step(&mut tee) {
             error = Some(e);
             break;

@@ -9,6 +9,7 @@ use std::path::Path;
 use indicatif::ProgressBar;
 use serde::Serialize;
 use sim::{Discard, Observer, Sample};
+use vehicle_models::TRACKS;
 
 use super::beach_tow::{self, RunOptions};
 use super::results::{BeachTowResults, Results, RunTrace};
@@ -241,8 +242,8 @@ pub fn compare(
     ))
 }
 
-fn mean(v: &[f64; 4]) -> f64 {
-    v.iter().sum::<f64>() / 4.0
+fn mean(v: &[f64; TRACKS]) -> f64 {
+    v.iter().sum::<f64>() / TRACKS as f64
 }
 
 /// The side-by-side table in Markdown.

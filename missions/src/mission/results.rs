@@ -5,6 +5,7 @@ use std::path::Path;
 
 use serde::Serialize;
 use sim::Sample;
+use vehicle_models::{TRACKS, Track};
 
 use super::spec::SimSection;
 use crate::commands::{create_dir, write_file};
@@ -123,9 +124,9 @@ pub struct BeachTowResults {
     /// Electrical energy of the four track motors and the propulsor, J.
     pub energy_j: f64,
     /// Mean slip of each track while aground (vehicle order).
-    pub slip: [f64; 4],
+    pub slip: [f64; TRACKS],
     /// Mean sinkage of each track while aground (vehicle order), m.
-    pub sinkage_m: [f64; 4],
+    pub sinkage_m: [f64; TRACKS],
     /// Where it stalled, m (null unless stalled).
     pub stalled_at_x_m: Option<f64>,
     /// The beach zone it stalled in (null unless stalled).
@@ -168,7 +169,7 @@ pub fn csv(label: &str, traces: &[RunTrace]) -> String {
         "{label},time_s,x_m,y_m,z_m,vx_m_s,yaw_rad,terrain_force_x_n,\
          buoyancy_n,thrust_n,hitch_tension_n"
     );
-    for t in ["fl", "fr", "rl", "rr"] {
+    for t in Track::ALL {
         for c in TRACK_COLUMNS {
             let _ = write!(out, ",{t}_{c}");
         }

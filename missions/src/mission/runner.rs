@@ -127,10 +127,10 @@ fn sweep_slips(d: &DrawbarPullSection) -> Vec<f64> {
 const SLIP_MISMATCH: f64 = 0.01;
 
 /// The warning for a soil too stiff for the step: its contact stiffness is bounded
-/// (`sim::world::contact_stiffness_bound`), so the track sinks more than Bekker's.
+/// (`sim::station_soil::contact_stiffness_bound`), so the track sinks more than Bekker's.
 fn toe_warning(setup: &Setup) -> Option<String> {
     let dt = setup.config.dt_s;
-    let limit = sim::world::bekker_step_limit(&setup.vehicle, &setup.geometry, &setup.soil);
+    let limit = sim::station_soil::bekker_step_limit(&setup.vehicle, &setup.geometry, &setup.soil);
     (dt > limit).then(|| {
         format!(
             "{} is too stiff for dt_s = {dt} s: its contact stiffness is bounded for a stable \

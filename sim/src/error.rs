@@ -1,0 +1,36 @@
+//! Why a run stopped early.
+
+/// Why a run stopped early.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SimError {
+    /// The state became non-finite or ran away.
+    #[error("simulation diverged at t = {time_s:.3} s: {what}")]
+    Diverged {
+        /// Simulated time, s.
+        time_s: f64,
+        /// What went wrong.
+        what: String,
+    },
+    /// The observer asked the run to stop (a user interrupt): the state is valid up to here.
+    #[error("run stopped at t = {time_s:.3} s: {reason}")]
+    Stopped {
+        /// Simulated time, s.
+        time_s: f64,
+        /// Why.
+        reason: String,
+    },
+}
+
+impl SimError {
+    /// The error inside a named experiment: `context` (such as "drawbar-pull rig at slip 0.3")
+    /// heads a divergence's description; a stop passes unchanged.
+    pub fn during(self, context: &str) -> Self {
+        match self {
+            SimError::Diverged { time_s, what } => SimError::Diverged {
+                time_s,
+                what: format!("{context}: {what}"),
+            },
+            stopped => stopped,
+        }
+    }
+}

@@ -1,0 +1,264 @@
+//! The analytic soil under a track: the belt's contact stations on the deformable bed, each
+//! with Bekker's pressure–sinkage and Janosi–Hanamoto shear (`crate::belt`), plus the motion
+//! resistances of eqs 26–28, and the bounds the explicit step puts on the contact.
+//!
+//! Each step [`StationSoil::step`] takes the module's rigid body and belt speed and returns the
+//! soil's load on it ([`TrackLoad`], as a `crate::track_soil::TrackSoil` does) and the belt's
+//! shear thrust for the motor; it marks the bed with the belt's rut.
+
+use glam::Vec3;
+use rapier3d::prelude::{Pose, RigidBody};
+use terrain::heightfield::Heightfield;
+use terrain::{TrackGeometry, resistance};
+use vehicle_models::{TRACKS, Vehicle};
+
+use crate::belt::{Belt, ContactParams};
+use crate::scene::{StationForce, v64};
+use crate::track_soil::TrackLoad;
+
+/// The bound on the soil's tangent contact stiffness under a track of `geometry` on `vehicle`
+/// at step `dt_s`, s (the linear toe, `Heightfield::set_toe_stiffness`), Pa/m.
+///
+/// The soil force is explicit in the step, so it is bounded such that a track's heave on it,
+/// with the track's share m of the vehicle mass, has ω·dt ≤ 1: K ≤ m/dt² over the contact area.
+/// Near-rigid soils reach it (Wong's heavy clays); a soil whose Bekker secant p/z at the
+/// track's weight exceeds it sinks more than Bekker's at that step ([`bekker_step_limit`]).
+pub fn contact_stiffness_bound(vehicle: &Vehicle, geometry: &TrackGeometry, dt_s: f64) -> f64 {
+    vehicle.mass_kg() / TRACKS as f64 / (dt_s.powi(2) * geometry.contact_area())
+}
+
+/// The largest step, s, at which `soil`'s Bekker secant p/z at the track's weight share stays
+/// within [`contact_stiffness_bound`], so that the static sinkage is Bekker's; at larger steps
+/// it lies on the linear toe (for n < 1; infinite for n ≥ 1, which has no toe).
+pub fn bekker_step_limit(vehicle: &Vehicle, geometry: &TrackGeometry, soil: &terrain::Soil) -> f64 {
+    if soil.n() >= 1.0 {
+        return f64::INFINITY;
+    }
+    let m = vehicle.mass_kg() / TRACKS as f64;
+    let w = m * terrain::GRAVITY;
+    let z = resistance::track_sinkage(soil, geometry, w);
+    let secant = terrain::track::ground_pressure(geometry, w) / z;
+    (m / (geometry.contact_area() * secant)).sqrt()
+}
+
+/// One track's station model: its belt and the per-station state of the last step.
+pub(crate) struct StationSoil {
+    belt: Belt,
+    params: ContactParams,
+    /// The track's share of the vehicle mass, kg (it sets the heave damping).
+    sprung_kg: f64,
+    /// Each station's ground-plane slip velocity (along, across the track) this step, m/s.
+    v_rel: Vec<[f64; 2]>,
+    /// Whether each station touches soil this step.
+    contact: Vec<bool>,
+    /// Each station's soil force this step (for recorders).
+    forces: Vec<StationForce>,
+    /// Unit normal of the surface under the track's contact centre this step.
+    up: Vec3,
+}
+
+impl StationSoil {
+    /// A belt of `stations` stations under `geometry` at rest, with the contact law `params`,
+    /// carrying a mass share of `sprung_kg`, kg.
+    pub(crate) fn new(
+        geometry: TrackGeometry,
+        stations: usize,
+        params: ContactParams,
+        sprung_kg: f64,
+    ) -> Self {
+        let n = stations.max(1);
+        Self {
+            belt: Belt::new(geometry, stations, &params),
+            params,
+            sprung_kg,
+            v_rel: vec![[0.0; 2]; n],
+            contact: vec![false; n],
+            forces: vec![StationForce::default(); n],
+            up: Vec3::Z,
+        }
+    }
+
+    /// The belt's geometry.
+    pub(crate) fn geometry(&self) -> &TrackGeometry {
+        self.belt.geometry()
+    }
+
+    /// Each station's soil force in the last step (zero before the first).
+    pub(crate) fn forces(&self) -> &[StationForce] {
+        &self.forces
+    }
+
+    /// The surface normal under the track in the last step (+z before the first).
+    pub(crate) fn up(&self) -> Vec3 {
+        self.up
+    }
+
+    /// One step of the module `rb` whose belt's ground run lies `belt_depth` m below its origin
+    /// and runs at `belt_speed`, m/s: advances the belt's shear displacement, marks `bed`,
+    /// and returns the soil's load (world force, torque about the centre of mass) and the
+    /// belt's shear thrust along the track, N (what loads the motor; the resistances act on
+    /// the module, not through the belt).
+    pub(crate) fn step(
+        &mut self,
+        rb: &RigidBody,
+        belt_speed: f64,
+        belt_depth: f32,
+        bed: &mut Heightfield,
+        dt: f64,
+    ) -> (TrackLoad, f64) {
+        let pose = *rb.position();
+        let com = rb.center_of_mass();
+        let geometry = *self.belt.geometry();
+        let (b, ds) = (geometry.width_m, self.belt.station_length());
+        // Ground-plane axes along and across the track in the tangent plane of the surface under
+        // the track centre (level beds: the horizontal plane, gravity carrying any ramp slope).
+        let along = pose.rotation * Vec3::X;
+        let centre = pose.transform_point(Vec3::new(0.0, 0.0, -belt_depth));
+        let (_, [gx, gy]) = bed.surface(f64::from(centre.x), f64::from(centre.y));
+        let up = Vec3::new(-gx as f32, -gy as f32, 1.0).normalize();
+        self.up = up;
+        let ex = (along - up * along.dot(up)).normalize_or(Vec3::X);
+        let ey = up.cross(ex);
+        let n = self.belt.stations();
+        let mut points = Vec::with_capacity(n);
+        for k in 0..n {
+            let p =
+                pose.transform_point(Vec3::new(self.belt.station_x(k) as f32, 0.0, -belt_depth));
+            let v = rb.velocity_at_point(p);
+            self.v_rel[k] = [f64::from(v.dot(ex)) - belt_speed, f64::from(v.dot(ey))];
+            points.push((p, v));
+        }
+        let mut pressures = Vec::with_capacity(n);
+        for (k, (p, _)) in points.iter().enumerate() {
+            // Sinkage along the surface normal: vertical depth below the surface times cos(slope).
+            let z =
+                (bed.surface(f64::from(p.x), f64::from(p.y)).0 - f64::from(p.z)) * f64::from(up.z);
+            let c = bed.pressure(f64::from(p.x), f64::from(p.y), b, z);
+            self.contact[k] = c.pressure_pa > 0.0;
+            pressures.push((z, c));
+        }
+        self.belt
+            .advance(belt_speed, &self.v_rel, &self.contact, dt);
+        // Heave damping c = 2ζ√(K·m) (ContactParams), shared over the stations by their load: a
+        // station just touching soil with n < 1 has an unbounded tangent (dp/dz ∝ z^(n−1)) but
+        // carries almost nothing, and must not get the damping of the whole track.
+        let stiffness: f64 = pressures
+            .iter()
+            .map(|(_, c)| c.stiffness_pa_m * b * ds)
+            .sum();
+        let load: f64 = pressures.iter().map(|(_, c)| c.pressure_pa).sum();
+        let damping_per_pa = if stiffness > 0.0 && load > 0.0 {
+            2.0 * self.params.heave_damping_ratio * (self.sprung_kg * stiffness).sqrt() / load
+        } else {
+            0.0
+        };
+
+        let (mut force, mut torque) = (Vec3::ZERO, Vec3::ZERO);
+        let mut apply = |f: Vec3, at: Vec3| {
+            force += f;
+            torque += (at - com).cross(f);
+        };
+        let (mut normal, mut belt_x, mut sinkage_sum, mut touching) = (0.0, 0.0, 0.0, 0usize);
+        for k in 0..n {
+            let (p, v) = points[k];
+            let (z, c) = pressures[k];
+            self.forces[k] = StationForce {
+                point_m: v64(p),
+                force_n: [0.0; 3],
+            };
+            if c.pressure_pa <= 0.0 {
+                continue;
+            }
+            let soil = bed.soil_at(f64::from(p.x), f64::from(p.y));
+            let f = self.belt.station_force(k, soil, c.pressure_pa);
+            let damping = -damping_per_pa * c.pressure_pa * f64::from(v.dot(up));
+            let fz = (f.normal + damping).max(0.0);
+            let station = ex * f.x as f32 + ey * f.y as f32 + up * fz as f32;
+            self.forces[k].force_n = v64(station);
+            apply(station, p);
+            normal += f.normal;
+            belt_x += f.x;
+            sinkage_sum += z;
+            touching += 1;
+        }
+        press_footprint(bed, &pose, &geometry, belt_depth, up);
+
+        // Motion resistances oppose the track's ground velocity, regularised as tanh(v/v₀).
+        let params = &self.params;
+        let v_ground = f64::from(rb.linvel().dot(ex));
+        let direction = (v_ground / params.resistance_speed_m_s).tanh();
+        // Rolling resistance W·f (eq 28) with the soil's normal load for W cos θ, at the contact
+        // centre. It opposes the belt's rolling (a braked track sliding has none), as tanh(u_t/v₀).
+        let rolling = -resistance::ROLLING_COEFFICIENT
+            * normal
+            * (belt_speed / params.resistance_speed_m_s).tanh();
+        apply(ex * rolling as f32, centre);
+        let mut resist = 0.0;
+        // Bulldozing (eq 26) and compaction (eq 27) where the leading station meets soil that is
+        // less sunk than it. On virgin soil all of eq 27; on a rut of depth z_u the grouser tips
+        // re-enter their own pattern and only the compaction beyond it counts, eq 27(z) − eq 27(z_u).
+        let lead = if v_ground >= 0.0 { 0 } else { n - 1 };
+        let (lead_p, _) = points[lead];
+        let (z, c) = pressures[lead];
+        if c.pressure_pa > 0.0 {
+            let ahead = lead_p + ex * (v_ground.signum() * ds) as f32;
+            let zu = bed
+                .max_sinkage(f64::from(ahead.x), f64::from(ahead.y))
+                .min(z);
+            let soil = bed.soil_at(f64::from(lead_p.x), f64::from(lead_p.y));
+            let compacted = if zu > 0.0 {
+                resistance::compaction(soil, &geometry, zu)
+            } else {
+                0.0
+            };
+            resist += resistance::compaction(soil, &geometry, z) - compacted
+                + resistance::bulldozing(soil, b, z - zu);
+        }
+        apply(ex * (-resist * direction) as f32, lead_p);
+        let resist_x = rolling - resist * direction;
+
+        let load = TrackLoad {
+            force_n: v64(force),
+            torque_nm: v64(torque),
+            tractive_n: belt_x + resist_x,
+            normal_n: normal,
+            sinkage_m: if touching > 0 {
+                sinkage_sum / touching as f64
+            } else {
+                0.0
+            },
+        };
+        (load, belt_x)
+    }
+}
+
+/// Marks every bed cell under the belt's ground run with the rigid plate's sinkage there.
+///
+/// A ground point under the belt is loaded for the whole time the belt covers it, so the rut it
+/// keeps is the deepest the plate reached over that time. Marking only the cells under the
+/// station centres (one cell in four to nine) made each station re-load the rut its neighbour
+/// had left one station transit earlier (Δs/v ≈ 0.1 s): a delayed stiffness feedback that pumps
+/// energy into the heave mode (regenerative chatter), on every soft soil and at any step.
+fn press_footprint(
+    bed: &mut Heightfield,
+    pose: &Pose,
+    geometry: &TrackGeometry,
+    depth: f32,
+    up: Vec3,
+) {
+    let length = geometry.length_m;
+    let front = pose.transform_point(Vec3::new((0.5 * length) as f32, 0.0, -depth));
+    let rear = pose.transform_point(Vec3::new((-0.5 * length) as f32, 0.0, -depth));
+    // Points along the ground run no more than one cell apart in x and in y, so no cell under
+    // the belt's centre line is skipped (each mark covers the rows across the belt's width).
+    let cell = bed.grid().cell_m;
+    let d = (rear - front).as_dvec3();
+    let points = (d.x.abs() / cell[0]).max(d.y.abs() / cell[1]).ceil() as usize + 1;
+    for k in 0..points {
+        let p = front.as_dvec3() + d * (k as f64 / (points - 1) as f64);
+        let z = (bed.surface(p.x, p.y).0 - p.z) * f64::from(up.z);
+        if z > 0.0 {
+            bed.press(p.x, p.y, geometry.width_m, z);
+        }
+    }
+}
