@@ -12,6 +12,7 @@ use missions::mission::compare;
 use missions::mission::results::{BeachTowResults, Results};
 use missions::mission::runner::{self, Outcome};
 use missions::mission::spec::{MissionFile, assets_dir};
+use vehicle_models::TRACKS;
 
 fn shipped_text() -> String {
     std::fs::read_to_string(assets_dir().join("beach-tow.toml")).unwrap()
@@ -179,7 +180,7 @@ fn a_too_heavy_pipeline_stalls_and_says_where() {
     assert!(r.time_s < 30.0);
     assert!(events.0.last().unwrap().1.starts_with("stalled at x"));
     // Slipping above the limit: the mean slip of the stalled run is high.
-    assert!(r.slip.iter().sum::<f64>() / 4.0 > 0.3);
+    assert!(r.slip.iter().sum::<f64>() / TRACKS as f64 > 0.3);
 }
 
 #[test]

@@ -298,7 +298,7 @@ fn force_chart(traces: &[RunTrace], label: &str) -> Chart {
                 points: t
                     .samples
                     .iter()
-                    .map(|s| (s.time_s, s.terrain_force_x_n / 4.0))
+                    .map(|s| (s.time_s, s.terrain_force_x_n / TRACKS as f64))
                     .collect(),
             })
             .collect(),
