@@ -269,19 +269,10 @@ impl MissionFile {
                 }
                 times(o, d.settle_s, d.measure_s)?;
                 if let Some(p) = &d.dem_patch {
-                    let o = "drawbar_pull.dem_patch";
+                    // `track` is checked when read (a `Track`: fl, fr, rl, rr); the scale
+                    // against the coarse-graining range of `terrain::dem::CoarseGraining::table1`.
                     check_range(
-                        o,
-                        "track",
-                        p.track as f64,
-                        0.0,
-                        3.0,
-                        "(0 fl, 1 fr, 2 rl, 3 rr)",
-                    )
-                    .map_err(w)?;
-                    // The coarse-graining range of `terrain::dem::CoarseGraining::table1`.
-                    check_range(
-                        o,
+                        "drawbar_pull.dem_patch",
                         "scale",
                         p.scale,
                         1.0,
