@@ -137,14 +137,42 @@ impl Vehicle {
 
     /// Loads and validates a URDF and the sidecar it names.
     pub fn load(path: &Path) -> Result<Self, VehicleError> {
-        let text = read(path)?;
+        Self::parse(&read(path)?, path, &read)
+    }
+
+    /// One of the shipped vehicles (`pre`, `mid`, `post`), built into the program so that it
+    /// runs from any folder and when installed; `None` for another name.
+    pub fn shipped(name: &str) -> Option<Result<Self, VehicleError>> {
+        let (_, urdf, sidecar) = SHIPPED.iter().find(|(n, _, _)| *n == name)?;
+        let origin = PathBuf::from(format!("<built-in>/{name}.urdf"));
+        let embedded = |p: &Path| -> Result<String, VehicleError> {
+            if p == Path::new(&format!("<built-in>/{name}.tracks.toml")) {
+                Ok((*sidecar).to_string())
+            } else {
+                Err(VehicleError::Invalid {
+                    path: p.to_path_buf(),
+                    element: "<uatv_tracks>".into(),
+                    message: "a built-in vehicle names its built-in sidecar".into(),
+                })
+            }
+        };
+        Some(Self::parse(urdf, &origin, &embedded))
+    }
+
+    /// Parses and validates URDF `text` read from `path` (which names it in errors and anchors
+    /// the sidecar's path), reading the sidecar it names with `read_sidecar`.
+    pub fn parse(
+        text: &str,
+        path: &Path,
+        read_sidecar: &dyn Fn(&Path) -> Result<String, VehicleError>,
+    ) -> Result<Self, VehicleError> {
         let invalid = |element: &str, message: String| VehicleError::Invalid {
             path: path.to_path_buf(),
             element: element.to_string(),
             message,
         };
         let robot =
-            urdf_rs::read_from_string(&text).map_err(|e| invalid("<robot>", e.to_string()))?;
+            urdf_rs::read_from_string(text).map_err(|e| invalid("<robot>", e.to_string()))?;
         let child_of = |link: &str| robot.joints.iter().find(|j| j.child.link == link);
         let roots: Vec<_> = robot
             .links
@@ -249,8 +277,8 @@ impl Vehicle {
             ));
         }
         let tracks = tracks.map(|t| t.expect("every track was checked present"));
-        let sidecar_path = sidecar_path(path, &text).map_err(|m| invalid("<uatv_tracks>", m))?;
-        let sidecar = load_sidecar(&sidecar_path)?;
+        let sidecar_path = sidecar_path(path, text).map_err(|m| invalid("<uatv_tracks>", m))?;
+        let sidecar = parse_sidecar(&sidecar_path, &read_sidecar(&sidecar_path)?)?;
         Ok(Self {
             name: robot.name,
             path: path.to_path_buf(),
@@ -328,33 +356,47 @@ fn read(path: &Path) -> Result<String, VehicleError> {
     })
 }
 
-fn load_sidecar(path: &Path) -> Result<Sidecar, VehicleError> {
-    let text = read(path)?;
+fn parse_sidecar(path: &Path, text: &str) -> Result<Sidecar, VehicleError> {
     let invalid = |element: &str, message: String| VehicleError::Invalid {
         path: path.to_path_buf(),
         element: element.into(),
         message,
     };
-    let sidecar: Sidecar = toml::from_str(&text).map_err(|e| invalid("toml", e.to_string()))?;
+    let sidecar: Sidecar = toml::from_str(text).map_err(|e| invalid("toml", e.to_string()))?;
     sidecar
         .validate()
         .map_err(|e| invalid(e.field, e.to_string()))?;
     Ok(sidecar)
 }
 
-/// The directory of the shipped vehicles, `assets/vehicles`.
+/// The shipped vehicles (name, URDF, sidecar), embedded from `assets/vehicles`.
+const SHIPPED: [(&str, &str, &str); 3] = [
+    (
+        "pre",
+        include_str!("../../assets/vehicles/pre.urdf"),
+        include_str!("../../assets/vehicles/pre.tracks.toml"),
+    ),
+    (
+        "mid",
+        include_str!("../../assets/vehicles/mid.urdf"),
+        include_str!("../../assets/vehicles/mid.tracks.toml"),
+    ),
+    (
+        "post",
+        include_str!("../../assets/vehicles/post.urdf"),
+        include_str!("../../assets/vehicles/post.tracks.toml"),
+    ),
+];
+
+/// The checkout's `assets/vehicles` (for tests that copy and edit a shipped vehicle; the
+/// program itself uses the built-in copies, [`Vehicle::shipped`]).
 pub fn assets_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/vehicles")
 }
 
-/// A shipped vehicle by name (`pre`, `mid`, `post`) or a URDF path.
+/// A shipped vehicle by name (`pre`, `mid`, `post`, built in) or a URDF path.
 pub fn resolve(name_or_path: &str) -> Result<Vehicle, VehicleError> {
-    let path = if crate::TrackDesign::by_name(name_or_path).is_some() {
-        assets_dir().join(format!("{name_or_path}.urdf"))
-    } else {
-        PathBuf::from(name_or_path)
-    };
-    Vehicle::load(&path)
+    Vehicle::shipped(name_or_path).unwrap_or_else(|| Vehicle::load(Path::new(name_or_path)))
 }
 
 #[cfg(test)]
