@@ -455,11 +455,12 @@ fn output_cases() -> Vec<Case> {
         )
         .file(
             "assets/soils/beach-sand.toml",
-            asset("soils/beach-sand.toml"),
+            // Marked, so that a rewrite with the same fit still shows.
+            asset("soils/beach-sand.toml") + "# kept\n",
         )
         .file(
             "assets/calibration/beach-sand.toml",
-            asset("calibration/beach-sand.toml"),
+            asset("calibration/beach-sand.toml") + "# kept\n",
         )
         .args(&["calibrate"])
         .expect(2, &["assets/soils/beach-sand.toml", "--soil-out"])

@@ -53,7 +53,13 @@ fn all_cases() -> Vec<Case> {
 
 /// One line of stderr text fit for a markdown table cell.
 fn cell(text: &str, max: usize) -> String {
-    let one: String = text.trim().replace('\n', " ⏎ ").replace('|', "\\|");
+    let one: String = text
+        .trim()
+        .replace('\n', " ⏎ ")
+        .replace('|', "\\|")
+        .chars()
+        .filter(|c| !c.is_control())
+        .collect();
     match one.char_indices().nth(max) {
         Some((i, _)) => format!("{}…", &one[..i]),
         None => one,
