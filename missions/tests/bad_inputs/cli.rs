@@ -94,7 +94,7 @@ const FLAGS: &[Flag] = &[
         "1 ..= 2000",
         &["nan", "-100", "0"],
     ),
-    (QUICK_BIN, "--v-angle-deg", "0 ..= 89", &["nan", "-10"]),
+    (QUICK_BIN, "--v-angle-deg", "0 ..= 80", &["nan", "-10"]),
     (QUICK_BIN, "--load-n", "0 ..= 1000000", &["nan", "-1000"]),
     (QUICK_BIN, "--plate-mm", "above 0", &["nan", "-200", "0"]),
     (
