@@ -21,15 +21,12 @@ pub struct DpCurveArgs {
     #[arg(long, default_value = "out/dp-curve")]
     out: PathBuf,
     /// Number of slip steps between 0 and 1.
-    #[arg(long, default_value_t = 100)]
+    #[arg(long, default_value_t = 100, value_parser = super::count(2, 100_000))]
     steps: usize,
 }
 
 /// Runs `uatv dp-curve`.
 pub fn run(args: &DpCurveArgs) -> Result<(), CliError> {
-    if args.steps < 2 {
-        return Err(CliError::Usage("--steps must be at least 2".into()));
-    }
     let cal = args.soil.resolve()?;
     crate::output::prepare_dir("--out", &args.out)?;
     let geometries = TABLE6

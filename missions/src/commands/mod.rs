@@ -121,6 +121,39 @@ impl SoilArgs {
     }
 }
 
+/// A flag parser accepting a finite number in `lo ..= hi` (in `unit`): clap then refuses any
+/// other value before the command runs, naming the flag and the range (exit status 2).
+pub fn range(lo: f64, hi: f64, unit: &'static str) -> impl Fn(&str) -> Result<f64, String> + Clone {
+    move |s: &str| {
+        let v: f64 = s
+            .trim()
+            .parse()
+            .map_err(|_| format!("not a number: allowed {lo} ..= {hi} {unit}"))?;
+        if (lo..=hi).contains(&v) {
+            Ok(v)
+        } else {
+            Err(format!(
+                "{v} is outside the allowed range {lo} ..= {hi} {unit}"
+            ))
+        }
+    }
+}
+
+/// A count flag in `lo ..= hi`: refused by clap otherwise, naming the flag and the range.
+pub fn count(lo: usize, hi: usize) -> impl Fn(&str) -> Result<usize, String> + Clone {
+    move |s: &str| {
+        let v: usize = s
+            .trim()
+            .parse()
+            .map_err(|_| format!("not a whole number: allowed {lo} ..= {hi}"))?;
+        if (lo..=hi).contains(&v) {
+            Ok(v)
+        } else {
+            Err(format!("{v} is outside the allowed range {lo} ..= {hi}"))
+        }
+    }
+}
+
 /// Prints `value` as pretty JSON on stdout.
 pub fn print_json<T: serde::Serialize>(value: &T) -> Result<(), CliError> {
     let text = serde_json::to_string_pretty(value).map_err(|e| CliError::Usage(e.to_string()))?;

@@ -16,22 +16,22 @@ pub struct TrackArgs {
     #[arg(long, default_value = "post")]
     pub design: String,
     /// Track width b, mm.
-    #[arg(long)]
+    #[arg(long, value_parser = super::range(1.0, 5000.0, "mm"))]
     pub width_mm: Option<f64>,
     /// Ground contact length L, mm.
-    #[arg(long)]
+    #[arg(long, value_parser = super::range(1.0, 20000.0, "mm"))]
     pub length_mm: Option<f64>,
     /// Grouser height h, mm.
-    #[arg(long)]
+    #[arg(long, value_parser = super::range(0.0, 500.0, "mm"))]
     pub grouser_height_mm: Option<f64>,
     /// Grouser spacing l, mm.
-    #[arg(long)]
+    #[arg(long, value_parser = super::range(1.0, 2000.0, "mm"))]
     pub spacing_mm: Option<f64>,
     /// V-shaped grouser angle α, degrees.
-    #[arg(long)]
+    #[arg(long, value_parser = super::range(0.0, 89.0, "deg"))]
     pub v_angle_deg: Option<f64>,
     /// Grouser base length d, mm; default: the calibrated value.
-    #[arg(long)]
+    #[arg(long, value_parser = super::range(0.0, 2000.0, "mm (at most the spacing)"))]
     pub grouser_base_mm: Option<f64>,
 }
 
@@ -64,13 +64,13 @@ pub struct ModelArgs {
     #[command(flatten)]
     soil: SoilArgs,
     /// Weight carried by the track W, N.
-    #[arg(long, default_value_t = TRACK_WEIGHT_N)]
+    #[arg(long, default_value_t = TRACK_WEIGHT_N, value_parser = super::range(1e-3, 1e8, "N"))]
     load_n: f64,
     /// Slip i (0–1); default: the calibrated operating slip.
-    #[arg(long)]
+    #[arg(long, value_parser = super::range(0.0, 1.0, ""))]
     slip: Option<f64>,
     /// Slope θ, degrees.
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.0, value_parser = super::range(-85.0, 85.0, "deg"))]
     slope_deg: f64,
     /// Print JSON instead of a table.
     #[arg(long)]

@@ -14,29 +14,29 @@ use crate::table2::{self, Table2Row};
 #[command(allow_negative_numbers = true)]
 pub struct ShoeArgs {
     /// Shoe width b, mm.
-    #[arg(long, default_value_t = table2::SHOE_WIDTH_MM)]
+    #[arg(long, default_value_t = table2::SHOE_WIDTH_MM, value_parser = super::range(1.0, 5000.0, "mm"))]
     width_mm: f64,
     /// Grouser height h, mm.
-    #[arg(long, default_value_t = 15.0)]
+    #[arg(long, default_value_t = 15.0, value_parser = super::range(0.0, 500.0, "mm"))]
     grouser_height_mm: f64,
     /// Shoe pitch = grouser spacing l, mm.
-    #[arg(long, default_value_t = 100.0)]
+    #[arg(long, default_value_t = 100.0, value_parser = super::range(1.0, 2000.0, "mm"))]
     spacing_mm: f64,
     /// V-shaped angle α, degrees (0 = straight grouser).
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.0, value_parser = super::range(0.0, 89.0, "deg"))]
     v_angle_deg: f64,
     /// Grouser base length d, mm; default: the calibrated value.
-    #[arg(long)]
+    #[arg(long, value_parser = super::range(0.0, 2000.0, "mm (at most the spacing)"))]
     grouser_base_mm: Option<f64>,
     /// Vertical load on the shoe, N.
-    #[arg(long, conflicts_with = "pressure_kpa")]
+    #[arg(long, conflicts_with = "pressure_kpa", value_parser = super::range(0.0, 1e6, "N"))]
     load_n: Option<f64>,
     /// Vertical load as base pressure, kPa (load = p·b·l).
-    #[arg(long)]
+    #[arg(long, value_parser = super::range(0.0, 1e4, "kPa"))]
     pressure_kpa: Option<f64>,
     /// Slip i: shear displacement j = i·x along the shoe. 1.0 (default) is a shoe dragged
     /// over undisturbed soil, the soil-bin test.
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, value_parser = super::range(0.0, 1.0, ""))]
     slip: f64,
     #[command(flatten)]
     soil: SoilArgs,
