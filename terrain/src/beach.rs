@@ -65,6 +65,19 @@ pub struct BeachSpec {
     pub transition_m: f64,
 }
 
+/// Allowed ranges of a beach file's coordinates, m.
+pub mod limits {
+    /// Largest |x| of a profile point or zone start, m (100 km: any modelled beach fits).
+    pub const CROSS_SHORE_M: f64 = 1e5;
+    /// Largest |z| of a profile point or the water level, m.
+    pub const ELEVATION_M: f64 = 1e4;
+    /// Undulation wavelength (lo, hi), m: from sand ripples (a few cm) to beach cusps and
+    /// longer; below about a centimetre sin(2πy/λ) is sampled as noise.
+    pub const WAVELENGTH_M: (f64, f64) = (0.01, 1e4);
+    /// Undulation amplitude (lo, hi), m.
+    pub const AMPLITUDE_M: (f64, f64) = (0.0, 10.0);
+}
+
 /// A validated beach with its soils loaded.
 #[derive(Debug, Clone)]
 pub struct Beach {
@@ -83,10 +96,12 @@ impl Beach {
     /// Validates `spec`; `origin` names the file in errors and anchors relative soil paths.
     pub fn new(spec: BeachSpec, origin: &Path) -> Result<Self, TerrainError> {
         let bad = |m: String| parse_error(origin, m);
-        let finite = |v: f64| v.is_finite();
-        if !finite(spec.water_level_m) {
+        use limits::*;
+        let x_ok = |x: f64| x.abs() <= CROSS_SHORE_M;
+        let z_ok = |z: f64| z.abs() <= ELEVATION_M;
+        if !z_ok(spec.water_level_m) {
             return Err(bad(format!(
-                "field `water_level_m` = {} must be finite",
+                "field `water_level_m` = {}: allowed -{ELEVATION_M} ..= {ELEVATION_M} m",
                 spec.water_level_m
             )));
         }
@@ -101,28 +116,42 @@ impl Beach {
                 "field `profile`: needs at least two [x, z] points".into()
             ));
         }
-        for (k, w) in spec.profile.windows(2).enumerate() {
-            if !(w.iter().all(|p| finite(p[0]) && finite(p[1])) && w[1][0] > w[0][0]) {
+        for (k, p) in spec.profile.iter().enumerate() {
+            let rising = k == 0 || p[0] > spec.profile[k - 1][0];
+            if !(x_ok(p[0]) && z_ok(p[1]) && rising) {
                 return Err(bad(format!(
-                    "field `profile[{}]` = [{}, {}]: points must be finite with x strictly increasing",
-                    k + 1,
-                    w[1][0],
-                    w[1][1]
+                    "field `profile[{k}]` = [{}, {}]: allowed |x| <= {CROSS_SHORE_M} m, \
+                     |z| <= {ELEVATION_M} m, x strictly increasing",
+                    p[0], p[1]
                 )));
             }
         }
         if spec.zones.is_empty() {
             return Err(bad("field `zones`: needs at least one zone".into()));
         }
-        let first = spec.zones[0].from_x_m;
-        if first.is_nan() || first > spec.profile[0][0] {
+        for (k, z) in spec.zones.iter().enumerate() {
+            if !x_ok(z.from_x_m) {
+                return Err(bad(format!(
+                    "field `zones[{k}].from_x_m` = {}: allowed -{CROSS_SHORE_M} ..= {CROSS_SHORE_M} m",
+                    z.from_x_m
+                )));
+            }
+            for (key, value) in [("name", &z.name), ("soil", &z.soil)] {
+                if value.trim().is_empty() {
+                    return Err(bad(format!(
+                        "field `zones[{k}].{key}` is empty: allowed any non-blank text"
+                    )));
+                }
+            }
+        }
+        if spec.zones[0].from_x_m > spec.profile[0][0] {
             return Err(bad(format!(
                 "field `zones[0].from_x_m` = {}: the first zone must start at or before the profile's first x = {}",
                 spec.zones[0].from_x_m, spec.profile[0][0]
             )));
         }
         for (k, w) in spec.zones.windows(2).enumerate() {
-            if w[1].from_x_m.is_nan() || w[1].from_x_m <= w[0].from_x_m {
+            if w[1].from_x_m <= w[0].from_x_m {
                 return Err(bad(format!(
                     "field `zones[{}].from_x_m` = {}: zones must start at strictly increasing x",
                     k + 1,
@@ -157,16 +186,17 @@ impl Beach {
                 0.5 * shortest
             )));
         }
-        if let Some(u) = spec.undulation
-            && !(u.amplitude_m >= 0.0
-                && u.amplitude_m <= 10.0
-                && u.wavelength_m > 0.0
-                && u.wavelength_m.is_finite())
-        {
-            return Err(bad(format!(
-                "field `undulation`: amplitude_m = {} (allowed 0 ..= 10 m), wavelength_m = {} (allowed > 0 m)",
-                u.amplitude_m, u.wavelength_m
-            )));
+        if let Some(u) = spec.undulation {
+            for (key, value, (lo, hi)) in [
+                ("amplitude_m", u.amplitude_m, AMPLITUDE_M),
+                ("wavelength_m", u.wavelength_m, WAVELENGTH_M),
+            ] {
+                if !(value >= lo && value <= hi) {
+                    return Err(bad(format!(
+                        "field `undulation.{key}` = {value}: allowed {lo} ..= {hi} m"
+                    )));
+                }
+            }
         }
         let dir = origin.parent().unwrap_or(Path::new("."));
         let soils = spec

@@ -101,12 +101,16 @@ impl Soil {
             BULK_DENSITY_KG_M3.1,
             "kg/m^3",
         )?;
-        if spec.kc + spec.kphi <= 0.0 {
+        // With kc, kφ >= 0 the sinkage modulus kc/b + kφ (Wong eq 2.1) is positive at every
+        // width b > 0 unless both are 0; then no load is carried and the sinkage is infinite.
+        if spec.kc == 0.0 && spec.kphi == 0.0 {
             return Err(ParamError {
                 owner,
                 field: "kphi",
                 value: spec.kphi,
-                allowed: "kc + kphi > 0 (the soil must resist sinkage)".into(),
+                allowed: "> 0 N/m^(n+2) when kc = 0 (the sinkage modulus kc/b + kphi would be 0 \
+                          at every width: the soil would carry no load)"
+                    .into(),
             });
         }
         Ok(Self {
@@ -117,14 +121,20 @@ impl Soil {
 
     /// Parses and validates a soil from TOML text; `origin` names the source in errors.
     pub fn from_toml_str(text: &str, origin: &Path) -> Result<Self, TerrainError> {
-        let spec: SoilSpec = toml::from_str(text).map_err(|e| TerrainError::Parse {
+        let bad = |message: String| TerrainError::Parse {
             path: origin.to_path_buf(),
-            message: e.to_string(),
-        })?;
-        Soil::new(spec).map_err(|e| TerrainError::Parse {
-            path: origin.to_path_buf(),
-            message: e.to_string(),
-        })
+            message,
+        };
+        let spec: SoilSpec = toml::from_str(text).map_err(|e| bad(e.to_string()))?;
+        // Reports and errors name the soil by `name`; `source` is its citation.
+        for (field, value) in [("name", &spec.name), ("source", &spec.source)] {
+            if value.trim().is_empty() {
+                return Err(bad(format!(
+                    "field `{field}` is empty: allowed any non-blank text"
+                )));
+            }
+        }
+        Soil::new(spec).map_err(|e| bad(e.to_string()))
     }
 
     /// Reads a soil TOML file.
@@ -152,6 +162,74 @@ impl Soil {
             return Self::from_toml_file(path);
         }
         Err(TerrainError::UnknownSoil(name_or_path.to_string()))
+    }
+
+    /// Bekker's sinkage modulus k = kc/b + kφ under a track `width_m` wide, N/m^(n+2) (Wong
+    /// eq 2.1), checked positive and finite, and stiff enough that the static sinkage
+    /// z = (p/k)^(1/n) under the ground pressure `pressure_pa` is at most `max_sinkage_m`
+    /// (`f64::INFINITY`: no bound).
+    ///
+    /// A soil file cannot know the track it will carry, so the mission layer calls this with
+    /// its vehicle's width, pressure W/(bL) and the depth the track may sink before the hull
+    /// bottoms out. Every loaded soil has k > 0 at every b > 0, but k can still be absurdly
+    /// small: kc = 990, kφ = 0, n = 1.1 sinks 9.3 m under the post track (b = 0.34 m,
+    /// 33.8 kPa), far outside the plate sinkages the relation was fitted to.
+    pub fn check_sinkage_modulus(
+        &self,
+        width_m: f64,
+        pressure_pa: f64,
+        max_sinkage_m: f64,
+    ) -> Result<f64, ParamError> {
+        let owner = format!("soil '{}'", self.spec.name);
+        let positive = |field: &'static str, value: f64, unit: &str| {
+            if value > 0.0 && value.is_finite() {
+                Ok(value)
+            } else {
+                Err(ParamError {
+                    owner: owner.clone(),
+                    field,
+                    value,
+                    allowed: format!("> 0 {unit}, finite"),
+                })
+            }
+        };
+        positive("width_m", width_m, "m")?;
+        if !(pressure_pa >= 0.0 && pressure_pa.is_finite()) {
+            return Err(ParamError {
+                owner,
+                field: "pressure_pa",
+                value: pressure_pa,
+                allowed: ">= 0 Pa, finite".into(),
+            });
+        }
+        if !(max_sinkage_m > 0.0) {
+            return Err(ParamError {
+                owner,
+                field: "max_sinkage_m",
+                value: max_sinkage_m,
+                allowed: "> 0 m".into(),
+            });
+        }
+        let k = positive(
+            "kc/b + kphi",
+            crate::bekker::stiffness(self, width_m),
+            "N/m^(n+2)",
+        )?;
+        let z = crate::bekker::sinkage(self, width_m, pressure_pa);
+        if z > max_sinkage_m {
+            // The modulus that would sink exactly max_sinkage_m: k = p / z_max^n (eq 1).
+            let k_min = pressure_pa / max_sinkage_m.powf(self.spec.n);
+            return Err(ParamError {
+                owner,
+                field: "kc/b + kphi",
+                value: k,
+                allowed: format!(
+                    ">= {k_min:.4e} N/m^(n+2) at track width {width_m} m: under {pressure_pa:.0} Pa \
+                     it sinks {z:.3} m, more than the {max_sinkage_m} m allowed"
+                ),
+            });
+        }
+        Ok(k)
     }
 
     /// The parameters as given.

@@ -68,6 +68,31 @@ fn bad_beach_files_name_the_field() {
             base.replace("water_level_m = 0.0", "water_level_m = 0.0\ntide_m = 1.0"),
             "unknown field `tide_m`",
         ),
+        (
+            base.replace("water_level_m = 0.0", "water_level_m = 1e300"),
+            "`water_level_m` = 1000000000000000000",
+        ),
+        (
+            base.replace("[100.0, 3.7]", "[1e6, 3.7]"),
+            "`profile[6]` = [1000000, 3.7]",
+        ),
+        (
+            base.replace("from_x_m = -60.0", "from_x_m = -inf"),
+            "`zones[0].from_x_m` = -inf",
+        ),
+        (
+            base.replace("name = \"swash\"", "name = \"\""),
+            "`zones[1].name` is empty",
+        ),
+        // 2πy/λ overflows to infinity and sin(∞) is NaN: the surface would be NaN.
+        (
+            base.replace("wavelength_m = 8.0", "wavelength_m = 1e-300"),
+            "`undulation.wavelength_m` = 0.000",
+        ),
+        (
+            base.replace("amplitude_m = 0.05", "amplitude_m = nan"),
+            "`undulation.amplitude_m` = NaN",
+        ),
     ] {
         let e = Beach::from_toml_str(&text, origin).unwrap_err().to_string();
         assert!(

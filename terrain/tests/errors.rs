@@ -50,7 +50,80 @@ fn negative_nan_and_out_of_range_soil_fields_are_named() {
         kphi: 0.0,
         ..spec()
     });
-    assert!(e.contains("kc + kphi > 0"), "{e}");
+    assert!(
+        e.contains("`kphi` = 0") && e.contains("> 0 N/m^(n+2) when kc = 0"),
+        "{e}"
+    );
+}
+
+#[test]
+fn blank_soil_name_or_source_is_refused() {
+    let text = include_str!("../../assets/soils/dry-sand.toml");
+    for (key, blank) in [("name", "\"\""), ("source", "\"  \"")] {
+        let edited: Vec<String> = text
+            .lines()
+            .map(|l| {
+                if l.starts_with(&format!("{key} =")) {
+                    format!("{key} = {blank}")
+                } else {
+                    l.to_string()
+                }
+            })
+            .collect();
+        let e = Soil::from_toml_str(&edited.join("\n"), Path::new("s.toml"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("s.toml:") && e.contains(&format!("`{key}` is empty")),
+            "{e}"
+        );
+    }
+}
+
+/// Bekker's k = kc/b + kφ (Wong eq 2.1) at the post track's width b = 0.34 m and its ground
+/// pressure W/(bL) = 10 kN/(0.34 m · 0.87 m) = 33.8 kPa: Wong's dry sand sinks
+/// (33 807/(990/0.34 + 1 528 430))^(1/1.1) = 3.1 cm; the same sand without kφ sinks
+/// (33 807/2 912)^(1/1.1) = 9.3 m and is refused against a 0.2 m bound.
+#[test]
+fn sinkage_modulus_is_checked_at_the_track_width() {
+    let (b, p) = (0.34, 10_000.0 / (0.34 * 0.87));
+    let dry = Soil::preset("dry-sand").unwrap();
+    let k = dry.check_sinkage_modulus(b, p, 0.2).unwrap();
+    assert!((k - (990.0 / 0.34 + 1_528_430.0)).abs() < 1e-6, "{k}");
+    let z = terrain::bekker::sinkage(&dry, b, p);
+    assert!((z - 0.0312).abs() < 5e-4, "{z}");
+
+    let soft = Soil::new(SoilSpec {
+        kphi: 0.0,
+        ..spec()
+    })
+    .unwrap();
+    let z = terrain::bekker::sinkage(&soft, b, p);
+    assert!((z - 9.28).abs() < 0.01, "{z}");
+    let e = soft
+        .check_sinkage_modulus(b, p, 0.2)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("soil 'dry-sand'")
+            && e.contains("`kc/b + kphi` = 2911.7")
+            && e.contains("sinks 9.28"),
+        "{e}"
+    );
+    // Without a bound the modulus need only be positive, which it is.
+    assert!(soft.check_sinkage_modulus(b, p, f64::INFINITY).is_ok());
+    for (width, pressure, max, field) in [
+        (0.0, p, 0.2, "`width_m` = 0"),
+        (f64::NAN, p, 0.2, "`width_m` = NaN"),
+        (b, -1.0, 0.2, "`pressure_pa` = -1"),
+        (b, p, 0.0, "`max_sinkage_m` = 0"),
+    ] {
+        let e = dry
+            .check_sinkage_modulus(width, pressure, max)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(field), "{field}: {e}");
+    }
 }
 
 #[test]

@@ -5,6 +5,7 @@ pub mod design_space;
 pub mod designs;
 pub mod sidecar;
 pub mod urdf;
+pub mod urdf_ranges;
 
 pub use designs::{TRACK_WEIGHT_N, TrackDesign};
 pub use urdf::{Vehicle, VehicleError};

@@ -1,8 +1,12 @@
 //! The track sidecar: track and grouser geometry and drivetrain limits of a URDF vehicle (TOML).
 
+use std::path::Path;
+
 use serde::Deserialize;
 use terrain::error::check_range;
 use terrain::{ParamError, TrackGeometry};
+
+use crate::urdf::VehicleError;
 
 /// Track and grouser dimensions in the paper's units, as written in the sidecar.
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
@@ -50,6 +54,20 @@ pub struct Sidecar {
 }
 
 impl Sidecar {
+    /// Parses and validates sidecar text; `path` names the file in errors.
+    pub fn from_toml_str(text: &str, path: &Path) -> Result<Self, VehicleError> {
+        let invalid = |element: &str, message: String| VehicleError::Invalid {
+            path: path.to_path_buf(),
+            element: element.into(),
+            message,
+        };
+        let sidecar: Sidecar = toml::from_str(text).map_err(|e| invalid("toml", e.to_string()))?;
+        sidecar
+            .validate()
+            .map_err(|e| invalid(e.field, e.to_string()))?;
+        Ok(sidecar)
+    }
+
     /// Checks every value against its allowed range; the error names the field.
     pub fn validate(&self) -> Result<(), ParamError> {
         let t = &self.track;

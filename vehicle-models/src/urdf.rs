@@ -9,6 +9,7 @@
 use std::path::{Path, PathBuf};
 
 use crate::sidecar::Sidecar;
+use crate::urdf_ranges;
 
 /// Everything that can be wrong with a vehicle file; each names the file and the element.
 #[derive(Debug, thiserror::Error)]
@@ -56,30 +57,6 @@ pub struct VisualBox {
     pub rpy_rad: [f64; 3],
     /// Full edge lengths (x, y, z), m.
     pub size_m: [f64; 3],
-}
-
-fn visual_boxes(link: &urdf_rs::Link) -> Vec<VisualBox> {
-    link.visual
-        .iter()
-        .filter_map(|v| {
-            let size_m = match &v.geometry {
-                urdf_rs::Geometry::Box { size } => **size,
-                urdf_rs::Geometry::Cylinder { radius, length } => {
-                    [2.0 * radius, 2.0 * radius, *length]
-                }
-                urdf_rs::Geometry::Capsule { radius, length } => {
-                    [2.0 * radius, 2.0 * radius, length + 2.0 * radius]
-                }
-                urdf_rs::Geometry::Sphere { radius } => [2.0 * radius; 3],
-                urdf_rs::Geometry::Mesh { .. } => return None,
-            };
-            Some(VisualBox {
-                origin_m: *v.origin.xyz,
-                rpy_rad: *v.origin.rpy,
-                size_m,
-            })
-        })
-        .collect()
 }
 
 /// Which side of the hull a track runs on.
@@ -141,14 +118,19 @@ impl Vehicle {
 
     /// Loads and validates a URDF and the sidecar it names.
     pub fn load(path: &Path) -> Result<Self, VehicleError> {
-        let text = read(path)?;
+        Self::from_urdf_str(&read(path)?, path)
+    }
+
+    /// Parses and validates URDF text read from `path`, which names it in errors and anchors
+    /// the sidecar's file name; the sidecar is read from disk.
+    pub fn from_urdf_str(text: &str, path: &Path) -> Result<Self, VehicleError> {
         let invalid = |element: &str, message: String| VehicleError::Invalid {
             path: path.to_path_buf(),
             element: element.to_string(),
             message,
         };
         let robot =
-            urdf_rs::read_from_string(&text).map_err(|e| invalid("<robot>", e.to_string()))?;
+            urdf_rs::read_from_string(text).map_err(|e| invalid("<robot>", e.to_string()))?;
         let child_of = |link: &str| robot.joints.iter().find(|j| j.child.link == link);
         let roots: Vec<_> = robot
             .links
@@ -161,8 +143,14 @@ impl Vehicle {
                 format!("needs exactly one root (hull) link, found {}", roots.len()),
             ));
         };
-        let hull_inertial =
-            inertial(&hull.name, &hull.inertial).map_err(|m| invalid(&link_el(&hull.name), m))?;
+        let link_checks = |link: &urdf_rs::Link| {
+            let el = link_el(&link.name);
+            let inertial = urdf_ranges::inertial(&link.name, &link.inertial)
+                .map_err(|m| invalid(&format!("{el}<inertial>"), m))?;
+            let visuals = urdf_ranges::visual_boxes(link).map_err(|m| invalid(&el, m))?;
+            Ok::<_, VehicleError>((inertial, visuals))
+        };
+        let (hull_inertial, hull_visuals) = link_checks(hull)?;
         let mut tracks = Vec::new();
         for link in robot.links.iter().filter(|l| l.name != hull.name) {
             let joint = child_of(&link.name).expect("non-root links have a parent joint");
@@ -179,33 +167,17 @@ impl Vehicle {
                     "must be type=\"revolute\" (track pitch)".into(),
                 ));
             }
-            let a = *joint.axis.xyz;
-            if (a[0].abs() + a[2].abs()) > 1e-9 || (a[1].abs() - 1.0).abs() > 1e-9 {
-                return Err(invalid(
-                    &format!("{el}<axis>"),
-                    format!("must be 0 1 0 (pitch about y), got {a:?}"),
-                ));
-            }
-            if joint.origin.rpy.iter().any(|r| r.abs() > 1e-12) {
-                return Err(invalid(
-                    &format!("{el}<origin>"),
-                    "rpy must be 0 0 0".into(),
-                ));
-            }
-            let (lo, hi) = (joint.limit.lower, joint.limit.upper);
-            if !(lo < 0.0 && hi > 0.0 && hi - lo < std::f64::consts::PI) {
-                return Err(invalid(
-                    &format!("{el}<limit>"),
-                    format!("need lower < 0 < upper, span < π rad, got {lo}..{hi}"),
-                ));
-            }
-            let pivot = *joint.origin.xyz;
+            urdf_ranges::pitch_axis(*joint.axis.xyz)
+                .map_err(|m| invalid(&format!("{el}<axis>"), m))?;
+            let origin = |m| invalid(&format!("{el}<origin>"), m);
+            urdf_ranges::no_rotation(*joint.origin.rpy).map_err(origin)?;
+            let pivot = urdf_ranges::position(*joint.origin.xyz).map_err(origin)?;
+            let limits = urdf_ranges::pitch_limits(&joint.limit)
+                .map_err(|m| invalid(&format!("{el}<limit>"), m))?;
             if pivot[1] == 0.0 {
-                return Err(invalid(
-                    &format!("{el}<origin>"),
-                    "y must be non-zero (left > 0, right < 0)".into(),
-                ));
+                return Err(origin("y must be non-zero (left > 0, right < 0)".into()));
             }
+            let (inertial, visuals) = link_checks(link)?;
             tracks.push(TrackModule {
                 name: link.name.clone(),
                 side: if pivot[1] > 0.0 {
@@ -214,10 +186,9 @@ impl Vehicle {
                     Side::Right
                 },
                 pivot_m: pivot,
-                pitch_limits_rad: (lo, hi),
-                inertial: inertial(&link.name, &link.inertial)
-                    .map_err(|m| invalid(&link_el(&link.name), m))?,
-                visuals: visual_boxes(link),
+                pitch_limits_rad: limits,
+                inertial,
+                visuals,
             });
         }
         if tracks.len() != 4 || tracks.iter().filter(|t| t.side == Side::Left).count() != 2 {
@@ -229,13 +200,13 @@ impl Vehicle {
                 ),
             ));
         }
-        let sidecar_path = sidecar_path(path, &text).map_err(|m| invalid("<uatv_tracks>", m))?;
-        let sidecar = load_sidecar(&sidecar_path)?;
+        let sidecar_path = sidecar_path(path, text).map_err(|m| invalid("<uatv_tracks>", m))?;
+        let sidecar = Sidecar::from_toml_str(&read(&sidecar_path)?, &sidecar_path)?;
         Ok(Self {
             name: robot.name,
             path: path.to_path_buf(),
             hull: hull_inertial,
-            hull_visuals: visual_boxes(hull),
+            hull_visuals,
             tracks,
             sidecar,
         })
@@ -243,39 +214,7 @@ impl Vehicle {
 }
 
 fn link_el(name: &str) -> String {
-    format!("<link name=\"{name}\"><inertial>")
-}
-
-fn inertial(name: &str, i: &urdf_rs::Inertial) -> Result<Inertial, String> {
-    let m = i.mass.value;
-    // Written to reject NaN too: a NaN mass fails the range test.
-    if !(0.0..1e6).contains(&m) || m == 0.0 {
-        return Err(format!(
-            "<mass> of '{name}' must be in (0, 1e6) kg, got {m} (a missing <inertial> reads as 0)"
-        ));
-    }
-    let t = &i.inertia;
-    if [t.ixy, t.ixz, t.iyz].iter().any(|p| p.abs() > 1e-12) {
-        return Err("<inertia> products ixy, ixz, iyz must be 0 (principal axes)".into());
-    }
-    let d = [t.ixx, t.iyy, t.izz];
-    if d.iter().any(|v| v.is_nan() || *v <= 0.0)
-        || d[0] + d[1] < d[2]
-        || d[1] + d[2] < d[0]
-        || d[0] + d[2] < d[1]
-    {
-        return Err(format!(
-            "<inertia> moments must be > 0 and obey the triangle inequality, got {d:?}"
-        ));
-    }
-    if i.origin.rpy.iter().any(|r| r.abs() > 1e-12) {
-        return Err("<origin> rpy must be 0 0 0".into());
-    }
-    Ok(Inertial {
-        mass_kg: m,
-        com_m: *i.origin.xyz,
-        inertia_kg_m2: d,
-    })
+    format!("<link name=\"{name}\">")
 }
 
 fn sidecar_path(urdf: &Path, text: &str) -> Result<PathBuf, String> {
@@ -300,20 +239,6 @@ fn read(path: &Path) -> Result<String, VehicleError> {
         path: path.to_path_buf(),
         source,
     })
-}
-
-fn load_sidecar(path: &Path) -> Result<Sidecar, VehicleError> {
-    let text = read(path)?;
-    let invalid = |element: &str, message: String| VehicleError::Invalid {
-        path: path.to_path_buf(),
-        element: element.into(),
-        message,
-    };
-    let sidecar: Sidecar = toml::from_str(&text).map_err(|e| invalid("toml", e.to_string()))?;
-    sidecar
-        .validate()
-        .map_err(|e| invalid(e.field, e.to_string()))?;
-    Ok(sidecar)
 }
 
 /// The directory of the shipped vehicles, `assets/vehicles`.
@@ -355,6 +280,126 @@ mod tests {
             assert_eq!(
                 (s.grouser_spacing_mm, s.v_angle_deg),
                 (d.grouser_spacing_mm, d.v_angle_deg)
+            );
+        }
+    }
+
+    /// Loads the shipped post URDF with `from` replaced by `to` (once) and returns the error.
+    fn post_error(from: &str, to: &str) -> String {
+        let path = assets_dir().join("post.urdf");
+        let text = std::fs::read_to_string(&path).unwrap();
+        assert!(text.contains(from), "{from}");
+        Vehicle::from_urdf_str(&text.replacen(from, to, 1), &path)
+            .unwrap_err()
+            .to_string()
+    }
+
+    /// NaN fails no `>` test, so each check must be one NaN fails (issue 16: a NaN joint
+    /// origin was accepted and the run then diverged).
+    #[test]
+    fn nan_infinite_and_absurd_urdf_numbers_are_refused_by_element() {
+        let pivot = r#"<origin xyz="0.8 0.85 -0.5" rpy="0 0 0"/>"#;
+        let limit = r#"<limit lower="-0.35" upper="0.35" effort="1e5" velocity="10"/>"#;
+        let inertia = r#"ixx="603.190447" ixy="0" ixz="0""#;
+        for (from, to, expect) in [
+            (
+                pivot,
+                r#"<origin xyz="0.8 NaN -0.5" rpy="0 0 0"/>"#,
+                r#"<joint name="pitch_fl"><origin>: xyz = [0.8, NaN, -0.5]"#,
+            ),
+            (
+                pivot,
+                r#"<origin xyz="1e9 0.85 -0.5" rpy="0 0 0"/>"#,
+                "within -100 ..= 100 m",
+            ),
+            (
+                pivot,
+                r#"<origin xyz="0.8 0.85 -0.5" rpy="0 NaN 0"/>"#,
+                "rpy = [0.0, NaN, 0.0]: allowed 0 0 0 only",
+            ),
+            (
+                r#"<axis xyz="0 1 0"/>"#,
+                r#"<axis xyz="NaN 1 0"/>"#,
+                "<axis>: must be 0 1 0",
+            ),
+            (
+                limit,
+                r#"<limit lower="-0.35" upper="0.35" effort="NaN" velocity="10"/>"#,
+                "<limit>: effort = NaN",
+            ),
+            (
+                limit,
+                r#"<limit lower="-0.35" upper="NaN" effort="1e5" velocity="10"/>"#,
+                "<limit>: need lower < 0 < upper",
+            ),
+            (
+                inertia,
+                r#"ixx="inf" ixy="0" ixz="0""#,
+                r#"<link name="hull"><inertial>: <inertia> moments"#,
+            ),
+            (
+                inertia,
+                r#"ixx="603.190447" ixy="NaN" ixz="0""#,
+                "products ixy, ixz, iyz must be 0",
+            ),
+            (
+                r#"<mass value="2478.864852"/>"#,
+                r#"<mass value="-1"/>"#,
+                "<mass> of 'hull' must be in (0, 1000000) kg, got -1",
+            ),
+            (
+                r#"<origin xyz="0 0 0" rpy="0 0 0"/><mass"#,
+                r#"<origin xyz="0 inf 0" rpy="0 0 0"/><mass"#,
+                "<inertial>: <origin> xyz = [0.0, inf, 0.0]",
+            ),
+            (
+                r#"<box size="2.4 1.6 0.6"/>"#,
+                r#"<box size="2.4 -1.6 0.6"/>"#,
+                "<visual> 0: <geometry> extent [2.4, -1.6, 0.6]",
+            ),
+            (
+                r#"<origin xyz="0 0 0.175" rpy="0 0 0"/>"#,
+                r#"<origin xyz="0 0 0.175" rpy="0 0 1e300"/>"#,
+                r#"<link name="track_fl">: <visual> 0: <origin> rpy"#,
+            ),
+        ] {
+            let e = post_error(from, to);
+            assert!(
+                e.contains("post.urdf: ") && e.contains(expect),
+                "{expect}: {e}"
+            );
+        }
+    }
+
+    #[test]
+    fn sidecar_values_are_named_with_the_file() {
+        let path = assets_dir().join("post.tracks.toml");
+        let text = std::fs::read_to_string(&path).unwrap();
+        for (from, to, expect) in [
+            (
+                "belt_depth_m = 0.0",
+                "belt_depth_m = nan",
+                "belt_depth_m: track: field `belt_depth_m` = NaN",
+            ),
+            (
+                "width_mm = 340.0",
+                "width_mm = inf",
+                "width_m: track geometry: field `width_m` = inf",
+            ),
+            (
+                "efficiency = 0.9",
+                "efficiency = 0.0",
+                "`efficiency` = 0 is outside the allowed range 0.01 ..= 1",
+            ),
+            ("efficiency = 0.9", "efficiency = \"high\"", "invalid type"),
+        ] {
+            assert!(text.contains(from), "{from}");
+            let e = Sidecar::from_toml_str(&text.replace(from, to), &path)
+                .unwrap_err()
+                .to_string();
+            assert!(
+                e.contains("post.tracks.toml: ") && e.contains(expect),
+                "{expect}: {e}"
             );
         }
     }
