@@ -83,7 +83,7 @@ fn blank_soil_name_or_source_is_refused() {
 /// Bekker's k = kc/b + kφ (Wong eq 2.1) at the post track's width b = 0.34 m and its ground
 /// pressure W/(bL) = 10 kN/(0.34 m · 0.87 m) = 33.8 kPa: Wong's dry sand sinks
 /// (33 807/(990/0.34 + 1 528 430))^(1/1.1) = 3.1 cm; the same sand without kφ sinks
-/// (33 807/2 912)^(1/1.1) = 9.3 m and is refused against a 0.2 m bound.
+/// (33 807/2 912)^(1/1.1) = 9.29 m and is refused against a 0.2 m bound.
 #[test]
 fn sinkage_modulus_is_checked_at_the_track_width() {
     let (b, p) = (0.34, 10_000.0 / (0.34 * 0.87));
@@ -99,7 +99,7 @@ fn sinkage_modulus_is_checked_at_the_track_width() {
     })
     .unwrap();
     let z = terrain::bekker::sinkage(&soft, b, p);
-    assert!((z - 9.28).abs() < 0.01, "{z}");
+    assert!((z - 9.29).abs() < 0.01, "{z}");
     let e = soft
         .check_sinkage_modulus(b, p, 0.2)
         .unwrap_err()
@@ -107,7 +107,7 @@ fn sinkage_modulus_is_checked_at_the_track_width() {
     assert!(
         e.contains("soil 'dry-sand'")
             && e.contains("`kc/b + kphi` = 2911.7")
-            && e.contains("sinks 9.28"),
+            && e.contains("sinks 9.291"),
         "{e}"
     );
     // Without a bound the modulus need only be positive, which it is.
