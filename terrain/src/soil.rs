@@ -202,7 +202,7 @@ impl Soil {
                 allowed: ">= 0 Pa, finite".into(),
             });
         }
-        if !(max_sinkage_m > 0.0) {
+        if max_sinkage_m.is_nan() || max_sinkage_m <= 0.0 {
             return Err(ParamError {
                 owner,
                 field: "max_sinkage_m",

@@ -462,12 +462,23 @@ fn sweep_plans() {
 #[ignore = "missions/src findings of issue 16, to un-ignore when its parsers are fixed"]
 fn mission_layer_parsers_name_the_file_and_refuse_nonsense() {
     let dir = tempfile::tempdir().unwrap();
-    for parser in [
+    let failures: Vec<String> = [
         missions(),
         calibration(dir.path()),
         calibration_targets(dir.path()),
         sweeps(dir.path()),
-    ] {
-        fuzz(&parser, Checks::All(the_file));
-    }
+    ]
+    .iter()
+    .filter_map(|parser| {
+        let run = std::panic::AssertUnwindSafe(|| fuzz(parser, Checks::All(the_file)));
+        let payload = std::panic::catch_unwind(run).err()?;
+        Some(
+            payload
+                .downcast_ref::<String>()
+                .cloned()
+                .unwrap_or_default(),
+        )
+    })
+    .collect();
+    assert!(failures.is_empty(), "{}", failures.join("\n\n"));
 }
