@@ -6,6 +6,7 @@ pub mod designs;
 pub mod sidecar;
 pub mod track;
 pub mod urdf;
+pub mod urdf_ranges;
 
 pub use designs::{TRACK_WEIGHT_N, TrackDesign};
 pub use track::{Side, TRACKS, Track};
