@@ -80,7 +80,10 @@ impl Calibration {
         check_range(o, "grouser_base_m", file.grouser_base_m, 0.0, 0.5, "m").map_err(wrap)?;
         check_range(o, "operating_slip", file.operating_slip, 1e-6, 1.0, "").map_err(wrap)?;
         Ok(Self {
-            soil: Soil::resolve(&file.soil)?,
+            soil: Soil::resolve(&file.soil).map_err(|e| CliError::Input {
+                path: origin.to_path_buf(),
+                message: format!("field `soil` = {:?}: {e}", file.soil),
+            })?,
             grouser_base_m: file.grouser_base_m,
             operating_slip: file.operating_slip,
             fit: file.fit,
@@ -202,9 +205,74 @@ impl Targets {
                 ));
             }
         }
-        if t.weight_n.is_nan() || t.weight_n <= 0.0 {
-            return Err(bad("weight_n", format!("{} must be > 0 N", t.weight_n)));
+        if !(t.weight_n.is_finite() && t.weight_n > 0.0) {
+            return Err(bad(
+                "weight_n",
+                format!("{} must be finite and > 0 N", t.weight_n),
+            ));
         }
+        let p = &t.paper;
+        for (name, v, unit) in [
+            (
+                "paper.ground_pressure_pa.pre",
+                p.ground_pressure_pa.pre,
+                "Pa",
+            ),
+            (
+                "paper.ground_pressure_pa.post",
+                p.ground_pressure_pa.post,
+                "Pa",
+            ),
+            ("paper.drawbar_pull_n.pre", p.drawbar_pull_n.pre, "N"),
+            ("paper.drawbar_pull_n.mid", p.drawbar_pull_n.mid, "N"),
+            ("paper.drawbar_pull_n.post", p.drawbar_pull_n.post, "N"),
+            (
+                "paper.max_gradability_deg.pre",
+                p.max_gradability_deg.pre,
+                "deg",
+            ),
+            (
+                "paper.max_gradability_deg.post",
+                p.max_gradability_deg.post,
+                "deg",
+            ),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(bad(
+                    name,
+                    format!("{v}: allowed a finite number > 0 {unit}"),
+                ));
+            }
+        }
+        let d = &t.paper_deltas_pct;
+        for (name, v) in [
+            (
+                "paper_deltas_pct.drawbar_pull_pre_post",
+                d.drawbar_pull_pre_post,
+            ),
+            (
+                "paper_deltas_pct.drawbar_pull_mid_post",
+                d.drawbar_pull_mid_post,
+            ),
+            (
+                "paper_deltas_pct.gradability_pre_post",
+                d.gradability_pre_post,
+            ),
+        ] {
+            if !v.is_finite() {
+                return Err(bad(name, format!("{v}: allowed a finite number, %")));
+            }
+        }
+        // The soil's range (`terrain::Soil`), checked here to name this file.
+        check_range(
+            "targets",
+            "bulk_density_kg_m3",
+            t.bulk_density_kg_m3,
+            100.0,
+            3000.0,
+            "kg/m^3",
+        )
+        .map_err(|e| bad("bulk_density_kg_m3", e.to_string()))?;
         let tol = &t.tolerance;
         for (name, v) in [
             ("tolerance.drawbar_pull_rel", tol.drawbar_pull_rel),

@@ -15,5 +15,7 @@ pub mod soil_bin;
 pub mod sweep;
 pub mod table2;
 pub mod table6;
+pub mod validity;
+pub mod whole;
 
 pub use error::CliError;

@@ -2,7 +2,10 @@ use clap::Parser;
 use missions::error::exit;
 
 fn main() -> std::process::ExitCode {
-    let cli = missions::commands::Cli::parse();
+    let cli = match missions::commands::Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => return missions::commands::clap_exit(&e),
+    };
     match missions::commands::run(cli) {
         // A command that stops early on Ctrl-C keeps what it has done and says so.
         Ok(()) if recording::interrupt::requested() => {

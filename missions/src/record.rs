@@ -62,17 +62,39 @@ impl RecordArgs {
     /// The files of run `run` (see [`run_path`]), their folders created; also arms Ctrl-C.
     fn paths(&self, run: Option<&str>) -> Result<(Option<PathBuf>, Option<PathBuf>), CliError> {
         recording::interrupt::install();
+        self.check()?;
         let rrd = self.rrd.as_deref().map(|p| run_path(p, run));
         let mcap = self.mcap.as_deref().map(|p| run_path(p, run));
         if let (Some(r), Some(m)) = (&rrd, &mcap) {
             crate::output::check_distinct(&[("--rrd", r), ("--mcap", m)])?;
         }
-        for p in rrd.iter().chain(&mcap) {
-            if let Some(dir) = p.parent().filter(|d| !d.as_os_str().is_empty()) {
-                crate::commands::create_dir(dir)?;
+        for (flag, p) in [("--rrd", &rrd), ("--mcap", &mcap)] {
+            if let Some(dir) = p
+                .as_deref()
+                .and_then(Path::parent)
+                .filter(|d| !d.as_os_str().is_empty())
+            {
+                crate::output::prepare_dir(flag, dir)?;
             }
         }
         Ok((rrd, mcap))
+    }
+
+    /// Refuses recordings that cannot be files before anything runs: a folder, or both flags
+    /// naming one file.
+    pub fn check(&self) -> Result<(), CliError> {
+        for (flag, p) in [("--rrd", &self.rrd), ("--mcap", &self.mcap)] {
+            if let Some(p) = p.as_deref().filter(|p| p.is_dir()) {
+                return Err(CliError::Usage(format!(
+                    "{flag} {}: is a folder; give a file",
+                    p.display()
+                )));
+            }
+        }
+        if let (Some(r), Some(m)) = (&self.rrd, &self.mcap) {
+            crate::output::check_distinct(&[("--rrd", r), ("--mcap", m)])?;
+        }
+        Ok(())
     }
 
     /// Whether any file is asked for.

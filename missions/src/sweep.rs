@@ -17,7 +17,11 @@ use crate::error::CliError;
 
 /// One axis: explicit values, or `{ from, to, steps }` evenly spaced (inclusive).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(untagged)]
+#[serde(
+    untagged,
+    expecting = "expected an axis: a list of numbers, or { from, to, steps } with steps a whole \
+                 number >= 1"
+)]
 pub enum Axis {
     /// Explicit values.
     Values(Vec<f64>),
@@ -99,6 +103,19 @@ pub const AXES: [&str; 8] = [
     "grouser_base_mm",
     "load_n",
     "slip",
+];
+
+/// Allowed range (low, high, unit) of each axis, in [`AXES`] order: the track geometry's
+/// (`terrain::TrackGeometry::from_mm_deg`) and the operating point's (`Operating::new`).
+const AXIS_RANGES: [(f64, f64, &str); 8] = [
+    (1.0, 5000.0, "mm"),
+    (1.0, 20_000.0, "mm"),
+    (0.0, 500.0, "mm"),
+    (1.0, 2000.0, "mm"),
+    (0.0, 89.0, "deg"),
+    (0.0, 2000.0, "mm (at most the spacing)"),
+    (1e-3, 1e8, "N"),
+    (0.0, 1.0, ""),
 ];
 
 /// What to plot: drawbar pull against axis `x`, one line per value of axis `series`.
@@ -269,8 +286,8 @@ impl Plan {
                 return Err(input_error(
                     path,
                     format!(
-                        "field `grid`: {} cases ({} soils × {}): allowed at most {MAX_CASES}; \
-                         split the plan",
+                        "field `grid`: {} cases ({} soils × axis values or steps {}): allowed \
+                         at most {MAX_CASES}; split the plan",
                         n.map_or("more than 2^64".to_string(), |n| n.to_string()),
                         self.soils.len(),
                         sizes.join(" × ")
@@ -281,11 +298,21 @@ impl Plan {
         for s in &self.soils {
             Soil::resolve(s).map_err(|e| input_error(path, format!("field `soils`: {e}")))?;
         }
-        for (name, values) in AXES.iter().zip(self.axes()) {
-            if values.is_empty() || values.iter().any(|v| !v.is_finite()) {
+        for ((name, values), (lo, hi, unit)) in AXES.iter().zip(self.axes()).zip(AXIS_RANGES) {
+            if values.is_empty() {
                 return Err(input_error(
                     path,
-                    format!("field `grid.{name}`: needs at least one finite value (or steps >= 1)"),
+                    format!("field `grid.{name}`: needs at least one value (or steps >= 1)"),
+                ));
+            }
+            // Written so that NaN fails the test.
+            if let Some(v) = values.iter().find(|v| !(**v >= lo && **v <= hi)) {
+                return Err(input_error(
+                    path,
+                    format!(
+                        "field `grid.{name}`: {v} is outside the allowed range {lo} ..= {hi} \
+                         {unit} (finite)"
+                    ),
                 ));
             }
         }
@@ -435,9 +462,13 @@ pub fn run(
 
 /// Joins shard outputs into the unsharded output; every shard 1..n of one plan must be there once.
 pub fn merge(parts: Vec<(std::path::PathBuf, SweepOutput)>) -> Result<SweepOutput, CliError> {
-    let (first_path, first) = parts
-        .first()
-        .ok_or_else(|| CliError::Usage("sweep merge: give at least one shard file".into()))?;
+    let (first_path, first) = parts.first().ok_or_else(|| {
+        CliError::Usage(
+            "sweep merge: no shards found: give shard files or folders holding \
+                 sweep-shard-*.json"
+                .into(),
+        )
+    })?;
     let n = first.shard.n;
     if !(1..=first.total_cases.clamp(1, MAX_CASES)).contains(&n) {
         return Err(input_error(

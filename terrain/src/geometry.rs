@@ -75,6 +75,29 @@ impl TrackGeometry {
         v_angle_deg: f64,
         base_mm: f64,
     ) -> Result<Self, ParamError> {
+        // Checked in the units given, so that errors name the keys and flags users write
+        // (`width_mm`, `v_angle_deg`); the ranges are `new`'s.
+        let o = "track geometry";
+        check_range(o, "width_mm", width_mm, 1.0, 5000.0, "mm")?;
+        check_range(o, "length_mm", length_mm, 1.0, 20_000.0, "mm")?;
+        check_range(o, "grouser_height_mm", height_mm, 0.0, 500.0, "mm")?;
+        check_range(o, "grouser_spacing_mm", spacing_mm, 1.0, 2000.0, "mm")?;
+        check_range(
+            o,
+            "v_angle_deg",
+            v_angle_deg,
+            0.0,
+            MAX_V_ANGLE.to_degrees().round(),
+            "deg",
+        )?;
+        check_range(
+            o,
+            "grouser_base_mm",
+            base_mm,
+            0.0,
+            spacing_mm,
+            "mm (at most the spacing)",
+        )?;
         Self::new(
             width_mm * 1e-3,
             length_mm * 1e-3,

@@ -112,6 +112,18 @@ impl Vehicle {
         -self.tracks[Track::Fl].pivot_m[2] + self.sidecar.track.belt_depth_m
     }
 
+    /// Height of the hull's belly above the belts' ground run, m: a track sunk deeper bellies
+    /// the hull on the ground (the vehicle is immobilised). The hull's visuals are its shape;
+    /// without any, the hull origin counts as the belly.
+    pub fn belly_clearance_m(&self) -> f64 {
+        let belly = self
+            .hull_visuals
+            .iter()
+            .map(|v| v.origin_m[2] - 0.5 * v.size_m[2])
+            .fold(0.0, f64::min);
+        self.ground_depth_m() + belly
+    }
+
     /// Loads and validates a URDF and the sidecar it names.
     pub fn load(path: &Path) -> Result<Self, VehicleError> {
         Self::from_urdf_str(&read(path)?, path)
@@ -165,7 +177,16 @@ impl Vehicle {
         let [hull] = roots.as_slice() else {
             return Err(invalid(
                 "<robot>",
-                format!("needs exactly one root (hull) link, found {}", roots.len()),
+                format!(
+                    "needs exactly one root (hull) link, found {}: {} (a track link needs its \
+                     pitch joint to the hull)",
+                    roots.len(),
+                    roots
+                        .iter()
+                        .map(|l| l.name.as_str())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
             ));
         };
         let link_checks = |link: &urdf_rs::Link| {
@@ -250,7 +271,13 @@ impl Vehicle {
         }
         let tracks = tracks.map(|t| t.expect("every track was checked present"));
         let sidecar_path = sidecar_path(path, text).map_err(|m| invalid("<uatv_tracks>", m))?;
-        let sidecar = Sidecar::from_toml_str(&read_sidecar(&sidecar_path)?, &sidecar_path)?;
+        let sidecar_text = read_sidecar(&sidecar_path).map_err(|e| {
+            invalid(
+                "<uatv_tracks>",
+                format!("cannot read the sidecar it names: {e}"),
+            )
+        })?;
+        let sidecar = Sidecar::from_toml_str(&sidecar_text, &sidecar_path)?;
         Ok(Self {
             name: robot.name,
             path: path.to_path_buf(),
@@ -516,7 +543,7 @@ mod tests {
             (
                 "width_mm = 340.0",
                 "width_mm = inf",
-                "width_m: track geometry: field `width_m` = inf",
+                "width_mm: track geometry: field `width_mm` = inf",
             ),
             (
                 "efficiency = 0.9",

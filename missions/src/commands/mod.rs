@@ -111,13 +111,43 @@ impl SoilArgs {
     /// The calibration, with the soil replaced when `--soil` is given.
     pub fn resolve(&self) -> Result<Calibration, CliError> {
         let mut cal = match &self.calibration {
-            Some(p) => Calibration::load(p)?,
+            Some(p) => Calibration::load(p)
+                .map_err(|e| CliError::Usage(format!("--calibration {}: {e}", p.display())))?,
             None => Calibration::builtin()?,
         };
         if let Some(s) = &self.soil {
-            cal.soil = Soil::resolve(s)?;
+            cal.soil =
+                Soil::resolve(s).map_err(|e| CliError::Usage(format!("--soil {s:?}: {e}")))?;
         }
         Ok(cal)
+    }
+}
+
+/// Ends the program on clap's error or `--help`/`--version` text: printed as clap does, but
+/// a closed standard output ends quietly with [`crate::error::exit::BROKEN_PIPE`].
+pub fn clap_exit(e: &clap::Error) -> std::process::ExitCode {
+    use std::io::Write as _;
+    let styled = e.render();
+    let terminal = if e.use_stderr() {
+        std::io::IsTerminal::is_terminal(&std::io::stderr())
+    } else {
+        std::io::IsTerminal::is_terminal(&std::io::stdout())
+    };
+    let text = if terminal {
+        styled.ansi().to_string()
+    } else {
+        styled.to_string()
+    };
+    let written = if e.use_stderr() {
+        write!(std::io::stderr(), "{text}").and_then(|()| std::io::stderr().flush())
+    } else {
+        write!(std::io::stdout(), "{text}").and_then(|()| std::io::stdout().flush())
+    };
+    match written {
+        Err(w) if w.kind() == std::io::ErrorKind::BrokenPipe => {
+            std::process::ExitCode::from(crate::error::exit::BROKEN_PIPE)
+        }
+        _ => std::process::ExitCode::from(e.exit_code().clamp(0, 255) as u8),
     }
 }
 

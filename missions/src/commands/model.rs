@@ -158,6 +158,17 @@ pub fn run(args: &ModelArgs) -> Result<(), CliError> {
     let geometry = args.track.geometry(cal.grouser_base_m)?;
     let slip = args.slip.unwrap_or(cal.operating_slip);
     let op = Operating::new(args.load_n, slip, args.slope_deg.to_radians())?;
+    crate::validity::check_soil_carries(
+        &cal.soil,
+        &args
+            .soil
+            .soil
+            .as_deref()
+            .map_or("the calibrated soil".into(), |s| format!("--soil {s}")),
+        &geometry,
+        args.load_n,
+        crate::validity::shipped_clearance_m(),
+    )?;
     let breakdown = performance::evaluate(&cal.soil, &geometry, &op);
     let grade = performance::max_gradability(&cal.soil, &geometry, args.load_n, slip)?;
     let report = ModelReport {

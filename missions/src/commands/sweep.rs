@@ -45,7 +45,12 @@ pub enum SweepCommand {
     },
 }
 
-fn write_outputs(out: &SweepOutput, dir: &Path, stem: &str) -> Result<(), CliError> {
+fn write_outputs(
+    out: &SweepOutput,
+    dir: &Path,
+    stem: &str,
+    plan_path: Option<&Path>,
+) -> Result<(), CliError> {
     create_dir(dir)?;
     let json = serde_json::to_string_pretty(out).map_err(|e| CliError::Usage(e.to_string()))?;
     write_file(&dir.join(format!("{stem}.json")), &json)?;
@@ -75,11 +80,15 @@ fn write_outputs(out: &SweepOutput, dir: &Path, stem: &str) -> Result<(), CliErr
             dir.display()
         )));
     }
-    if failed > 0 {
+    if let Some(first) = out.rows.iter().find(|r| r.error.is_some()) {
         return Err(CliError::Incomplete(format!(
-            "{failed} of {} cases could not be evaluated (their `error` in {}/{stem}.json says why)",
+            "{}{failed} of {} cases failed (each row's `error` in {}/{stem}.json says why); \
+             the first, case {}: {}",
+            plan_path.map_or(String::new(), |p| format!("{}: ", p.display())),
             out.rows.len(),
-            dir.display()
+            dir.display(),
+            first.index,
+            first.error.as_deref().unwrap_or_default()
         )));
     }
     Ok(())
@@ -123,13 +132,14 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
             })
             .collect::<Result<Vec<_>, CliError>>()?;
         crate::output::prepare_dir("--out", out)?;
-        return write_outputs(&sweep::merge(parts)?, out, "sweep");
+        return write_outputs(&sweep::merge(parts)?, out, "sweep", None);
     }
     let path = args
         .plan
         .as_ref()
         .ok_or_else(|| CliError::Usage("uatv sweep: give a plan file (or `merge`)".into()))?;
     let plan = Plan::load(path)?;
+    args.record.check()?;
     if args.record.any() && plan.mode == sweep::Mode::Analytic {
         return Err(CliError::Usage(format!(
             "uatv sweep: --rrd/--mcap record simulated runs, and {} is an analytic plan              (mode = \"vehicle\" simulates each case)",
@@ -150,5 +160,5 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
     } else {
         format!("sweep-shard-{}-of-{}", shard.k, shard.n)
     };
-    write_outputs(&output, &args.out, &stem)
+    write_outputs(&output, &args.out, &stem, Some(path))
 }

@@ -53,7 +53,8 @@ pub struct PropulsorSection {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PipelineSection {
-    /// Number of segments.
+    /// Number of segments (`sim::pipeline::limits::SEGMENTS`).
+    #[serde(deserialize_with = "crate::whole::whole::<_, 1, 500>")]
     pub segments: usize,
     /// Segment length, m.
     pub segment_length_m: f64,
@@ -88,6 +89,7 @@ pub struct CapacitySection {
     /// Start of the capacity runs (x, y), m.
     pub start_m: [f64; 2],
     /// Largest segment count tried.
+    #[serde(deserialize_with = "crate::whole::whole::<_, 2, 500>")]
     pub max_segments: usize,
 }
 

@@ -101,6 +101,17 @@ pub fn prepare(
         path: vehicle_path,
         message: e.to_string(),
     })?;
+    // The beach tow's soils are its zones', each met only part of the way.
+    if mission.kind != Kind::BeachTow {
+        let weight = setup.vehicle.mass_kg() * terrain::GRAVITY / vehicle_models::TRACKS as f64;
+        crate::validity::check_soil_carries(
+            &setup.soil,
+            &format!("{} (soil {})", mission.path.display(), setup.soil.name()),
+            &setup.geometry,
+            weight,
+            setup.vehicle.belly_clearance_m(),
+        )?;
+    }
     let header = Header {
         mission: mission.name.clone(),
         kind: kind_name(mission.kind).into(),

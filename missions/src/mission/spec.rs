@@ -28,8 +28,10 @@ pub struct SimSection {
     /// Fixed step, s.
     pub dt_s: f64,
     /// Rapier solver iterations per step.
+    #[serde(deserialize_with = "crate::whole::whole::<_, 1, 50>")]
     pub solver_iterations: usize,
     /// Contact stations per track.
+    #[serde(deserialize_with = "crate::whole::whole::<_, 2, 400>")]
     pub stations: usize,
     /// Passive-thrust mobilisation displacement / grouser height (Clough & Duncan 1991).
     pub passive_mobilisation_ratio: f64,

@@ -72,7 +72,7 @@ const FLAGS: &[Flag] = &[
     ),
     (&["shoe"], "--v-angle-deg", "0 ..= 89", &["nan", "-10"]),
     (&["shoe"], "--grouser-base-mm", "allowed", &["nan", "-50"]),
-    (&["shoe"], "--load-n", "0 ..= 10000000", &["nan", "-1000"]),
+    (&["shoe"], "--load-n", "0 ..= 1000000", &["nan", "-1000"]),
     (&["shoe"], "--pressure-kpa", "allowed", &["nan", "-50"]),
     (&["shoe"], "--slip", "0 ..= 1", &["nan", "-1", "2"]),
     (
@@ -96,17 +96,22 @@ const FLAGS: &[Flag] = &[
     ),
     (QUICK_BIN, "--v-angle-deg", "0 ..= 80", &["nan", "-10"]),
     (QUICK_BIN, "--load-n", "0 ..= 1000000", &["nan", "-1000"]),
-    (QUICK_BIN, "--plate-mm", "above 0", &["nan", "-200", "0"]),
+    (
+        QUICK_BIN,
+        "--plate-mm",
+        "1 ..= 10000",
+        &["nan", "-200", "0"],
+    ),
     (
         &["dp-curve", "--out", "out"],
         "--steps",
-        "at least 2",
+        "2 ..= 100000",
         &["0"],
     ),
     (
         &["dp-curve", "--out", "out"],
         "--steps",
-        "at most",
+        "2 ..= 100000",
         &["100000000000"],
     ),
     (FAST_OPT, "--whales", "at least 1", &["0"]),
@@ -295,7 +300,7 @@ fn output_cases() -> Vec<Case> {
                 "--mcap",
                 "same.rec",
             ],
-            vec!["--rrd", "--mcap", "same.rec"],
+            vec!["--rrd", "--mcap", "same."],
         ),
         (
             "run-rrd-dir",
@@ -338,12 +343,12 @@ fn output_cases() -> Vec<Case> {
                 "soil-bin", "--dem", "--quick", "--out", "out", "--rrd", "same.rec", "--mcap",
                 "same.rec",
             ],
-            vec!["--rrd", "--mcap", "same.rec"],
+            vec!["--rrd", "--mcap", "same."],
         ),
         (
             "table6-rrd-mcap-same",
             vec!["table6", "--rrd", "same.rec", "--mcap", "same.rec"],
-            vec!["--rrd", "--mcap", "same.rec"],
+            vec!["--rrd", "--mcap", "same."],
         ),
         (
             "calibrate-outs-same",
@@ -409,7 +414,7 @@ fn output_cases() -> Vec<Case> {
             "--mcap",
             "same.rec",
         ])
-        .expect(2, &["--rrd", "--mcap", "same.rec"]),
+        .expect(2, &["--rrd", "--mcap", "same."]),
     );
     for (id, args, has) in [
         (
@@ -430,7 +435,7 @@ fn output_cases() -> Vec<Case> {
                 "--mcap",
                 "same.rec",
             ],
-            vec!["--rrd", "--mcap", "same.rec"],
+            vec!["--rrd", "--mcap", "same."],
         ),
     ] {
         cases.push(
@@ -462,8 +467,9 @@ fn output_cases() -> Vec<Case> {
             "assets/calibration/beach-sand.toml",
             asset("calibration/beach-sand.toml") + "# kept\n",
         )
+        // The fit goes to new files (out/calibrate/) unless --replace says otherwise.
         .args(&["calibrate"])
-        .expect(2, &["assets/soils/beach-sand.toml", "--soil-out"])
+        .expect(0, &[])
         .after(After::Unchanged("assets/soils/beach-sand.toml".into()))
         .after(After::Unchanged(
             "assets/calibration/beach-sand.toml".into(),

@@ -376,7 +376,7 @@ fn sweep_cases() -> Vec<Case> {
 
 fn beach_cases() -> Vec<Case> {
     let fields: &[(&str, &str, &[f64])] = &[
-        ("water_level_m", "finite", &[NAN]),
+        ("water_level_m", "-10000 ..= 10000", &[NAN]),
         ("width_m", "0 < width_m <= 10000", &[NAN, -12.0, 0.0]),
         ("transition_m", "allowed", &[NAN, -2.0]),
         ("rounding_m", "allowed", &[NAN, -3.0, 100.0]),
@@ -407,7 +407,7 @@ fn beach_cases() -> Vec<Case> {
         "profile-nan".into(),
         "profile point z = NaN".into(),
         Box::new(move |t: &mut Table| set(t, "profile", profile(&[[-60.0, -3.0], [100.0, NAN]]))),
-        vec!["profile".into(), "finite".into()],
+        vec!["profile".into(), "allowed".into()],
     ));
     edits.push((
         "zones-empty".into(),

@@ -268,7 +268,7 @@ const INTEGER: &[(&str, &str, &str, &str, i64)] = &[
         "beach-tow",
         "beach_tow.pipeline.segments",
         "segments",
-        "[1, 500]",
+        "1 ..= 500",
         100000,
     ),
     (
@@ -682,8 +682,16 @@ fn reference_cases() -> Vec<Case> {
         )),
     );
     let patch = [
-        ("track", Value::Integer(7), "0 ..= 3"),
-        ("track", Value::Integer(-1), "0 ..= 3"),
+        (
+            "track",
+            Value::Integer(7),
+            "\"fl\", \"fr\", \"rl\" or \"rr\"",
+        ),
+        (
+            "track",
+            Value::Integer(-1),
+            "\"fl\", \"fr\", \"rl\" or \"rr\"",
+        ),
         ("scale", f(0.0), "1 ..= 20"),
         ("scale", f(NAN), "1 ..= 20"),
         ("scale", f(-5.0), "1 ..= 20"),
@@ -698,7 +706,17 @@ fn reference_cases() -> Vec<Case> {
                 &input,
                 |t| set(t, &format!("drawbar_pull.dem_patch.{key}"), v),
             )
-            .expect(2, &["mission.toml", "dem_patch", key, range]),
+            // A bad track fails to read as a `Track`: the TOML error shows its line, not
+            // the table's name.
+            .expect(
+                2,
+                &[
+                    "mission.toml",
+                    if key == "track" { "track" } else { "dem_patch" },
+                    key,
+                    range,
+                ],
+            ),
         );
     }
     cases.push(
