@@ -8,9 +8,8 @@ use std::path::PathBuf;
 use clap::Args;
 use recording::dem_sink::{DemRecorders, ShoeSample};
 use serde::Serialize;
-use terrain::dem::shoe_drag::{
-    DragCampaign, DragSample, DragTest, GROUSER_THICKNESS_M, ShoeSpec, Timeline,
-};
+use terrain::dem::rigs::shoe::{GROUSER_THICKNESS_M, ShoeSpec};
+use terrain::dem::rigs::shoe_drag::{DragCampaign, DragSample, DragTest, Timeline};
 use terrain::{Soil, TrackGeometry, grouser};
 
 use crate::commands::{create_dir, print_json, write_file};

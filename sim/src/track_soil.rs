@@ -1,5 +1,5 @@
 //! Replacing one track's analytic terramechanics with another soil model, such as a moving
-//! DEM sand patch (`terrain::dem::patch`), the rest of the vehicle unchanged.
+//! DEM sand patch (`terrain::dem::rigs::patch`), the rest of the vehicle unchanged.
 //!
 //! Each vehicle step the track's module hands its state ([`TrackState`]) to the soil, which
 //! returns the load ([`TrackLoad`]) that rapier applies to the module instead of the station
@@ -11,7 +11,8 @@ use std::sync::{Arc, Mutex};
 
 use glam::{Mat3, Vec3};
 use rapier3d::prelude::RigidBody;
-use terrain::dem::patch::{BeltSpec, BeltState, DemPatch, PatchSpec};
+use terrain::dem::rigs::belt::BeltSpec;
+use terrain::dem::rigs::patch::{BeltState, DemPatch, PatchSpec};
 use terrain::dem::{Rot3, V3};
 use terrain::{ParamError, TrackGeometry};
 

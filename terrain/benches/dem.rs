@@ -6,7 +6,7 @@
 use std::time::Duration;
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use terrain::dem::bench::{bed_for, tiled};
+use terrain::dem::rigs::bench::{bed_for, tiled};
 
 fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("dem_step");

@@ -1,8 +1,8 @@
 //! The DEM contact law against closed forms: Hertz force, restitution, Coulomb limit,
 //! static overlap, rolling friction.
 
-use terrain::dem::contact::{Geometry, History, Kinematics};
-use terrain::dem::params::{damping_ratio, rayleigh_time_step};
+use terrain::dem::engine::contact::{Geometry, History, Kinematics};
+use terrain::dem::engine::params::{damping_ratio, rayleigh_time_step};
 use terrain::dem::{
     ContactLaw, DemParams, DemWorld, Interaction, Material, RigidBody, RollingModel, Shape, V3,
 };

@@ -1,9 +1,10 @@
-//! The moving DEM patch (`terrain::dem::patch`) under a belt whose motion is prescribed the
+//! The moving DEM patch (`terrain::dem::rigs::patch`) under a belt whose motion is prescribed the
 //! way the vehicle model prescribes it: a dead-loaded belt free to sink (mass W/g, the shoe
 //! rig's vertical degree of freedom), moving forward at v with its surface running backward
 //! at u, so the slip is i = 1 − v/u.
 
-use terrain::dem::patch::{BeltSpec, BeltState, DemPatch, PatchSpec};
+use terrain::dem::rigs::belt::BeltSpec;
+use terrain::dem::rigs::patch::{BeltState, DemPatch, PatchSpec};
 use terrain::dem::{Rot3, V3};
 
 const LOAD_N: f64 = 1500.0;

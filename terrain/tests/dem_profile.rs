@@ -7,9 +7,8 @@
 //! minimum radii; `DEM_PROFILE_TILE` = k tiles the settled bed k × k (a large bed without
 //! settling it). It prints a checksum of the final positions to compare builds bit for bit.
 
-use terrain::dem::DemWorld;
-use terrain::dem::bin::{BinSpec, FILL_FRICTION, fill};
-use terrain::dem::world::DemParams;
+use terrain::dem::rigs::bin::{BinSpec, FILL_FRICTION, fill};
+use terrain::dem::{DemParams, DemWorld};
 
 fn env(name: &str, default: usize) -> usize {
     std::env::var(name)
@@ -51,7 +50,7 @@ fn profile_settled_bed() {
     let mut bed = fill(&spec, params).unwrap();
     let tile = env("DEM_PROFILE_TILE", 1);
     if tile > 1 {
-        bed = terrain::dem::bench::tiled(&bed, tile, tile).unwrap();
+        bed = terrain::dem::rigs::bench::tiled(&bed, tile, tile).unwrap();
     }
     let t0 = std::time::Instant::now();
     steady_steps(&mut bed.world, steps);

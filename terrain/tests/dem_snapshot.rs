@@ -1,7 +1,7 @@
 //! The recorder accessor and the tiled bench bed.
 
-use terrain::dem::bench::tiled;
-use terrain::dem::bin::{BinSpec, fill};
+use terrain::dem::rigs::bench::tiled;
+use terrain::dem::rigs::bin::{BinSpec, fill};
 use terrain::dem::{DemParams, DemWorld, V3};
 
 #[test]

@@ -3,8 +3,9 @@
 
 use std::sync::OnceLock;
 
-use terrain::dem::bin::{BinSpec, angle_of_repose, fill};
-use terrain::dem::shoe_drag::{DragCampaign, DragTest, ShoeSpec, Timeline, drag};
+use terrain::dem::rigs::bin::{BinSpec, angle_of_repose, fill};
+use terrain::dem::rigs::shoe::ShoeSpec;
+use terrain::dem::rigs::shoe_drag::{DragCampaign, DragTest, Timeline, drag};
 use terrain::dem::{DemParams, Interaction, RollingModel};
 
 /// The shoes (mm, mm, degrees, N, grousers): height, spacing, V-angle, load and grousers on

@@ -8,7 +8,8 @@
 //! 1.4–2.0 s) instead of the quick one; `DEM_SPACING_DEPTH_M` — bin depth (default 0.1 m on
 //! the quick timeline, the paper's 0.2 m on its own).
 
-use terrain::dem::shoe_drag::{DragTest, ShoeSpec, Timeline};
+use terrain::dem::rigs::shoe::ShoeSpec;
+use terrain::dem::rigs::shoe_drag::{DragTest, Timeline};
 
 fn env(name: &str) -> Option<f64> {
     std::env::var(name).ok().and_then(|v| v.parse().ok())

@@ -38,7 +38,7 @@ pub struct Bench {
     /// Stations per track in the `rtf` figures.
     pub stations: usize,
     /// DEM throughput with the full contact model on all cores, particle-steps/s
-    /// (`terrain::dem::bench::measure` on a settled bed of [`DEM_PARTICLES`] particles, the
+    /// (`terrain::dem::rigs::bench::measure` on a settled bed of [`DEM_PARTICLES`] particles, the
     /// fastest of [`REPEATS`] runs).
     pub dem_particle_steps_per_s: f64,
     /// DEM throughput against bed size, [[particles, particle-steps/s], ...] (beds of about
@@ -203,7 +203,7 @@ pub fn run(
     }
     let dem = DEM_BEDS
         .iter()
-        .map(|&n| terrain::dem::bench::measure(n, (DEM_PARTICLE_STEPS / n).max(200), REPEATS))
+        .map(|&n| terrain::dem::rigs::bench::measure(n, (DEM_PARTICLE_STEPS / n).max(200), REPEATS))
         .collect::<Result<Vec<_>, _>>()?;
     Ok(Bench {
         rtf,

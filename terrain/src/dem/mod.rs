@@ -5,23 +5,17 @@
 //! do not depend on the number of threads. Rigid bodies have prescribed motion — the caller
 //! sets pose and velocity each step and reads back the contact force and torque — so a soil
 //! patch can be coupled to any multibody model by exchanging those each step.
+//!
+//! [`engine`] is the simulation itself (world, contact law, pair kernel, neighbour grid,
+//! bodies, parameters); [`rigs`] are the experiments and couplings built on it (soil bin,
+//! shoe drag, track patch, bench).
 
-pub mod bench;
-pub mod bin;
-pub mod body;
-pub mod contact;
-pub mod grid;
-pub mod integrate;
-pub mod lanes;
-pub mod params;
-pub mod particle;
-pub mod patch;
-pub mod shoe_drag;
-pub mod vec3;
-pub mod world;
+pub mod engine;
+pub mod rigs;
 
-pub use body::{RigidBody, Shape};
-pub use contact::ContactLaw;
-pub use params::{CoarseGraining, Interaction, Material, RollingModel};
-pub use vec3::{Rot3, V3};
-pub use world::{DemParams, DemWorld, ParticleSnapshot};
+pub use engine::body::{RigidBody, Shape};
+pub use engine::contact::ContactLaw;
+pub use engine::params::{CoarseGraining, DemParams, Interaction, Material, RollingModel};
+pub use engine::snapshot::ParticleSnapshot;
+pub use engine::vec3::{Rot3, V3};
+pub use engine::world::DemWorld;

@@ -1,7 +1,8 @@
-//! The single-shoe drag test of the paper's §3.3: a track shoe with one straight or
-//! V-shaped grouser, loaded vertically, left to settle, accelerated to the shearing speed
-//! and dragged through the bin while the soil thrust (the horizontal force resisting the
-//! drag) is recorded.
+//! The single-shoe drag test (paper §3.3): a loaded track shoe dragged through the soil bin.
+//!
+//! A track shoe with one straight or V-shaped grouser (see `shoe`), loaded vertically, left
+//! to settle, accelerated to the shearing speed and dragged through the bin while the soil
+//! thrust (the horizontal force resisting the drag) is recorded.
 //!
 //! The rig, as in the paper's Fig. 16 soil bin: the shoe slides on a vertical rail (free
 //! to sink, no pitch, roll or sideways motion) under a dead load W — its mass is W/g, so
@@ -14,167 +15,9 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use super::bin::{BinSpec, FILL_FRICTION, SoilBed, bulk_density, fill, gross_bulk_density};
-use super::body::{RigidBody, Shape};
-use super::params::CoarseGraining;
-use super::params::Interaction;
-use super::vec3::{Rot3, V3};
-use super::world::{DemParams, DemWorld};
+use super::shoe::ShoeSpec;
+use crate::dem::{CoarseGraining, DemParams, DemWorld, Interaction, RigidBody, V3};
 use crate::error::{ParamError, check_range};
-
-/// Grouser thickness of the Table 2 shoes, m (also the grouser base d of the analytic model).
-pub const GROUSER_THICKNESS_M: f64 = 0.01;
-
-/// Checks a grouser's height h (0–0.5 m), V-angle α (0–80°) and thickness (0.1 mm up to
-/// `thickness_max` = (limit m, what the limit is)) for the spec named `owner`; the error names
-/// the field and its range. Shared by the drag-test shoe and the DEM patch belt.
-pub(crate) fn check_grouser(
-    owner: &str,
-    height_m: f64,
-    v_angle_rad: f64,
-    thickness_m: f64,
-    thickness_max: (f64, &str),
-) -> Result<(), ParamError> {
-    check_range(owner, "grouser_height_m", height_m, 0.0, 0.5, "m")?;
-    check_range(
-        owner,
-        "v_angle_rad",
-        v_angle_rad,
-        0.0,
-        80f64.to_radians(),
-        "rad (0 ..= 80°)",
-    )?;
-    check_range(
-        owner,
-        "grouser_thickness_m",
-        thickness_m,
-        1e-4,
-        thickness_max.0,
-        thickness_max.1,
-    )?;
-    Ok(())
-}
-
-/// A track shoe with one or more straight or V-shaped grousers, SI units.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct ShoeSpec {
-    /// Shoe width b (across the drag direction), m.
-    pub width_m: f64,
-    /// Grouser spacing l, m: the shoe pitch, and the plate length of a one-grouser shoe.
-    pub spacing_m: f64,
-    /// Grousers on the plate, `spacing_m` apart and centred on it (1: the one-pitch shoe of
-    /// the paper's eqs 8–18; L/l: a plate of length L, the grousers of its eq. 22).
-    pub grousers: usize,
-    /// Grouser height h below the plate, m.
-    pub grouser_height_m: f64,
-    /// V-shaped angle α of each rib from the transverse direction, rad (0 = straight).
-    pub v_angle_rad: f64,
-    /// Grouser thickness along the drag, m.
-    pub grouser_thickness_m: f64,
-    /// Plate thickness, m.
-    pub plate_thickness_m: f64,
-    /// Vertical load W (the dead weight), N.
-    pub load_n: f64,
-}
-
-impl ShoeSpec {
-    /// A Table 2 shoe from the paper's units (mm, degrees, N) with one grouser and 10 mm
-    /// plate and grouser thickness (the paper gives neither), validated.
-    pub fn from_mm_deg(
-        width_mm: f64,
-        grouser_height_mm: f64,
-        spacing_mm: f64,
-        v_angle_deg: f64,
-        load_n: f64,
-    ) -> Result<Self, ParamError> {
-        let shoe = Self {
-            width_m: width_mm * 1e-3,
-            spacing_m: spacing_mm * 1e-3,
-            grousers: 1,
-            grouser_height_m: grouser_height_mm * 1e-3,
-            v_angle_rad: v_angle_deg.to_radians(),
-            grouser_thickness_m: GROUSER_THICKNESS_M,
-            plate_thickness_m: 0.01,
-            load_n,
-        };
-        shoe.validate()?;
-        Ok(shoe)
-    }
-
-    /// The same shoe with `grousers` grousers `spacing_m` apart (a plate `grousers`·l long),
-    /// validated.
-    pub fn with_grousers(self, grousers: usize) -> Result<Self, ParamError> {
-        let shoe = Self { grousers, ..self };
-        shoe.validate()?;
-        Ok(shoe)
-    }
-
-    /// Checks every field; the error names it and its allowed range.
-    pub fn validate(&self) -> Result<(), ParamError> {
-        let o = "track shoe";
-        check_range(o, "width_m", self.width_m, 1e-3, 5.0, "m")?;
-        check_range(o, "spacing_m", self.spacing_m, 1e-3, 2.0, "m")?;
-        check_range(o, "grousers", self.grousers as f64, 1.0, 100.0, "")?;
-        check_grouser(
-            o,
-            self.grouser_height_m,
-            self.v_angle_rad,
-            self.grouser_thickness_m,
-            (0.2, "m"),
-        )?;
-        check_range(
-            o,
-            "plate_thickness_m",
-            self.plate_thickness_m,
-            1e-4,
-            0.2,
-            "m",
-        )?;
-        check_range(o, "load_n", self.load_n, 0.0, 1e6, "N")?;
-        Ok(())
-    }
-
-    /// Plate length along the drag, m: n pitches, or longer when a wide V reaches beyond
-    /// them (the ribs span (b/2)·tan α along the drag, more than a 90 mm pitch above ~33° on
-    /// a 280 mm shoe); the plate always carries every grouser whole.
-    pub fn plate_length(&self) -> f64 {
-        let n = self.grousers as f64;
-        (n * self.spacing_m).max(
-            (n - 1.0) * self.spacing_m
-                + 0.5 * self.width_m * self.v_angle_rad.tan()
-                + self.grouser_thickness_m,
-        )
-    }
-
-    /// The shoe's boxes in its frame: origin at the plate's bottom centre, x along the drag,
-    /// z up. A V's two ribs meet on the centre line and open towards +x, the drag
-    /// direction, so the soil they sweep is enclosed (paper §2.1, Fig. 3).
-    pub fn shapes(&self) -> Vec<Shape> {
-        let (b, h, t) = (
-            self.width_m,
-            self.grouser_height_m,
-            self.grouser_thickness_m,
-        );
-        let mut shapes = vec![Shape::Box {
-            center: V3::new(0.0, 0.0, 0.5 * self.plate_thickness_m),
-            rot: Rot3::IDENTITY,
-            half: V3::new(
-                0.5 * self.plate_length(),
-                0.5 * b,
-                0.5 * self.plate_thickness_m,
-            ),
-        }];
-        if h == 0.0 {
-            return shapes;
-        }
-        let a = self.v_angle_rad;
-        for k in 0..self.grousers {
-            // Grouser k's centre along the drag, the row centred on the plate.
-            let x = (k as f64 - 0.5 * (self.grousers as f64 - 1.0)) * self.spacing_m;
-            push_grouser(&mut shapes, x, b, h, t, a);
-        }
-        shapes
-    }
-}
 
 /// The test's timeline and speed (paper §3.3), s and m/s.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -413,37 +256,6 @@ pub fn drag_observed(
         / n)
         .sqrt();
     Ok(rec)
-}
-
-/// Pushes the boxes of one grouser centred at `x` along the drag, m, under a plate: `width`,
-/// `height` and `thickness`, m, straight for `v_angle` 0, else two ribs at ±`v_angle` (rad;
-/// its sign sets which way the V points along x).
-pub(crate) fn push_grouser(
-    shapes: &mut Vec<Shape>,
-    x: f64,
-    width: f64,
-    height: f64,
-    thickness: f64,
-    v_angle: f64,
-) {
-    let (b, h, t, a) = (width, height, thickness, v_angle);
-    if a == 0.0 {
-        shapes.push(Shape::Box {
-            center: V3::new(x, 0.0, -0.5 * h),
-            rot: Rot3::IDENTITY,
-            half: V3::new(0.5 * t, 0.5 * b, 0.5 * h),
-        });
-    } else {
-        // Each rib spans half the width; its centre sits at y = ±b/4 and, with the apex at
-        // x − (b/4)·tan α, at x so the V is centred on its pitch.
-        for side in [-1.0, 1.0] {
-            shapes.push(Shape::Box {
-                center: V3::new(x, side * 0.25 * b, -0.5 * h),
-                rot: Rot3::about_z(-side * a),
-                half: V3::new(0.5 * t, 0.25 * b / a.cos(), 0.5 * h),
-            });
-        }
-    }
 }
 
 /// A soil-bin drag campaign: one bin, one timeline, many shoes.

@@ -1,5 +1,5 @@
-//! Material and interaction parameters (paper Table 1), the Rayleigh time step and
-//! coarse-graining.
+//! Parameters: materials and interactions (paper Table 1), the Rayleigh time step, coarse
+//! graining and what a world is made of (`DemParams`).
 
 use serde::Serialize;
 
@@ -190,5 +190,50 @@ impl CoarseGraining {
     /// The simulated particle radius s·R, m.
     pub fn radius(&self) -> f64 {
         self.scale * self.reference_radius_m
+    }
+}
+
+/// Verlet skin as a fraction of the particle radius: 0.3 R lets a particle move 0.15 R
+/// (tens of steps at soil speeds) between list rebuilds while adding few non-touching pairs.
+pub const SKIN_PER_RADIUS: f64 = 0.3;
+
+/// What a world is made of, SI units.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct DemParams {
+    /// Particle material.
+    pub material: Material,
+    /// Particle–particle coefficients.
+    pub interaction: Interaction,
+    /// Rolling-resistance law for every contact.
+    pub rolling: RollingModel,
+    /// Gravity, m/s² (vector).
+    pub gravity: [f64; 3],
+    /// Time step, s.
+    pub time_step_s: f64,
+    /// Verlet skin, m.
+    pub skin_m: f64,
+}
+
+impl DemParams {
+    /// Table 1 sand with EDEM's constant-torque rolling friction, standard gravity along −z
+    /// and the step `RAYLEIGH_SAFETY`·Δt_R for the smallest radius `min_radius_m`.
+    pub fn table1(min_radius_m: f64) -> Result<Self, ParamError> {
+        check_range(
+            "DEM parameters",
+            "min_radius_m",
+            min_radius_m,
+            1e-5,
+            1.0,
+            "m",
+        )?;
+        let material = Material::TABLE1_SAND;
+        Ok(Self {
+            material,
+            interaction: Interaction::TABLE1_PARTICLE_PARTICLE,
+            rolling: RollingModel::ConstantTorque,
+            gravity: [0.0, 0.0, -crate::GRAVITY],
+            time_step_s: RAYLEIGH_SAFETY * rayleigh_time_step(min_radius_m, &material),
+            skin_m: SKIN_PER_RADIUS * min_radius_m,
+        })
     }
 }

@@ -4,8 +4,8 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-use super::bin::{BinSpec, FILL_FRICTION, fill};
-use super::world::DemParams;
+use super::bin::{BinSpec, FILL_FRICTION, SoilBed, fill};
+use crate::dem::{DemParams, DemWorld, Shape, V3};
 use crate::error::ParamError;
 
 /// One throughput measurement.
@@ -23,7 +23,7 @@ pub struct Throughput {
 
 /// A settled bin (square, half as deep as wide) of about `particles` Table 1 spheres (coarse-grained 2×, 6 mm
 /// radius, 10 % spread; Hertz–Mindlin with constant-torque rolling friction and walls).
-pub fn bed_for(particles: usize) -> Result<super::bin::SoilBed, ParamError> {
+pub fn bed_for(particles: usize) -> Result<SoilBed, ParamError> {
     let r = 6e-3;
     // Sand per bin volume at the fill fraction 0.62: side = cube root of N·V/0.62, depth half of it.
     let v = particles as f64 * 4.0 / 3.0 * std::f64::consts::PI * r * r * r / 0.62;
@@ -45,14 +45,8 @@ pub fn bed_for(particles: usize) -> Result<super::bin::SoilBed, ParamError> {
 /// walls moved out to the new sides: a large settled bed without settling it. Each copy's
 /// faces were packed against a wall, so no two particles overlap across a joint (each centre
 /// is at least its radius from the joint plane); the joints are slightly looser planes.
-pub fn tiled(
-    base: &super::bin::SoilBed,
-    nx: usize,
-    ny: usize,
-) -> Result<super::bin::SoilBed, ParamError> {
-    use super::body::Shape;
-    use super::vec3::V3;
-    let mut world = super::world::DemWorld::new(*base.world.params())?;
+pub fn tiled(base: &SoilBed, nx: usize, ny: usize) -> Result<SoilBed, ParamError> {
+    let mut world = DemWorld::new(*base.world.params())?;
     let (l, w) = (base.spec.length_m, base.spec.width_m);
     let p = &base.world.particles;
     for ix in 0..nx {
@@ -75,12 +69,12 @@ pub fn tiled(
         }
     }
     world.add_body(walls);
-    let spec = super::bin::BinSpec {
+    let spec = BinSpec {
         length_m: nx as f64 * l,
         width_m: ny as f64 * w,
         ..base.spec
     };
-    Ok(super::bin::SoilBed {
+    Ok(SoilBed {
         world,
         spec,
         surface_z: base.surface_z,

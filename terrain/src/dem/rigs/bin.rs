@@ -2,10 +2,7 @@
 
 use serde::Serialize;
 
-use super::body::{RigidBody, Shape};
-use super::params::Interaction;
-use super::vec3::V3;
-use super::world::{DemParams, DemWorld};
+use crate::dem::{DemParams, DemWorld, Interaction, RigidBody, Shape, V3};
 use crate::error::{ParamError, check_range};
 
 /// Deposition friction of the bins, dimensionless: packs the bed to Table 1's 1638 kg/m³
