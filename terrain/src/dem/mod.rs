@@ -1,5 +1,7 @@
-//! Discrete-element (DEM) sand: spheres with Hertz–Mindlin (no slip) contacts and rolling
-//! friction, the soil bin and the paper's single-shoe drag test (§3.1–3.3, Tables 1–2).
+//! Discrete-element (DEM) sand: the engine and the rigs built on it.
+//!
+//! Spheres with Hertz–Mindlin (no slip) contacts and rolling friction, the soil bin and the
+//! paper's single-shoe drag test (§3.1–3.3, Tables 1–2).
 //!
 //! SI units and f64 throughout. The engine is deterministic and parallel (rayon): results
 //! do not depend on the number of threads. Rigid bodies have prescribed motion — the caller

@@ -1,4 +1,4 @@
-//! How the engine's parallel passes split their items into work items (no split changes a result).
+//! How the engine's parallel passes split their items into work items (no result changes).
 
 /// Particles per parallel work item at most.
 pub(super) const PARTICLE_CHUNK: usize = 512;

@@ -1,5 +1,9 @@
-//! The DEM engine: spheres with Hertz–Mindlin contacts and rolling friction, stepped with
-//! rigid surfaces whose motion the caller prescribes.
+//! The DEM engine: the world that steps the particles and the surfaces they touch.
+//!
+//! Spheres with Hertz–Mindlin contacts and rolling friction ([`contact`], [`params`]), found
+//! through a cell grid and Verlet list ([`grid`]), evaluated by the pair kernel on SIMD
+//! lanes ([`lanes`]) and against rigid bodies of prescribed motion ([`body`]), integrated
+//! with velocity Verlet by the [`world`].
 
 pub mod body;
 mod chunks;

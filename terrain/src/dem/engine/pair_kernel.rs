@@ -1,5 +1,7 @@
-//! The pair kernel: the force and torques of every listed particle pair, four touching pairs
-//! at a time on AVX lanes where the CPU has them and one at a time otherwise (the same bits).
+//! The pair kernel: the force and torques of every listed particle–particle pair.
+//!
+//! Touching pairs are evaluated four at a time on AVX lanes where the CPU has them and one
+//! at a time otherwise, with the same bits (see `lanes`).
 
 use rayon::prelude::*;
 

@@ -1,5 +1,7 @@
-//! Parameters: materials and interactions (paper Table 1), the Rayleigh time step, coarse
-//! graining and what a world is made of (`DemParams`).
+//! The DEM parameters: materials, interactions, time step, coarse graining and `DemParams`.
+//!
+//! Materials and interactions are the paper's Table 1; the time step is a fraction of the
+//! Rayleigh step; `DemParams` is what a world is made of.
 
 use serde::Serialize;
 

@@ -1,5 +1,7 @@
-//! Particle–surface contacts: the candidate (particle, body, shape) keys with their contact
-//! histories, each step's contacts, and the force and torque they put on each body.
+//! Particle–surface contacts: which particles touch which body, and the forces between them.
+//!
+//! The candidate (particle, body, shape) keys with their contact histories, each step's
+//! contacts, and the force and torque they put on each body.
 
 use rayon::prelude::*;
 

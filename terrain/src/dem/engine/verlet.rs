@@ -1,4 +1,4 @@
-//! Velocity-Verlet time integration of translation and rotation: the opening half kick and the drift.
+//! Velocity-Verlet time integration: the opening half kick and the drift of every particle.
 //!
 //! As LAMMPS/LIGGGHTS `fix nve/sphere`: half kick, drift, forces at the new positions (with
 //! half-step velocities in the dashpots), half kick; second order in Δt for the

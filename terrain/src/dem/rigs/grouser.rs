@@ -1,4 +1,4 @@
-//! Grouser geometry shared by the drag-test shoe and the DEM patch belt: its checks and its boxes.
+//! Grouser geometry shared by the drag-test shoe and the patch belt: checks and boxes.
 
 use crate::dem::{Rot3, Shape, V3};
 use crate::error::{ParamError, check_range};

@@ -1,5 +1,4 @@
-//! Rigs built on the DEM engine: the soil bin, the single-shoe drag test, the moving patch
-//! under a track and the throughput bench.
+//! Rigs built on the DEM engine: soil bin, shoe drag test, patch under a track, bench.
 
 pub mod belt;
 pub mod bench;

@@ -236,16 +236,6 @@ impl DemPatch {
         &self.world
     }
 
-    /// The belt.
-    pub fn belt(&self) -> &BeltSpec {
-        &self.belt
-    }
-
-    /// The patch's sand.
-    pub fn spec(&self) -> &PatchSpec {
-        &self.spec
-    }
-
     /// Undisturbed sand surface height, m.
     pub fn surface_z(&self) -> f64 {
         self.surface_z
