@@ -11,7 +11,7 @@ use sim::observer::{Observer, Sample};
 use crate::error::CliError;
 
 /// Simulated time between two checkpoints, s.
-pub const CHECKPOINT_S: f64 = 1.0;
+pub const CHECKPOINT_S: f64 = 0.5;
 
 /// The vehicle's state in a checkpoint.
 #[derive(Debug, Clone, Serialize)]

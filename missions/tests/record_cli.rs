@@ -27,6 +27,9 @@ fn succeed(command: &mut Command) -> std::process::Output {
 
 #[test]
 fn a_run_interrupted_by_sigint_leaves_files_both_readers_accept() {
+    if !reference::available() {
+        return;
+    }
     let dir = tempfile::tempdir().unwrap();
     let (rrd, mcap) = (dir.path().join("tow.rrd"), dir.path().join("tow.mcap"));
     let mission = Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/missions/beach-tow.toml");
@@ -86,8 +89,85 @@ fn a_run_interrupted_by_sigint_leaves_files_both_readers_accept() {
     assert!(results.contains("\"outcome\""), "{results}");
 }
 
+/// SIGKILL (the OOM killer, a cluster's time limit) leaves `results.json` with the progress so
+/// far, marked incomplete, and an MCAP file that `uatv recover` rewrites for seeking readers,
+/// holding the run to within 1 s of simulated time before the kill.
+#[test]
+fn a_run_killed_outright_leaves_its_progress_and_a_recoverable_recording() {
+    if !reference::available() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let shipped = Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/missions/beach-tow.toml");
+    // A finer step slows the run to a few times real time, so that the kill lands mid-run
+    // whatever the machine.
+    let text = std::fs::read_to_string(shipped)
+        .unwrap()
+        .replace("dt_s = 0.004", "dt_s = 0.0005");
+    let mission = dir.path().join("tow.toml");
+    std::fs::write(&mission, text).unwrap();
+    let (out, mcap) = (dir.path().join("out"), dir.path().join("tow.mcap"));
+    let mut child = uatv()
+        .arg("run")
+        .arg(&mission)
+        .arg("--out")
+        .arg(&out)
+        .arg("--mcap")
+        .arg(&mcap)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let results = out.join("results.json");
+    let progress = |path: &Path| -> Option<serde_json::Value> {
+        serde_json::from_str(&std::fs::read_to_string(path).ok()?).ok()
+    };
+    let start = Instant::now();
+    // Written when the run starts, then every half second of simulated time.
+    while progress(&results)
+        .and_then(|p| p["time_s"].as_f64())
+        .unwrap_or(0.0)
+        < 3.0
+    {
+        assert!(
+            start.elapsed() < Duration::from_secs(300),
+            "no progress written"
+        );
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "run ended before the kill"
+        );
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    child.kill().unwrap(); // SIGKILL
+    child.wait().unwrap();
+
+    let p = progress(&results).expect("results.json is whole JSON after the kill");
+    assert_eq!(p["incomplete"], true, "{p}");
+    assert_eq!(p["mission"], "beach-tow", "{p}");
+    let checkpoint_s = p["time_s"].as_f64().unwrap();
+    assert!(
+        p["state"]["position_m"][0].as_f64().unwrap().is_finite(),
+        "{p}"
+    );
+
+    // The kill came after the last checkpoint and before the next one, 0.5 s later.
+    succeed(uatv().arg("recover").arg(&mcap));
+    let m = reader("read_mcap_tail.py", &mcap);
+    assert_eq!(m["messages"], m["summary_messages"], "{m}");
+    let last_s = m["last_vehicle_state_s"].as_f64().unwrap();
+    assert!(
+        last_s >= checkpoint_s - 0.5,
+        "recovered to t = {last_s} s, the last checkpoint was at {checkpoint_s} s: more than \
+         1 s of simulated time lost"
+    );
+}
+
 #[test]
 fn a_vehicle_sweep_records_every_case_and_an_analytic_sweep_refuses_to() {
+    if !reference::available() {
+        return;
+    }
     let dir = tempfile::tempdir().unwrap();
     let sweeps = Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/sweeps");
     let mcap = dir.path().join("s.mcap");
@@ -130,6 +210,9 @@ fn a_vehicle_sweep_records_every_case_and_an_analytic_sweep_refuses_to() {
 
 #[test]
 fn a_soil_bin_drag_test_records_its_particles_and_shoe() {
+    if !reference::available() {
+        return;
+    }
     let dir = tempfile::tempdir().unwrap();
     let (rrd, mcap) = (dir.path().join("bin.rrd"), dir.path().join("bin.mcap"));
     let out = succeed(

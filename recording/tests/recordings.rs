@@ -39,6 +39,9 @@ fn run(observer: &mut dyn Observer) -> Vec<sim::Sample> {
 
 #[test]
 fn both_files_open_in_the_reference_readers_with_the_recorded_data() {
+    if !reference::available() {
+        return;
+    }
     let dir = tempfile::tempdir().unwrap();
     let (rrd, mcap) = (dir.path().join("rig.rrd"), dir.path().join("rig.mcap"));
     let s = setup();
