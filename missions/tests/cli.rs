@@ -131,14 +131,21 @@ fn bad_input_is_named() {
         "{err}"
     );
     let (ok, _, err) = uatv(&["model", "--width-mm", "-10"]);
-    assert!(!ok && err.contains("`width_m` = -0.01"), "{err}");
+    assert!(
+        !ok && err.contains("--width-mm")
+            && err.contains("-10 is outside the allowed range 1 ..= 5000 mm"),
+        "{err}"
+    );
     let (ok, _, err) = uatv(&["model", "--slip", "NaN"]);
-    assert!(!ok && err.contains("`slip` = NaN"), "{err}");
+    assert!(
+        !ok && err.contains("--slip") && err.contains("NaN is outside"),
+        "{err}"
+    );
     let (ok, _, err) = uatv(&["model", "--soil", "/no/such/soil.toml"]);
     assert!(!ok && err.contains("/no/such/soil.toml"), "{err}");
     let (ok, _, err) = uatv(&["soil-bin", "--dem", "--quick", "--plate-mm=-3"]);
     assert!(
-        !ok && err.contains("--plate-mm") && err.contains("above 0 mm"),
+        !ok && err.contains("--plate-mm") && err.contains("1 ..= 10000 mm"),
         "{err}"
     );
 

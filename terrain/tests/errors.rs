@@ -177,13 +177,19 @@ fn bad_geometry_and_operating_point() {
         .unwrap_err()
         .to_string();
     assert!(
-        e.contains("track geometry") && e.contains("`width_m` = -0.28"),
+        e.contains("track geometry")
+            && e.contains("`width_mm` = -280")
+            && e.contains("1 ..= 5000 mm"),
         "{e}"
     );
     let e = TrackGeometry::from_mm_deg(280.0, 630.0, 15.0, 75.0, 90.0, 10.0)
         .unwrap_err()
         .to_string();
-    assert!(e.contains("v_angle_rad"), "{e}");
+    // In the units given: degrees.
+    assert!(
+        e.contains("`v_angle_deg` = 90") && e.contains("0 ..= 89 deg"),
+        "{e}"
+    );
     // d/(l cos α) = 60/(75·cos 45°) = 1.13 > 1: grouser tips would cover more than the track.
     let e = TrackGeometry::from_mm_deg(280.0, 630.0, 15.0, 75.0, 45.0, 60.0)
         .unwrap_err()

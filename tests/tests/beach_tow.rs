@@ -265,7 +265,7 @@ fn bad_beach_tow_files_name_the_file_field_and_range() {
         ),
         (
             good.replace("segments = 20", "segments = 0"),
-            vec!["segments", "[1, 500]"],
+            vec!["segments", "1 ..= 500"],
         ),
         // Impossible geometry: a waypoint off the strip, a zero-length leg, a start at sea
         // beyond the beach, a steady window outside it.

@@ -16,6 +16,7 @@ use std::path::{Path, PathBuf};
 use indicatif::ProgressBar;
 use serde::{Deserialize, Serialize};
 use sim::experiment::Setup;
+use sim::pipeline::limits::SEGMENTS;
 use sim::pipeline::{PipelineNumerics, PipelineSpec};
 use sim::water::{BoxHull, Propulsor, Water};
 use sim::{Observer, Recorder, Sample, Sim, SimError, Tee, TrackCommand};
@@ -54,7 +55,7 @@ pub struct PropulsorSection {
 #[serde(deny_unknown_fields)]
 pub struct PipelineSection {
     /// Number of segments (`sim::pipeline::limits::SEGMENTS`).
-    #[serde(deserialize_with = "crate::whole::whole::<_, 1, 500>")]
+    #[serde(deserialize_with = "crate::whole::whole::<_, { SEGMENTS.0 }, { SEGMENTS.1 }>")]
     pub segments: usize,
     /// Segment length, m.
     pub segment_length_m: f64,
@@ -89,7 +90,7 @@ pub struct CapacitySection {
     /// Start of the capacity runs (x, y), m.
     pub start_m: [f64; 2],
     /// Largest segment count tried.
-    #[serde(deserialize_with = "crate::whole::whole::<_, 2, 500>")]
+    #[serde(deserialize_with = "crate::whole::whole::<_, 2, { SEGMENTS.1 }>")]
     pub max_segments: usize,
 }
 

@@ -21,6 +21,11 @@ pub enum Kind {
     BeachTow,
 }
 
+/// Allowed rapier solver iterations per step.
+pub const SOLVER_ITERATIONS: (usize, usize) = (1, 50);
+/// Allowed contact stations per track.
+pub const STATIONS: (usize, usize) = (2, 400);
+
 /// Numerical settings of the simulation, `[sim]`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -28,10 +33,12 @@ pub struct SimSection {
     /// Fixed step, s.
     pub dt_s: f64,
     /// Rapier solver iterations per step.
-    #[serde(deserialize_with = "crate::whole::whole::<_, 1, 50>")]
+    #[serde(
+        deserialize_with = "crate::whole::whole::<_, { SOLVER_ITERATIONS.0 }, { SOLVER_ITERATIONS.1 }>"
+    )]
     pub solver_iterations: usize,
     /// Contact stations per track.
-    #[serde(deserialize_with = "crate::whole::whole::<_, 2, 400>")]
+    #[serde(deserialize_with = "crate::whole::whole::<_, { STATIONS.0 }, { STATIONS.1 }>")]
     pub stations: usize,
     /// Passive-thrust mobilisation displacement / grouser height (Clough & Duncan 1991).
     pub passive_mobilisation_ratio: f64,
@@ -230,12 +237,21 @@ impl MissionFile {
             "sim",
             "solver_iterations",
             s.solver_iterations as f64,
-            1.0,
-            50.0,
+            SOLVER_ITERATIONS.0 as f64,
+            SOLVER_ITERATIONS.1 as f64,
             "",
         )
         .map_err(w)?;
-        check_range("sim", "stations", s.stations as f64, 2.0, 400.0, "").map_err(w)?;
+        let (lo, hi) = STATIONS;
+        check_range(
+            "sim",
+            "stations",
+            s.stations as f64,
+            lo as f64,
+            hi as f64,
+            "",
+        )
+        .map_err(w)?;
         check_range(
             "sim",
             "passive_mobilisation_ratio",
