@@ -79,6 +79,28 @@ impl Calibration {
         let o = "calibration";
         check_range(o, "grouser_base_m", file.grouser_base_m, 0.0, 0.5, "m").map_err(wrap)?;
         check_range(o, "operating_slip", file.operating_slip, 1e-6, 1.0, "").map_err(wrap)?;
+        if let Some(fit) = &file.fit {
+            let named = std::iter::once(("fit.cost".to_string(), fit.cost))
+                .chain(std::iter::once((
+                    "fit.max_normalised_residual".to_string(),
+                    fit.max_normalised_residual,
+                )))
+                .chain(
+                    fit.normalised_residuals
+                        .iter()
+                        .map(|(k, v)| (format!("fit.normalised_residuals.{k}"), *v)),
+                );
+            for (field, v) in named {
+                if !(v.is_finite() && v >= -1e12 && v <= 1e12) {
+                    return Err(CliError::Input {
+                        path: origin.to_path_buf(),
+                        message: format!(
+                            "field `{field}` = {v}: allowed a finite number (the fit's summary)"
+                        ),
+                    });
+                }
+            }
+        }
         Ok(Self {
             soil: Soil::resolve(&file.soil).map_err(|e| CliError::Input {
                 path: origin.to_path_buf(),

@@ -38,10 +38,6 @@ struct Parser {
     seeds: Vec<(PathBuf, String)>,
     /// Parses `bytes` as read from the origin.
     parse: fn(&[u8], &Path) -> Outcome,
-    /// Inputs the no-panic run leaves out because they panic in missions/src today: a sweep
-    /// axis of `steps = 9223372036854775807` is allocated in full (`sweep::Axis::values`) and
-    /// overflows the capacity (a finding of issue 16, not fixed here).
-    skip: fn(&[u8]) -> bool,
 }
 
 fn repo() -> PathBuf {
@@ -220,26 +216,6 @@ fn parse_sweep(bytes: &[u8], origin: &Path) -> Outcome {
     Ok(floats(&p))
 }
 
-/// Axis lengths above this are skipped by the sweep fuzz (see [`Parser::skip`]).
-const LONGEST_AXIS: i64 = 10_000;
-
-fn long_sweep_axis(bytes: &[u8]) -> bool {
-    fn long(v: &toml::Value) -> bool {
-        match v {
-            toml::Value::Table(t) => t.iter().any(|(k, v)| {
-                (k == "steps" && v.as_integer().is_some_and(|n| n > LONGEST_AXIS)) || long(v)
-            }),
-            toml::Value::Array(a) => a.iter().any(long),
-            _ => false,
-        }
-    }
-    toml::from_str::<toml::Value>(&text(bytes)).is_ok_and(|v| long(&v))
-}
-
-fn never(_: &[u8]) -> bool {
-    false
-}
-
 fn config() -> Config {
     let mut c = Config {
         failure_persistence: None,
@@ -251,39 +227,22 @@ fn config() -> Config {
     c
 }
 
-/// What [`fuzz`] asserts besides the absence of panics.
-#[derive(Clone, Copy)]
-enum Checks {
-    /// An error contains the name this gives for the input's origin (the file, or for a URDF
-    /// its folder, which also holds the sidecar the URDF names); an accepted input holds only
-    /// finite numbers.
-    All(fn(&Path) -> String),
-    /// Nothing more: a parser in missions/src, whose gaps are the findings of issue 16 and
-    /// are checked by the ignored [`mission_layer_parsers_name_the_file_and_refuse_nonsense`].
-    NoPanic,
-}
-
-/// Runs the mutated seeds of `parser` under `checks`.
-fn fuzz(parser: &Parser, checks: Checks) {
+/// Runs the mutated seeds of `parser`, asserting no panic, an error that contains the name
+/// `names` gives for the input's origin (the file, or for a URDF its folder, which also holds
+/// the sidecar the URDF names), and only finite numbers in what is accepted.
+fn fuzz(parser: &Parser, names: fn(&Path) -> String) {
     let mut runner = TestRunner::new(config());
     let strategy = (any::<Index>(), mutate::mutations());
-    let (accepted, rejected, skipped) = (Cell::new(0), Cell::new(0), Cell::new(0));
+    let (accepted, rejected) = (Cell::new(0), Cell::new(0));
     let result = runner.run(&strategy, |(seed, edits): (Index, Vec<Mutation>)| {
         let (origin, original) = &parser.seeds[seed.index(parser.seeds.len())];
         let input = mutate::apply(original, parser.format, &edits);
-        if matches!(checks, Checks::NoPanic) && (parser.skip)(&input) {
-            skipped.set(skipped.get() + 1);
-            return Ok(());
-        }
         let shown = || text(&input);
         let outcome = (parser.parse)(&input, origin);
         match &outcome {
             Ok(_) => accepted.set(accepted.get() + 1),
             Err(_) => rejected.set(rejected.get() + 1),
         }
-        let Checks::All(names) = checks else {
-            return Ok(());
-        };
         match outcome {
             Ok(numbers) => prop_assert!(
                 numbers.iter().all(|v| v.is_finite()),
@@ -302,12 +261,7 @@ fn fuzz(parser: &Parser, checks: Checks) {
         }
         Ok(())
     });
-    eprintln!(
-        "accepted {}, rejected {}, skipped {}",
-        accepted.get(),
-        rejected.get(),
-        skipped.get()
-    );
+    eprintln!("accepted {}, rejected {}", accepted.get(), rejected.get());
     if let Err(e) = result {
         panic!("{e}");
     }
@@ -334,9 +288,8 @@ fn soil_files() {
             format: Format::Toml,
             seeds,
             parse: parse_soil,
-            skip: never,
         },
-        Checks::All(the_file),
+        the_file,
     );
 }
 
@@ -347,9 +300,8 @@ fn beach_file() {
             format: Format::Toml,
             seeds: in_place(files("assets/terrain", ".toml")),
             parse: parse_beach,
-            skip: never,
         },
-        Checks::All(the_file),
+        the_file,
     );
 }
 
@@ -360,9 +312,8 @@ fn urdf_files() {
             format: Format::Xml,
             seeds: in_place(files("assets/vehicles", ".urdf")),
             parse: parse_urdf,
-            skip: never,
         },
-        Checks::All(its_folder),
+        its_folder,
     );
 }
 
@@ -373,9 +324,8 @@ fn sidecar_files() {
             format: Format::Toml,
             seeds: in_place(files("assets/vehicles", ".tracks.toml")),
             parse: parse_sidecar,
-            skip: never,
         },
-        Checks::All(the_file),
+        the_file,
     );
 }
 
@@ -389,9 +339,8 @@ fn design_space_file() {
                 toml::to_string(&TABLE4).unwrap(),
             )],
             parse: parse_design_space,
-            skip: never,
         },
-        Checks::All(the_file),
+        the_file,
     );
 }
 
@@ -400,7 +349,6 @@ fn missions() -> Parser {
         format: Format::Toml,
         seeds: in_place(files("assets/missions", ".toml")),
         parse: parse_mission,
-        skip: never,
     }
 }
 
@@ -410,7 +358,6 @@ fn calibration(dir: &Path) -> Parser {
         format: Format::Toml,
         seeds: copied(vec![seed], dir),
         parse: parse_calibration,
-        skip: never,
     }
 }
 
@@ -420,7 +367,6 @@ fn calibration_targets(dir: &Path) -> Parser {
         format: Format::Toml,
         seeds: copied(vec![seed], dir),
         parse: parse_targets,
-        skip: never,
     }
 }
 
@@ -429,56 +375,28 @@ fn sweeps(dir: &Path) -> Parser {
         format: Format::Toml,
         seeds: copied(files("assets/sweeps", ".toml"), dir),
         parse: parse_sweep,
-        skip: long_sweep_axis,
     }
 }
 
 #[test]
 fn mission_files() {
-    fuzz(&missions(), Checks::NoPanic);
+    fuzz(&missions(), the_file);
 }
 
 #[test]
 fn calibration_file() {
     let dir = tempfile::tempdir().unwrap();
-    fuzz(&calibration(dir.path()), Checks::NoPanic);
+    fuzz(&calibration(dir.path()), the_file);
 }
 
 #[test]
 fn calibration_targets_file() {
     let dir = tempfile::tempdir().unwrap();
-    fuzz(&calibration_targets(dir.path()), Checks::NoPanic);
+    fuzz(&calibration_targets(dir.path()), the_file);
 }
 
 #[test]
 fn sweep_plans() {
     let dir = tempfile::tempdir().unwrap();
-    fuzz(&sweeps(dir.path()), Checks::NoPanic);
-}
-
-/// The full checks on the parsers in missions/src; they fail today (issue 16 findings:
-/// errors that do not name the file, NaN and infinity accepted, a panic on a long axis).
-#[test]
-#[ignore = "missions/src findings of issue 16, to un-ignore when its parsers are fixed"]
-fn mission_layer_parsers_name_the_file_and_refuse_nonsense() {
-    let dir = tempfile::tempdir().unwrap();
-    let failures: Vec<String> = [
-        missions(),
-        calibration(dir.path()),
-        calibration_targets(dir.path()),
-        sweeps(dir.path()),
-    ]
-    .iter()
-    .filter_map(|parser| {
-        let run = std::panic::AssertUnwindSafe(|| fuzz(parser, Checks::All(the_file)));
-        let payload = std::panic::catch_unwind(run).err()?;
-        Some(
-            payload
-                .downcast_ref::<String>()
-                .cloned()
-                .unwrap_or_default(),
-        )
-    })
-    .collect();
-    assert!(failures.is_empty(), "{}", failures.join("\n\n"));
+    fuzz(&sweeps(dir.path()), the_file);
 }
