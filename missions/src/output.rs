@@ -50,9 +50,11 @@ pub fn prepare_dir(flag: &str, dir: &Path) -> Result<(), CliError> {
         message: format!("{flag}: output folder not writable: {e}"),
     };
     std::fs::create_dir_all(dir).map_err(refuse)?;
-    let probe = dir.join(format!(".uatv-write-probe-{}", std::process::id()));
-    std::fs::write(&probe, b"").map_err(refuse)?;
-    std::fs::remove_file(&probe).map_err(refuse)
+    // A probe of a name of its own (parallel sweep cases prepare one folder at once), removed
+    // when dropped.
+    tempfile::NamedTempFile::new_in(dir)
+        .map(drop)
+        .map_err(refuse)
 }
 
 /// Writes `text` to `path` through a temporary file in the same folder and an atomic rename:
