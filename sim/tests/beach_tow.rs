@@ -9,8 +9,7 @@ use sim::{Recorder, Sim, SimConfig, TrackCommand};
 use terrain::Soil;
 use vehicle_models::TRACKS;
 
-/// The calibrated grouser base d of `assets/calibration/beach-sand.toml`, m.
-const GROUSER_BASE_M: f64 = 0.049991439760705435;
+mod fixtures;
 /// Buoyant hull box (length, width, height), m: the URDF's 2.4 × 1.6 × 0.6 m visual box
 /// displaces only 2.3 t of the 4.1 t vehicle, so the floating hull is stated here (as in
 /// `sim/tests/water.rs`).
@@ -19,9 +18,7 @@ const HULL_M: [f64; 3] = [3.2, 1.8, 1.0];
 /// The post vehicle in sea water 30 m above a flat bed, its hull lifted to 5 cm above the
 /// Archimedes draft; returns the set-up, the sim and that draft, m.
 fn afloat() -> (Setup, Sim, f64) {
-    let soil = Soil::preset("beach-sand").unwrap();
-    let vehicle = vehicle_models::urdf::resolve("post").unwrap();
-    let s = Setup::new(vehicle, soil, GROUSER_BASE_M, SimConfig::default()).unwrap();
+    let s = fixtures::setup("post");
     let water = Water::sea(30.0);
     // Archimedes: ρ·L·B·d = M, the track modules carrying no buoyancy.
     let draft = s.vehicle.mass_kg() / (water.density_kg_m3 * HULL_M[0] * HULL_M[1]);
@@ -76,9 +73,7 @@ fn floats_at_the_archimedes_draft_upright() {
 /// of the whole pipeline lying on the sand, μ·m·g (its drag in air is negligible at 0.5 m/s).
 #[test]
 fn towing_a_pipeline_on_flat_sand_needs_mu_times_weight() {
-    let soil = Soil::preset("beach-sand").unwrap();
-    let vehicle = vehicle_models::urdf::resolve("post").unwrap();
-    let s = Setup::new(vehicle, soil, GROUSER_BASE_M, SimConfig::default()).unwrap();
+    let s = fixtures::setup("post");
     let spec = PipelineSpec {
         segments: 10,
         segment_length_m: 2.0,
@@ -161,7 +156,13 @@ fn crossing_from_wet_into_dry_sand_sinks_as_bekker_on_each_side() {
     let wet = Soil::preset("beach-sand").unwrap();
     let dry = Soil::preset("dry-sand").unwrap();
     let vehicle = vehicle_models::urdf::resolve("post").unwrap();
-    let s = Setup::new(vehicle, wet.clone(), GROUSER_BASE_M, SimConfig::default()).unwrap();
+    let s = Setup::new(
+        vehicle,
+        wet.clone(),
+        fixtures::grouser_base_m(),
+        SimConfig::default(),
+    )
+    .unwrap();
     let bed = s
         .bed(20.0)
         .with_zone(terrain::heightfield::Zone {

@@ -3,17 +3,13 @@
 
 use sim::experiment::{Setup, drawbar_point};
 use sim::track_soil::dem_drawbar_point;
-use sim::{Discard, Recorder, SimConfig};
-use terrain::Soil;
+use sim::{Discard, Recorder};
 use vehicle_models::{TRACKS, Track};
 
-/// The calibrated grouser base d of `assets/calibration/beach-sand.toml`, m.
-const GROUSER_BASE_M: f64 = 0.049991439760705435;
+mod fixtures;
 
 fn setup() -> Setup {
-    let soil = Soil::preset("beach-sand").unwrap();
-    let vehicle = vehicle_models::urdf::resolve("post").unwrap();
-    Setup::new(vehicle, soil, GROUSER_BASE_M, SimConfig::default()).unwrap()
+    fixtures::setup("post")
 }
 
 fn env(name: &str, default: f64) -> f64 {

@@ -1,13 +1,10 @@
 //! A shaped bed (a beach, a real ramp) is the same physics as a level bed under tilted gravity:
 //! contact along the surface normal, spawning aligned with the surface.
 
-use sim::experiment::Setup;
-use sim::{Recorder, Sim, SimConfig, TrackCommand};
-use terrain::Soil;
+use sim::{Recorder, Sim, TrackCommand};
 use vehicle_models::{TRACKS, Track};
 
-/// The calibrated grouser base d of `assets/calibration/beach-sand.toml`, m.
-const GROUSER_BASE_M: f64 = 0.049991439760705435;
+mod fixtures;
 
 fn mean_sinkage(sim: &Sim) -> f64 {
     sim.sample().tracks.iter().map(|t| t.sinkage_m).sum::<f64>() / TRACKS as f64
@@ -15,9 +12,7 @@ fn mean_sinkage(sim: &Sim) -> f64 {
 
 #[test]
 fn parked_on_a_shaped_slope_as_under_tilted_gravity() {
-    let soil = Soil::preset("beach-sand").unwrap();
-    let vehicle = vehicle_models::urdf::resolve("post").unwrap();
-    let s = Setup::new(vehicle, soil, GROUSER_BASE_M, SimConfig::default()).unwrap();
+    let s = fixtures::setup("post");
     let theta = 15f64.to_radians();
 
     // The same vehicle, settled and then parked with held tracks for 3 s, on a level bed under

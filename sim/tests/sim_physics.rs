@@ -2,18 +2,13 @@
 //! sliding on slopes, multi-pass ruts, skid steering, divergence detection.
 
 use sim::experiment::Setup;
-use sim::{Recorder, Sample, Sim, SimConfig, SimError, TrackCommand};
+use sim::{Recorder, Sample, Sim, SimError, TrackCommand};
 use terrain::{Soil, resistance, shear, track};
 use vehicle_models::{Side, TRACKS, Track};
 
-/// The calibrated grouser base d of `assets/calibration/beach-sand.toml`, m.
-const GROUSER_BASE_M: f64 = 0.049991439760705435;
+mod fixtures;
 
-fn setup(name: &str) -> Setup {
-    let soil = Soil::preset("beach-sand").unwrap();
-    let vehicle = vehicle_models::urdf::resolve(name).unwrap();
-    Setup::new(vehicle, soil, GROUSER_BASE_M, SimConfig::default()).unwrap()
-}
+use fixtures::setup;
 
 fn run(sim: &mut Sim, seconds: f64) -> Vec<Sample> {
     let mut rec = Recorder::new(10);
