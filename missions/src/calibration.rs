@@ -91,7 +91,7 @@ impl Calibration {
                         .map(|(k, v)| (format!("fit.normalised_residuals.{k}"), *v)),
                 );
             for (field, v) in named {
-                if !(v.is_finite() && v >= -1e12 && v <= 1e12) {
+                if !(-1e12..=1e12).contains(&v) {
                     return Err(CliError::Input {
                         path: origin.to_path_buf(),
                         message: format!(
