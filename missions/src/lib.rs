@@ -11,7 +11,6 @@ pub mod optimize;
 pub mod output;
 pub mod plot;
 pub mod record;
-pub mod soil_bin;
 pub mod sweep;
 pub mod table2;
 pub mod table6;

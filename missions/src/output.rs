@@ -57,6 +57,16 @@ pub fn prepare_dir(flag: &str, dir: &Path) -> Result<(), CliError> {
         .map_err(refuse)
 }
 
+/// Creates `dir` (and parents).
+pub fn create_dir(dir: &Path) -> Result<(), CliError> {
+    std::fs::create_dir_all(dir).map_err(|e| CliError::io(dir, e))
+}
+
+/// Writes `text` to `path`.
+pub fn write_file(path: &Path, text: &str) -> Result<(), CliError> {
+    std::fs::write(path, text).map_err(|e| CliError::io(path, e))
+}
+
 /// Writes `text` to `path` through a temporary file in the same folder and an atomic rename:
 /// a reader (or a kill) sees the old file or the new one, never half of one.
 pub fn write_atomic(path: &Path, text: &str) -> Result<(), CliError> {

@@ -4,10 +4,11 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use super::{print_json, write_file};
+use super::print_json;
 use crate::calibration::{CalibrationFile, Targets};
 use crate::error::CliError;
 use crate::fit::{self, Objective, PARAMETERS};
+use crate::output::write_file;
 
 /// Flags of `uatv calibrate`.
 #[derive(Debug, Args)]

@@ -8,8 +8,9 @@ use terrain::performance::{self, Operating};
 use vehicle_models::TRACK_WEIGHT_N;
 use vehicle_models::designs::TABLE6;
 
-use super::{SoilArgs, create_dir, write_file};
+use super::SoilArgs;
 use crate::error::CliError;
+use crate::output::{create_dir, write_file};
 use crate::plot::{self, Chart, Series};
 
 /// Flags of `uatv dp-curve`.

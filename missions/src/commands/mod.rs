@@ -10,7 +10,7 @@ macro_rules! say {
     }};
 }
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand};
 use terrain::Soil;
@@ -27,6 +27,7 @@ pub mod optimize;
 pub mod recover;
 pub mod run;
 pub mod shoe;
+pub mod soil_bin;
 pub mod sweep;
 pub mod table6;
 
@@ -64,7 +65,7 @@ pub enum Command {
     /// Search the track design space (WOA, paper §5) under constraints 29–30, with a grid cross-check.
     Optimize(optimize::OptimizeArgs),
     /// DEM soil bin: single-shoe drag test (`--dem`), the paper's Table 2 matrix (`--table2`).
-    SoilBin(crate::soil_bin::SoilBinArgs),
+    SoilBin(soil_bin::SoilBinArgs),
     /// Evaluate a design-space plan in parallel (`--shard k/n` for clusters; `sweep merge`).
     Sweep(sweep::SweepArgs),
     /// Run a simulated mission (full vehicle in rapier on deformable soil): results, CSV, plots.
@@ -87,7 +88,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::DpCurve(a) => dp_curve::run(&a),
         Command::Optimize(a) => optimize::run(&a),
         Command::Sweep(a) => sweep::run(&a),
-        Command::SoilBin(a) => crate::soil_bin::run(&a),
+        Command::SoilBin(a) => soil_bin::run(&a),
         Command::Run(a) => run::run(&a),
         Command::Bench(a) => bench::run(&a),
         Command::Compare(a) => compare::run(&a),
@@ -189,14 +190,4 @@ pub fn print_json<T: serde::Serialize>(value: &T) -> Result<(), CliError> {
     let text = serde_json::to_string_pretty(value).map_err(|e| CliError::Usage(e.to_string()))?;
     crate::say!("{text}");
     Ok(())
-}
-
-/// Creates `dir` (and parents).
-pub fn create_dir(dir: &Path) -> Result<(), CliError> {
-    std::fs::create_dir_all(dir).map_err(|e| CliError::io(dir, e))
-}
-
-/// Writes `text` to `path`.
-pub fn write_file(path: &Path, text: &str) -> Result<(), CliError> {
-    std::fs::write(path, text).map_err(|e| CliError::io(path, e))
 }

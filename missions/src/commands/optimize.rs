@@ -10,10 +10,11 @@ use terrain::constraints::PowerLimit;
 use vehicle_models::design_space::{DesignSpace, TABLE4};
 use vehicle_models::{TRACK_WEIGHT_N, designs::POST};
 
-use super::{SoilArgs, create_dir, print_json, write_file};
+use super::{SoilArgs, print_json};
 use crate::error::CliError;
 use crate::optimize::woa::{self, WoaSettings};
 use crate::optimize::{Design, Evaluation, TrackProblem, design, grid};
+use crate::output::{create_dir, write_file};
 use crate::plot::{self, Chart, Series};
 
 /// The search algorithm.

@@ -5,8 +5,8 @@ use std::path::{Path, PathBuf};
 use clap::{Args, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 
-use super::{create_dir, write_file};
 use crate::error::CliError;
+use crate::output::{create_dir, write_file};
 use crate::plot;
 use crate::sweep::{self, Plan, Shard, SweepOutput};
 

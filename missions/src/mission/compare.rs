@@ -16,8 +16,8 @@ use super::results::{BeachTowResults, Results, RunTrace};
 use super::runner;
 use super::spec::{Kind, MissionFile, kind_name};
 use crate::calibration::Calibration;
-use crate::commands::{create_dir, write_file};
 use crate::error::CliError;
+use crate::output::{create_dir, write_file};
 use crate::plot::{self, Chart, Series};
 
 /// One vehicle's run of the mission.

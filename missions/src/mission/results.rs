@@ -8,8 +8,8 @@ use sim::Sample;
 use vehicle_models::{TRACKS, Track};
 
 use super::spec::SimSection;
-use crate::commands::{create_dir, write_file};
 use crate::error::CliError;
+use crate::output::{create_dir, write_file};
 use crate::plot::{self, Chart, Series};
 
 /// What every result document starts with.

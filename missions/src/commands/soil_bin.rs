@@ -12,8 +12,9 @@ use terrain::dem::rigs::shoe::{GROUSER_THICKNESS_M, ShoeSpec};
 use terrain::dem::rigs::shoe_drag::{DragCampaign, DragSample, DragTest, Timeline};
 use terrain::{Soil, TrackGeometry, grouser};
 
-use crate::commands::{create_dir, print_json, write_file};
+use super::print_json;
 use crate::error::CliError;
+use crate::output::{create_dir, write_file};
 use crate::plot::{self, Chart, Series};
 use crate::record::{RecordArgs, print_written};
 use crate::table2;
@@ -33,30 +34,30 @@ pub struct SoilBinArgs {
     pub quick: bool,
     /// Particle size over the paper's 3 mm in full mode (coarse graining; 1 = the paper's
     /// ~2.7 million particles, hours per shoe).
-    #[arg(long, default_value_t = 1.0, conflicts_with = "quick", value_parser = crate::commands::range(1.0, 20.0, "(× the paper's 3 mm particle)"))]
+    #[arg(long, default_value_t = 1.0, conflicts_with = "quick", value_parser = super::range(1.0, 20.0, "(× the paper's 3 mm particle)"))]
     pub scale: f64,
     /// Print JSON.
     #[arg(long)]
     pub json: bool,
     /// Shoe width b, mm (the paper does not give it; Table 4's 280 mm track).
-    #[arg(long, default_value_t = table2::SHOE_WIDTH_MM, value_parser = crate::commands::range(1.0, 5000.0, "mm"))]
+    #[arg(long, default_value_t = table2::SHOE_WIDTH_MM, value_parser = super::range(1.0, 5000.0, "mm"))]
     pub width_mm: f64,
     /// Grouser height h, mm.
-    #[arg(long, default_value_t = 15.0, value_parser = crate::commands::range(0.0, 500.0, "mm"))]
+    #[arg(long, default_value_t = 15.0, value_parser = super::range(0.0, 500.0, "mm"))]
     pub grouser_height_mm: f64,
     /// Grouser spacing l = shoe pitch, mm.
-    #[arg(long, default_value_t = 100.0, value_parser = crate::commands::range(1.0, 2000.0, "mm"))]
+    #[arg(long, default_value_t = 100.0, value_parser = super::range(1.0, 2000.0, "mm"))]
     pub spacing_mm: f64,
     /// V-shaped angle α, degrees (0 = straight grouser).
-    #[arg(long, default_value_t = 0.0, value_parser = crate::commands::range(0.0, 80.0, "deg"))]
+    #[arg(long, default_value_t = 0.0, value_parser = super::range(0.0, 80.0, "deg"))]
     pub v_angle_deg: f64,
     /// Vertical load on the shoe, N.
-    #[arg(long, default_value_t = 1000.0, value_parser = crate::commands::range(0.0, 1e6, "N"))]
+    #[arg(long, default_value_t = 1000.0, value_parser = super::range(0.0, 1e6, "N"))]
     pub load_n: f64,
     /// Drag plates of this length, mm, each carrying round(L / l) grousers l apart, instead
     /// of one-pitch shoes (e.g. 200 for Table 2's spacing set at a fixed shoe length, as in
     /// `terrain/tests/dem_soil_bin.rs`; the bin must hold the plate and its travel).
-    #[arg(long, value_parser = crate::commands::range(1.0, 10000.0, "mm"))]
+    #[arg(long, value_parser = super::range(1.0, 10000.0, "mm"))]
     pub plate_mm: Option<f64>,
     /// Directory for `thrust_vs_time.csv` and `thrust_vs_time.png`.
     #[arg(long)]
