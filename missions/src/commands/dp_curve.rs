@@ -22,7 +22,7 @@ pub struct DpCurveArgs {
     #[arg(long, default_value = "out/dp-curve")]
     out: PathBuf,
     /// Number of slip steps between 0 and 1.
-    #[arg(long, default_value_t = 100, value_parser = super::count(2, 100_000))]
+    #[arg(long, default_value_t = 100, value_parser = super::range(2_usize, 100_000, ""))]
     steps: usize,
 }
 

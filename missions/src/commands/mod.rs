@@ -152,35 +152,24 @@ pub fn clap_exit(e: &clap::Error) -> std::process::ExitCode {
     }
 }
 
-/// A flag parser accepting a finite number in `lo ..= hi` (in `unit`): clap then refuses any
-/// other value before the command runs, naming the flag and the range (exit status 2).
-pub fn range(lo: f64, hi: f64, unit: &'static str) -> impl Fn(&str) -> Result<f64, String> + Clone {
+/// A flag parser accepting a number in `lo ..= hi` (in `unit`; NaN is never in range): clap
+/// then refuses any other value before the command runs, naming the flag and the range (exit
+/// status 2).
+pub fn range<T>(lo: T, hi: T, unit: &'static str) -> impl Fn(&str) -> Result<T, String> + Clone
+where
+    T: std::str::FromStr + PartialOrd + std::fmt::Display + Copy,
+{
     move |s: &str| {
-        let v: f64 = s
+        let v: T = s
             .trim()
             .parse()
-            .map_err(|_| format!("not a number: allowed {lo} ..= {hi} {unit}"))?;
+            .map_err(|_| format!("{s:?} is not allowed: a number in {lo} ..= {hi} {unit}"))?;
         if (lo..=hi).contains(&v) {
             Ok(v)
         } else {
             Err(format!(
                 "{v} is outside the allowed range {lo} ..= {hi} {unit}"
             ))
-        }
-    }
-}
-
-/// A count flag in `lo ..= hi`: refused by clap otherwise, naming the flag and the range.
-pub fn count(lo: usize, hi: usize) -> impl Fn(&str) -> Result<usize, String> + Clone {
-    move |s: &str| {
-        let v: usize = s
-            .trim()
-            .parse()
-            .map_err(|_| format!("not a whole number: allowed {lo} ..= {hi}"))?;
-        if (lo..=hi).contains(&v) {
-            Ok(v)
-        } else {
-            Err(format!("{v} is outside the allowed range {lo} ..= {hi}"))
         }
     }
 }
