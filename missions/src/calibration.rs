@@ -80,16 +80,19 @@ impl Calibration {
         check_range(o, "grouser_base_m", file.grouser_base_m, 0.0, 0.5, "m").map_err(wrap)?;
         check_range(o, "operating_slip", file.operating_slip, 1e-6, 1.0, "").map_err(wrap)?;
         if let Some(fit) = &file.fit {
-            let named = std::iter::once(("fit.cost".to_string(), fit.cost))
-                .chain(std::iter::once((
+            let named = [
+                ("fit.cost".to_string(), fit.cost),
+                (
                     "fit.max_normalised_residual".to_string(),
                     fit.max_normalised_residual,
-                )))
-                .chain(
-                    fit.normalised_residuals
-                        .iter()
-                        .map(|(k, v)| (format!("fit.normalised_residuals.{k}"), *v)),
-                );
+                ),
+            ]
+            .into_iter()
+            .chain(
+                fit.normalised_residuals
+                    .iter()
+                    .map(|(k, v)| (format!("fit.normalised_residuals.{k}"), *v)),
+            );
             for (field, v) in named {
                 if !(-1e12..=1e12).contains(&v) {
                     return Err(CliError::Input {
