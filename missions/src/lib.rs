@@ -10,6 +10,7 @@ pub mod mission;
 pub mod optimize;
 pub mod output;
 pub mod plot;
+pub mod progress;
 pub mod record;
 pub mod sweep;
 pub mod table2;

@@ -1,22 +1,20 @@
-//! `--rrd FILE` and `--mcap FILE`, shared by every command that simulates.
+//! The recordings a simulating run writes (a Rerun `.rrd` and a Foxglove `.mcap`): their files,
+//! checked before anything runs, and opened and closed around each run.
 
 use std::path::{Path, PathBuf};
 
-use clap::Args;
 use recording::dem_sink::DemRecorders;
 use recording::{Rates, Recorders};
 use vehicle_models::Vehicle;
 
 use crate::error::CliError;
 
-/// Recording flags.
-#[derive(Debug, Clone, Default, Args)]
-pub struct RecordArgs {
-    /// Write a Rerun recording here (open it with `rerun FILE.rrd`).
-    #[arg(long, value_name = "FILE.rrd")]
+/// Which recordings to write (the `--rrd` and `--mcap` flags).
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct Recordings {
+    /// The Rerun recording.
     pub rrd: Option<PathBuf>,
-    /// Write a Foxglove MCAP recording here (open it in Foxglove).
-    #[arg(long, value_name = "FILE.mcap")]
+    /// The Foxglove MCAP recording.
     pub mcap: Option<PathBuf>,
 }
 
@@ -37,7 +35,7 @@ pub fn run_path(path: &Path, run: Option<&str>) -> PathBuf {
     path.with_file_name(name)
 }
 
-impl RecordArgs {
+impl Recordings {
     /// Opens the requested files for one run of `vehicle` called `title`; `run` names the run
     /// when a command records several (see [`run_path`]). Also arms Ctrl-C, so an interrupted
     /// run ends cleanly with its files closed.
@@ -125,19 +123,11 @@ impl RecordArgs {
     }
 }
 
-/// Closes `recorders` and prints where the files are.
-pub fn finish(recorders: Recorders) -> Result<(), CliError> {
-    print_written(recorders.finish())
-}
-
-/// Prints where the files of a finished recording are, or returns its error.
-pub fn print_written(
-    files: Result<Vec<PathBuf>, recording::RecordingError>,
-) -> Result<(), CliError> {
-    for f in files.map_err(|e| CliError::Recording(e.to_string()))? {
-        crate::say!("wrote recording {}", f.display());
-    }
-    Ok(())
+/// Closes `recorders`; returns the files written.
+pub fn finish(recorders: Recorders) -> Result<Vec<PathBuf>, CliError> {
+    recorders
+        .finish()
+        .map_err(|e| CliError::Recording(e.to_string()))
 }
 
 #[cfg(test)]

@@ -6,7 +6,7 @@
 //! whatever the axis lengths, and merging the shards sorted by index gives exactly the
 //! unsharded rows.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -220,6 +220,9 @@ pub struct SweepOutput {
     /// [`INTERRUPTED`] as their error.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub interrupted: bool,
+    /// Recordings written by this run's vehicle-mode cases (not part of the file).
+    #[serde(skip)]
+    pub recordings: Vec<PathBuf>,
 }
 
 /// The error of a case left unevaluated by an interrupt.
@@ -359,8 +362,9 @@ impl Plan {
     }
 }
 
-/// Drawbar pull, thrust (analytic only), sinkage (analytic only) and gradability of one case.
-type Outcome = (f64, Option<f64>, Option<f64>, f64);
+/// Drawbar pull, N, thrust, N (analytic only), sinkage, m (analytic only), gradability, deg,
+/// of one case, and the recordings it wrote.
+type Outcome = (f64, Option<f64>, Option<f64>, f64, Vec<PathBuf>);
 
 /// Evaluates case `index` with inputs `v`; a vehicle-mode case's runs are recorded as
 /// `record` says, named `case<index>-<mission>`.
@@ -369,7 +373,7 @@ fn evaluate(
     soil: &Soil,
     v: &[f64; 8],
     index: usize,
-    record: &crate::record::RecordArgs,
+    record: &crate::record::Recordings,
 ) -> Result<Outcome, CliError> {
     let g = TrackGeometry::from_mm_deg(v[0], v[1], v[2], v[3], v[4], v[5])?;
     let op = Operating::new(v[6], v[7], 0.0)?;
@@ -382,6 +386,7 @@ fn evaluate(
                 Some(b.h_n),
                 Some(b.z_m),
                 grade.to_degrees(),
+                Vec::new(),
             ))
         }
         Mode::Vehicle => {
@@ -399,13 +404,19 @@ fn evaluate(
                 operating_slip: op.slip,
                 fit: None,
             };
-            let (dp, grade) = crate::mission::table6::verify_design(
+            let v = crate::mission::table6::verify_design(
                 &design,
                 &format!("case{index:05}"),
                 &cal,
                 record,
             )?;
-            Ok((dp, None, None, grade))
+            Ok((
+                v.drawbar_pull_n,
+                None,
+                None,
+                v.max_gradability_deg,
+                v.recordings,
+            ))
         }
     }
 }
@@ -415,7 +426,7 @@ fn evaluate(
 pub fn run(
     plan: &Plan,
     shard: Shard,
-    record: &crate::record::RecordArgs,
+    record: &crate::record::Recordings,
     progress: impl Fn() + Sync,
 ) -> Result<SweepOutput, CliError> {
     let soils = plan
@@ -426,16 +437,20 @@ pub fn run(
     let total = plan.total_cases();
     let indices: Vec<usize> = (shard.k - 1..total).step_by(shard.n).collect();
     recording::interrupt::install();
-    let rows: Vec<Row> = indices
+    let (rows, recordings): (Vec<Row>, Vec<Vec<PathBuf>>) = indices
         .into_par_iter()
         .map(|index| {
             let (s, inputs) = plan.case(index);
             let soil = &soils[s];
-            let result = if recording::interrupt::requested() {
+            let mut result = if recording::interrupt::requested() {
                 Err(CliError::Incomplete(INTERRUPTED.into()))
             } else {
                 evaluate(plan.mode, soil, &inputs, index, record)
             };
+            let written = result
+                .as_mut()
+                .map(|r| std::mem::take(&mut r.4))
+                .unwrap_or_default();
             let ok = result.as_ref().ok();
             let row = Row {
                 index,
@@ -448,15 +463,16 @@ pub fn run(
                 error: result.as_ref().err().map(ToString::to_string),
             };
             progress();
-            row
+            (row, written)
         })
-        .collect();
+        .unzip();
     Ok(SweepOutput {
         plan: plan.clone(),
         shard,
         total_cases: total,
         rows,
         interrupted: recording::interrupt::requested(),
+        recordings: recordings.concat(),
     })
 }
 
@@ -516,6 +532,7 @@ pub fn merge(parts: Vec<(std::path::PathBuf, SweepOutput)>) -> Result<SweepOutpu
         total_cases,
         rows,
         interrupted,
+        recordings: Vec::new(),
     })
 }
 

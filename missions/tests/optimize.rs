@@ -1,7 +1,7 @@
 //! Track design optimisation: feasibility, optimality against Table 5, cross-check, determinism.
 
 use missions::calibration::Calibration;
-use missions::commands::optimize::{Algo, optimize};
+use missions::optimize::search::{Algo, optimize};
 use missions::optimize::woa::WoaSettings;
 use missions::optimize::{TrackProblem, default_max_ground_pressure};
 use terrain::constraints::PowerLimit;

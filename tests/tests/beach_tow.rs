@@ -5,13 +5,13 @@
 
 use std::path::Path;
 
-use indicatif::ProgressBar;
 use missions::calibration::Calibration;
 use missions::mission::beach_tow::{self, RunOptions};
 use missions::mission::compare;
 use missions::mission::results::{BeachTowResults, Results};
 use missions::mission::runner::{self, Outcome};
 use missions::mission::spec::{MissionFile, assets_dir};
+use missions::progress::Silent;
 use vehicle_models::TRACKS;
 
 fn shipped_text() -> String {
@@ -36,7 +36,7 @@ impl sim::Observer for Events {
 fn run_with(m: &MissionFile, vehicle: &str, sink: &mut dyn sim::Observer) -> Outcome {
     let cal = Calibration::builtin().unwrap();
     let v = missions::mission::vehicle(vehicle).unwrap();
-    let out = runner::run_observed(m, v, &cal, &ProgressBar::hidden(), sink).unwrap();
+    let out = runner::run_observed(m, v, &cal, &Silent, sink).unwrap();
     assert!(out.error.is_none(), "{:?}", out.error);
     out
 }
@@ -105,7 +105,7 @@ fn the_shipped_mission_runs_the_whole_beach_deterministically() {
     assert!(texts[0].contains("afloat"), "{}", texts[0]);
     // Energy: the run without propulsor power differs by its input power times the time
     // afloat (read from the trace, every 10th step).
-    let power = m.beach_tow.as_ref().unwrap().propulsor.input_power_w;
+    let power = m.beach_tow().unwrap().propulsor.input_power_w;
     let without = MissionFile::parse(
         &shipped_text().replace("input_power_w = 34000.0", "input_power_w = 0.0"),
         Path::new("no-propulsor-power.toml"),
@@ -136,7 +136,7 @@ fn the_shipped_mission_runs_the_whole_beach_deterministically() {
 #[test]
 fn steady_tension_on_level_dry_sand_is_mu_times_pipeline_weight() {
     let m = shipped();
-    let p = m.beach_tow.as_ref().unwrap().pipeline.spec();
+    let p = m.beach_tow().unwrap().pipeline.spec();
     let expected = p.friction * p.mass_kg() * terrain::GRAVITY;
     for vehicle in ["pre", "post"] {
         let out = run_with(&m, vehicle, &mut sim::Discard);
@@ -224,14 +224,14 @@ fn post_tows_a_longer_pipeline_up_the_dune_than_pre() {
         .unwrap();
     assert_eq!(stalls.outcome, "stalled");
     assert!(pre.segments < post.segments);
-    let b = m.beach_tow.as_ref().unwrap();
+    let b = m.beach_tow().unwrap();
     let (setup, header) =
         runner::prepare(&m, missions::mission::vehicle("post").unwrap(), &cal).unwrap();
     let out = beach_tow::run(
         &setup,
         b,
         header,
-        &ProgressBar::hidden(),
+        &Silent,
         &RunOptions {
             mission_path: &m.path,
             soil: None,

@@ -29,8 +29,8 @@ fn optimum_design_verified_in_the_full_vehicle() {
         grouser_spacing_mm: 150.0,
         v_angle_deg: 4.6,
     };
-    let (sim_dp, sim_grade) =
-        verify_design(&optimum, optimum.name, &cal, &Default::default()).unwrap();
+    let sim = verify_design(&optimum, optimum.name, &cal, &Default::default()).unwrap();
+    let (sim_dp, sim_grade) = (sim.drawbar_pull_n, sim.max_gradability_deg);
     let (dp, grade) = analytic(&cal, &optimum);
     assert!(
         (sim_dp / dp - 1.0).abs() <= 0.03,

@@ -5,11 +5,11 @@
 
 use std::path::PathBuf;
 
-use indicatif::ProgressBar;
 use missions::calibration::Calibration;
 use missions::mission::results::Results;
 use missions::mission::runner;
-use missions::mission::spec::{MissionFile, assets_dir};
+use missions::mission::spec::{Mission, MissionFile, assets_dir};
+use missions::progress::Silent;
 use rayon::prelude::*;
 
 /// Largest normal-load variation allowed in a measurement window (standard deviation / mean).
@@ -45,12 +45,12 @@ const SLIPS: [f64; 10] = [0.0, 0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.9];
 fn outcome(name: &str, soil: &str, vehicle: &str) -> Results {
     let mut m = MissionFile::load(&assets_dir().join(name)).unwrap();
     m.soil = Some(soil.to_string());
-    if let Some(d) = m.drawbar_pull.as_mut() {
+    if let Mission::DrawbarPull(d) = &mut m.mission {
         d.slips = SLIPS.to_vec();
     }
     let cal = Calibration::builtin().unwrap();
     let v = missions::mission::vehicle(vehicle).unwrap();
-    let out = runner::run(&m, v, &cal, &ProgressBar::hidden()).unwrap();
+    let out = runner::run(&m, v, &cal, &Silent).unwrap();
     assert!(
         out.error.is_none(),
         "{name} {soil} {vehicle}: {:?}",

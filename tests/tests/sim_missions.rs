@@ -4,12 +4,12 @@
 use std::path::Path;
 
 use clap::Parser;
-use indicatif::ProgressBar;
 use missions::calibration::Calibration;
 use missions::commands::{self, Cli};
 use missions::mission::results::Results;
-use missions::mission::spec::MissionFile;
+use missions::mission::spec::{Mission, MissionFile};
 use missions::mission::{runner, table6};
+use missions::progress::Silent;
 use terrain::performance::{self, Operating};
 
 fn mission(name: &str) -> MissionFile {
@@ -19,7 +19,7 @@ fn mission(name: &str) -> MissionFile {
 fn run(m: &MissionFile, vehicle: &str) -> Results {
     let cal = Calibration::builtin().unwrap();
     let v = missions::mission::vehicle(vehicle).unwrap();
-    let out = runner::run(m, v, &cal, &ProgressBar::hidden()).unwrap();
+    let out = runner::run(m, v, &cal, &Silent).unwrap();
     assert!(out.error.is_none(), "{:?}", out.error);
     out.results
 }
@@ -27,7 +27,10 @@ fn run(m: &MissionFile, vehicle: &str) -> Results {
 #[test]
 fn steady_drawbar_pull_matches_the_model_within_three_percent() {
     let mut m = mission("drawbar-pull.toml");
-    m.drawbar_pull.as_mut().unwrap().slips = vec![0.1, 0.2, 0.3, 0.5];
+    let Mission::DrawbarPull(d) = &mut m.mission else {
+        panic!("the shipped drawbar-pull mission")
+    };
+    d.slips = vec![0.1, 0.2, 0.3, 0.5];
     let cal = Calibration::builtin().unwrap();
     for name in ["pre", "post"] {
         let Results::DrawbarPull(r) = run(&m, name) else {
@@ -74,7 +77,7 @@ fn simulated_gradability_within_one_degree_of_the_model() {
         );
         // Steeper ramps need more slip (on the file's ramps, 5° apart; the bisection's steps of
         // hundredths of a degree are within the ±1e-4 noise of the 1 s slip average).
-        let ramps = &m.grade_climb.as_ref().unwrap().slopes_deg;
+        let ramps = &m.grade_climb().unwrap().slopes_deg;
         let coarse: Vec<_> = r.climbs.iter().filter(|c| ramps.contains(&c[0])).collect();
         assert!(
             coarse.len() >= 3 && coarse.windows(2).all(|p| p[1][1] > p[0][1]),
@@ -86,8 +89,13 @@ fn simulated_gradability_within_one_degree_of_the_model() {
 #[test]
 fn table6_from_the_simulation_reproduces_the_model_and_the_paper_deltas() {
     let cal = Calibration::builtin().unwrap();
-    let (sim, warnings) = table6::simulated(&cal, &Default::default()).unwrap();
+    let table6::Simulated {
+        table: sim,
+        warnings,
+        recordings,
+    } = table6::simulated(&cal, &Default::default()).unwrap();
     assert!(warnings.is_empty(), "{warnings:?}");
+    assert!(recordings.is_empty(), "none asked for: {recordings:?}");
     let model = missions::table6::model(&cal).unwrap();
     let pairs = [
         (sim.drawbar_pull_n.pre, model.drawbar_pull_n.pre),

@@ -33,7 +33,7 @@ pub struct CompareArgs {
     pub soil: SoilArgs,
     /// Recordings (one file per vehicle).
     #[command(flatten)]
-    pub record: crate::record::RecordArgs,
+    pub record: super::record_args::RecordArgs,
 }
 
 /// Runs `uatv compare`; `--rrd`/`--mcap` record each vehicle's mission run (not the capacity
@@ -70,15 +70,16 @@ pub fn run(args: &CompareArgs) -> Result<(), CliError> {
         ProgressStyle::with_template("{bar:30} {pos}/{len} runs {msg} [{elapsed}]")
             .expect("the template is valid"),
     );
-    let (c, traces) = compare::compare(
+    let (c, traces, recordings) = compare::compare(
         &mission,
         &args.vehicles,
         &cal,
         !args.no_capacity,
         &progress,
-        &args.record,
+        &args.record.recordings(),
     )?;
     progress.finish_and_clear();
+    super::record_args::print_written(&recordings)?;
     compare::write(&out, &c, &traces)?;
     if args.json {
         print_json(&c)?;

@@ -24,6 +24,8 @@ pub mod compare;
 pub mod dp_curve;
 pub mod model;
 pub mod optimize;
+mod progress;
+pub mod record_args;
 pub mod recover;
 pub mod run;
 pub mod shoe;

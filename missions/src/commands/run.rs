@@ -9,11 +9,11 @@ use indicatif::{ProgressBar, ProgressStyle};
 use sim::experiment::STEADY_CV_LIMIT;
 
 use super::SoilArgs;
+use super::record_args::{RecordArgs, print_written};
 use crate::error::CliError;
 use crate::mission::results::Results;
 use crate::mission::spec::{self, MissionFile};
 use crate::mission::{results, runner};
-use crate::record::RecordArgs;
 
 /// Flags of `uatv run`.
 #[derive(Debug, Args)]
@@ -66,7 +66,7 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     let mission = args.mission()?;
     let out = args.out_dir(&mission);
     crate::output::prepare_dir("--out", &out)?;
-    let mut record = args.record.clone();
+    let mut record = args.record.recordings();
     if args.mission.is_none() && record.rrd.is_none() {
         record.rrd = Some(out.join(format!("{}.rrd", mission.name)));
     }
@@ -76,7 +76,7 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     let mut checkpoint = crate::checkpoint::Checkpoint::start(
         &out,
         &mission.name,
-        spec::kind_name(mission.kind),
+        spec::kind_name(mission.kind()),
         &vehicle.name,
     )?;
     let outcome = run_with(
@@ -87,7 +87,7 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
         &out,
         &mut sim::Tee(&mut checkpoint, &mut sink),
     );
-    crate::record::finish(sink)?;
+    print_written(&crate::record::finish(sink)?)?;
     match (outcome, checkpoint.into_error()) {
         (Ok(()), Some(e)) => Err(e),
         (outcome, _) => outcome,

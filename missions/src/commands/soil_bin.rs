@@ -13,10 +13,10 @@ use terrain::dem::rigs::shoe_drag::{DragCampaign, DragSample, DragTest, Timeline
 use terrain::{Soil, TrackGeometry, grouser};
 
 use super::print_json;
+use super::record_args::{RecordArgs, print_written};
 use crate::error::CliError;
 use crate::output::{create_dir, write_file};
 use crate::plot::{self, Chart, Series};
-use crate::record::{RecordArgs, print_written};
 use crate::table2;
 
 /// Flags of `uatv soil-bin`.
@@ -170,7 +170,7 @@ pub fn run(args: &SoilBinArgs) -> Result<(), CliError> {
     if let Some(dir) = &args.out {
         crate::output::prepare_dir("--out", dir)?;
     }
-    let campaign = if args.record.any() {
+    let campaign = if args.record.recordings().any() {
         recorded_campaign(&test, &shoes, &args.record)?
     } else {
         test.run(&shoes)?
@@ -245,13 +245,17 @@ fn recorded_campaign(
     shoes: &[ShoeSpec],
     record: &RecordArgs,
 ) -> Result<DragCampaign, CliError> {
+    let record = record.recordings();
+    let close = |r: DemRecorders| -> Result<(), CliError> {
+        print_written(&r.finish().map_err(|e| CliError::Recording(e.to_string()))?)
+    };
     let bin_m = [test.bin.length_m, test.bin.width_m, test.bin.depth_m];
     let mut current: Option<(usize, DemRecorders)> = None;
     let mut failed = None;
     let mut observe = |k: usize, d: &DragSample<'_>| {
         if current.as_ref().is_none_or(|c| c.0 != k) {
             if let Some((_, r)) = current.take() {
-                failed = failed.take().or(print_written(r.finish()).err());
+                failed = failed.take().or(close(r).err());
             }
             let run = (shoes.len() > 1).then(|| format!("shoe{k}"));
             let title = format!("soil-bin shoe {k}");
@@ -282,7 +286,7 @@ fn recorded_campaign(
     };
     let campaign = test.run_observed(shoes, &mut observe);
     if let Some((_, r)) = current.take() {
-        failed = failed.take().or(print_written(r.finish()).err());
+        failed = failed.take().or(close(r).err());
     }
     if let Some(e) = failed {
         return Err(e);

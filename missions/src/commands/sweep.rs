@@ -28,7 +28,7 @@ pub struct SweepArgs {
     /// Recordings of every case's runs in a vehicle-mode plan
     /// (`FILE.case<index>-<mission>.rrd`).
     #[command(flatten)]
-    record: crate::record::RecordArgs,
+    record: super::record_args::RecordArgs,
 }
 
 /// Sweep subcommands.
@@ -139,8 +139,9 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
         .as_ref()
         .ok_or_else(|| CliError::Usage("uatv sweep: give a plan file (or `merge`)".into()))?;
     let plan = Plan::load(path)?;
-    args.record.check()?;
-    if args.record.any() && plan.mode == sweep::Mode::Analytic {
+    let record = args.record.recordings();
+    record.check()?;
+    if record.any() && plan.mode == sweep::Mode::Analytic {
         return Err(CliError::Usage(format!(
             "uatv sweep: --rrd/--mcap record simulated runs, and {} is an analytic plan              (mode = \"vehicle\" simulates each case)",
             path.display()
@@ -153,8 +154,9 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
         ProgressStyle::with_template("{bar:40} {pos}/{len} cases, {per_sec}, eta {eta}")
             .expect("static template"),
     );
-    let output = sweep::run(&plan, shard, &args.record, || bar.inc(1))?;
+    let output = sweep::run(&plan, shard, &record, || bar.inc(1))?;
     bar.finish_and_clear();
+    super::record_args::print_written(&output.recordings)?;
     let stem = if shard.n == 1 {
         "sweep".to_string()
     } else {

@@ -18,7 +18,7 @@ pub struct Table6Args {
     json: bool,
     /// Recordings of the five simulated runs (`FILE.<vehicle>-<mission>.rrd`).
     #[command(flatten)]
-    record: crate::record::RecordArgs,
+    record: super::record_args::RecordArgs,
 }
 
 #[derive(Debug, Serialize)]
@@ -34,12 +34,13 @@ struct Table6Report {
 /// Runs `uatv table6`.
 pub fn run(args: &Table6Args) -> Result<(), CliError> {
     let cal = args.soil.resolve()?;
-    let (sim, warnings) = crate::mission::table6::simulated(&cal, &args.record)?;
+    let sim = crate::mission::table6::simulated(&cal, &args.record.recordings())?;
+    super::record_args::print_written(&sim.recordings)?;
     let report = Table6Report {
         paper: Targets::builtin()?.paper,
         model: table6::model(&cal)?,
-        sim,
-        warnings,
+        sim: sim.table,
+        warnings: sim.warnings,
     };
     if args.json {
         return print_json(&report);

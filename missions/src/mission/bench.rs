@@ -96,7 +96,7 @@ fn beach_tow_timed(
     let mut best: f64 = 0.0;
     let mut sizes = [0.0; 2];
     let dir = std::env::temp_dir().join(format!("uatv-bench-{}", std::process::id()));
-    let args = crate::record::RecordArgs {
+    let args = crate::record::Recordings {
         rrd: record[0].then(|| dir.join("bench.rrd")),
         mcap: record[1].then(|| dir.join("bench.mcap")),
     };
@@ -104,13 +104,7 @@ fn beach_tow_timed(
         let v = super::vehicle(vehicle)?;
         let mut sink = args.open(None, &v, "bench")?;
         let t = Instant::now();
-        let out = super::runner::run_observed(
-            mission,
-            v,
-            cal,
-            &indicatif::ProgressBar::hidden(),
-            &mut sink,
-        );
+        let out = super::runner::run_observed(mission, v, cal, &crate::progress::Silent, &mut sink);
         sink.finish()
             .map_err(|e| CliError::Recording(e.to_string()))?;
         let wall = t.elapsed().as_secs_f64();
@@ -156,11 +150,8 @@ pub fn run(
         )
         .map_err(CliError::from)
     };
-    let d = drawbar
-        .drawbar_pull
-        .as_ref()
-        .expect("validated drawbar mission");
-    let g = grade.grade_climb.as_ref().expect("validated grade mission");
+    let d = drawbar.drawbar_pull()?;
+    let g = grade.grade_climb()?;
     let stations = drawbar.sim.stations;
     let dp_rtf = |n: usize| -> Result<f64, CliError> {
         let s = setup(drawbar, n)?;

@@ -4,9 +4,8 @@
 //! the mission's `[beach_tow.capacity]` start up the dune to arrival.
 
 use std::fmt::Write as _;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
-use indicatif::ProgressBar;
 use serde::Serialize;
 use sim::{Discard, Observer, Sample};
 use vehicle_models::TRACKS;
@@ -14,11 +13,12 @@ use vehicle_models::TRACKS;
 use super::beach_tow::{self, RunOptions};
 use super::results::{BeachTowResults, Results, RunTrace};
 use super::runner;
-use super::spec::{Kind, MissionFile, kind_name};
+use super::spec::MissionFile;
 use crate::calibration::Calibration;
 use crate::error::CliError;
 use crate::output::{create_dir, write_file};
 use crate::plot::{self, Chart, Series};
+use crate::progress::{Progress, Silent};
 
 /// One vehicle's run of the mission.
 #[derive(Debug, Clone, Serialize)]
@@ -85,11 +85,7 @@ fn run_one(
     sink: &mut dyn Observer,
 ) -> Result<runner::Outcome, CliError> {
     let (setup, header) = runner::prepare(mission, super::vehicle(vehicle)?, cal)?;
-    let b = mission
-        .beach_tow
-        .as_ref()
-        .expect("validated beach-tow mission");
-    beach_tow::run(&setup, b, header, &ProgressBar::hidden(), options, sink)
+    beach_tow::run(&setup, mission.beach_tow()?, header, &Silent, options, sink)
 }
 
 /// The capacity sweep of `vehicle`: bisection on the segment count between 1 and the
@@ -101,10 +97,7 @@ pub fn capacity(
     cal: &Calibration,
     on_run: &(dyn Fn() + Sync),
 ) -> Result<Capacity, CliError> {
-    let b = mission
-        .beach_tow
-        .as_ref()
-        .expect("validated beach-tow mission");
+    let b = mission.beach_tow()?;
     let c = b.capacity.ok_or_else(|| CliError::Input {
         path: mission.path.clone(),
         message: "the capacity sweep needs a [beach_tow.capacity] section".into(),
@@ -162,28 +155,21 @@ pub fn capacity(
 
 /// Runs `mission` on each of `vehicles` (each recorded to its own file if `record` asks)
 /// and, if `with_capacity`, each vehicle's capacity sweep (headless, the vehicles in
-/// parallel). Returns the comparison and each vehicle's trace.
+/// parallel). Returns the comparison, each vehicle's trace and the recordings written.
 pub fn compare(
     mission: &MissionFile,
     vehicles: &[String],
     cal: &Calibration,
     with_capacity: bool,
-    progress: &ProgressBar,
-    record: &crate::record::RecordArgs,
-) -> Result<(Comparison, Vec<RunTrace>), CliError> {
-    if mission.kind != Kind::BeachTow {
-        return Err(CliError::Input {
-            path: mission.path.clone(),
-            message: format!(
-                "uatv compare runs beach-tow missions; this one is kind = \"{}\"",
-                kind_name(mission.kind)
-            ),
-        });
-    }
+    progress: &dyn Progress,
+    record: &crate::record::Recordings,
+) -> Result<(Comparison, Vec<RunTrace>, Vec<PathBuf>), CliError> {
+    mission.beach_tow()?;
     let mut runs = Vec::new();
     let mut traces = Vec::new();
+    let mut recordings = Vec::new();
     for v in vehicles {
-        progress.set_message(format!("{v}: mission"));
+        progress.stage(&format!("{v}: mission"));
         let vehicle = super::vehicle(v)?;
         let mut sink = record.open(Some(v), &vehicle, &format!("{} {v}", mission.name))?;
         sink.event(0.0, &format!("vehicle {v}"));
@@ -199,9 +185,9 @@ pub fn compare(
             },
             &mut sink,
         );
-        crate::record::finish(sink)?;
+        recordings.extend(crate::record::finish(sink)?);
         let out = out?;
-        progress.inc(1);
+        progress.advance(1);
         let mut trace = out.traces.into_iter().next().unwrap_or(RunTrace {
             label: 0.0,
             samples: Vec::new(),
@@ -217,8 +203,8 @@ pub fn compare(
         });
     }
     let capacity = if with_capacity {
-        progress.set_message("capacity sweeps");
-        let tick = || progress.inc(1);
+        progress.stage("capacity sweeps");
+        let tick = || progress.advance(1);
         let sweeps: Vec<Result<Capacity, CliError>> = {
             use rayon::prelude::*;
             vehicles
@@ -241,6 +227,7 @@ pub fn compare(
             capacity,
         },
         traces,
+        recordings,
     ))
 }
 

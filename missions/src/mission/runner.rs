@@ -1,7 +1,6 @@
 //! Runs a mission file on a vehicle: the drawbar-pull sweep, the grade-climb search and the
 //! beach tow (`super::beach_tow`).
 
-use indicatif::ProgressBar;
 use sim::experiment::{STEADY_CV_LIMIT, Setup, climb_point};
 use sim::{Discard, Observer, Recorder, SimError, Tee};
 use terrain::performance::{self, Operating};
@@ -9,9 +8,10 @@ use terrain::{resistance, track};
 use vehicle_models::Vehicle;
 
 use super::results::{DrawbarResults, GradeResults, Header, Results, RunTrace};
-use super::spec::{DrawbarPullSection, GradeClimbSection, Kind, MissionFile, kind_name};
+use super::spec::{DrawbarPullSection, GradeClimbSection, Mission, MissionFile, kind_name};
 use crate::calibration::Calibration;
 use crate::error::CliError;
+use crate::progress::Progress;
 
 /// Keep one sample in this many steps for the CSV and plots.
 pub(super) const TRACE_EVERY: usize = 10;
@@ -34,7 +34,7 @@ pub fn run(
     mission: &MissionFile,
     vehicle: Vehicle,
     calibration: &Calibration,
-    progress: &ProgressBar,
+    progress: &dyn Progress,
 ) -> Result<Outcome, CliError> {
     run_observed(mission, vehicle, calibration, progress, &mut Discard)
 }
@@ -44,29 +44,16 @@ pub fn run_observed(
     mission: &MissionFile,
     vehicle: Vehicle,
     calibration: &Calibration,
-    progress: &ProgressBar,
+    progress: &dyn Progress,
     sink: &mut dyn Observer,
 ) -> Result<Outcome, CliError> {
     let (setup, header) = prepare(mission, vehicle, calibration)?;
-    let validated = "MissionFile::validate checks the section of its kind";
-    Ok(match mission.kind {
-        Kind::DrawbarPull => drawbar(
+    Ok(match &mission.mission {
+        Mission::DrawbarPull(d) => drawbar(&setup, d, header, progress, sink),
+        Mission::GradeClimb(g) => grade(&setup, g, header, progress, sink),
+        Mission::BeachTow(b) => super::beach_tow::run(
             &setup,
-            mission.drawbar_pull.as_ref().expect(validated),
-            header,
-            progress,
-            sink,
-        ),
-        Kind::GradeClimb => grade(
-            &setup,
-            mission.grade_climb.as_ref().expect(validated),
-            header,
-            progress,
-            sink,
-        ),
-        Kind::BeachTow => super::beach_tow::run(
-            &setup,
-            mission.beach_tow.as_ref().expect(validated),
+            b,
             header,
             progress,
             &super::beach_tow::RunOptions {
@@ -102,7 +89,7 @@ pub fn prepare(
         message: e.to_string(),
     })?;
     // The beach tow's soils are its zones', each met only part of the way.
-    if mission.kind != Kind::BeachTow {
+    if !matches!(mission.mission, Mission::BeachTow(_)) {
         let weight = setup.vehicle.mass_kg() * terrain::GRAVITY / vehicle_models::TRACKS as f64;
         crate::validity::check_soil_carries(
             &setup.soil,
@@ -114,7 +101,7 @@ pub fn prepare(
     }
     let header = Header {
         mission: mission.name.clone(),
-        kind: kind_name(mission.kind).into(),
+        kind: kind_name(mission.kind()).into(),
         vehicle: setup.vehicle.name.clone(),
         soil: setup.soil.name().into(),
         sim: mission.sim,
@@ -168,11 +155,11 @@ pub fn drawbar(
     setup: &Setup,
     d: &DrawbarPullSection,
     header: Header,
-    progress: &ProgressBar,
+    progress: &dyn Progress,
     sink: &mut dyn Observer,
 ) -> Outcome {
     let slips = sweep_slips(d);
-    progress.set_length(slips.len() as u64);
+    progress.start(slips.len() as u64);
     let w = setup.track_weight_n();
     let soil = &setup.soil;
     let mut r = DrawbarResults {
@@ -193,7 +180,7 @@ pub fn drawbar(
     let mut traces = Vec::new();
     let mut error = None;
     for &i in &slips {
-        progress.set_message(format!("slip {i:.2}"));
+        progress.stage(&format!("slip {i:.2}"));
         let mut rec = Recorder::new(TRACE_EVERY);
         sink.event(0.0, &format!("drawbar-pull rig at slip {i}: start"));
         let point = sim::track_soil::drawbar_point_with(
@@ -255,7 +242,7 @@ pub fn drawbar(
             r.drawbar_pull_n = Some(p.drawbar_pull_n);
             r.ground_pressure_pa = Some(track::ground_pressure(&setup.geometry, p.normal_n));
         }
-        progress.inc(1);
+        progress.advance(1);
     }
     r.header.error = error.as_ref().map(ToString::to_string);
     Outcome {
@@ -276,7 +263,7 @@ pub fn grade(
     setup: &Setup,
     g: &GradeClimbSection,
     header: Header,
-    progress: &ProgressBar,
+    progress: &dyn Progress,
     sink: &mut dyn Observer,
 ) -> Outcome {
     let w = setup.track_weight_n();
@@ -304,9 +291,9 @@ pub fn grade(
         .log2()
         .ceil()
         .max(0.0)) as u64;
-    progress.set_length(g.slopes_deg.len() as u64 + bisections);
+    progress.start(g.slopes_deg.len() as u64 + bisections);
     let mut climb = |slope: f64, r: &mut GradeResults| -> Result<f64, SimError> {
-        progress.set_message(format!("{slope:.2} deg"));
+        progress.stage(&format!("{slope:.2} deg"));
         let mut rec = Recorder::new(TRACE_EVERY);
         sink.event(0.0, &format!("grade climb of {slope} deg: start"));
         let p = climb_point(
@@ -326,7 +313,7 @@ pub fn grade(
             label: slope,
             samples: rec.samples,
         });
-        progress.inc(1);
+        progress.advance(1);
         let p = p?;
         r.climbs.push([slope, p.slip]);
         r.normal_load_cv.push(p.normal_load_cv);
@@ -374,7 +361,7 @@ pub fn grade(
         Err(e) => Some(e),
     };
     r.header.error = error.as_ref().map(ToString::to_string);
-    progress.finish_and_clear();
+    progress.finish();
     Outcome {
         results: Results::GradeClimb(r),
         traces,

@@ -110,34 +110,84 @@ pub struct GradeClimbSection {
     pub measure_s: f64,
 }
 
-/// A whole mission file.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// What a mission file runs: its `kind` with that kind's section.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Mission {
+    /// `kind = "drawbar-pull"` with `[drawbar_pull]`.
+    DrawbarPull(DrawbarPullSection),
+    /// `kind = "grade-climb"` with `[grade_climb]`.
+    GradeClimb(GradeClimbSection),
+    /// `kind = "beach-tow"` with `[beach_tow]`.
+    BeachTow(Box<BeachTowSection>),
+}
+
+impl Mission {
+    /// Which mission this is.
+    pub fn kind(&self) -> Kind {
+        match self {
+            Mission::DrawbarPull(_) => Kind::DrawbarPull,
+            Mission::GradeClimb(_) => Kind::GradeClimb,
+            Mission::BeachTow(_) => Kind::BeachTow,
+        }
+    }
+}
+
+/// A whole mission file, as written: the sections of every kind optional (see [`MissionFile`]).
+#[derive(Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
+struct FileText {
+    name: String,
+    kind: Kind,
+    vehicle: String,
+    #[serde(default)]
+    soil: Option<String>,
+    #[serde(default)]
+    sim: SimSection,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    drawbar_pull: Option<DrawbarPullSection>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    grade_climb: Option<GradeClimbSection>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    beach_tow: Option<BeachTowSection>,
+}
+
+impl From<MissionFile> for FileText {
+    fn from(m: MissionFile) -> Self {
+        let kind = m.kind();
+        let (mut drawbar_pull, mut grade_climb, mut beach_tow) = (None, None, None);
+        match m.mission {
+            Mission::DrawbarPull(d) => drawbar_pull = Some(d),
+            Mission::GradeClimb(g) => grade_climb = Some(g),
+            Mission::BeachTow(b) => beach_tow = Some(*b),
+        }
+        Self {
+            name: m.name,
+            kind,
+            vehicle: m.vehicle,
+            soil: m.soil,
+            sim: m.sim,
+            drawbar_pull,
+            grade_climb,
+            beach_tow,
+        }
+    }
+}
+
+/// A whole mission file, read and validated; it serializes as it is written.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(into = "FileText")]
 pub struct MissionFile {
     /// Mission name, used in reports.
     pub name: String,
-    /// Which mission.
-    pub kind: Kind,
     /// Default vehicle (`pre`, `mid`, `post` or a URDF path); `--vehicle` overrides it.
     pub vehicle: String,
     /// Soil preset or TOML path; default: the calibrated soil.
-    #[serde(default)]
     pub soil: Option<String>,
-    /// Numerical settings.
-    #[serde(default)]
+    /// Numerical settings, `[sim]`.
     pub sim: SimSection,
-    /// The rig, for `kind = "drawbar-pull"`.
-    #[serde(default)]
-    pub drawbar_pull: Option<DrawbarPullSection>,
-    /// The ramps, for `kind = "grade-climb"`.
-    #[serde(default)]
-    pub grade_climb: Option<GradeClimbSection>,
-    /// The course and tow, for `kind = "beach-tow"`.
-    #[serde(default)]
-    pub beach_tow: Option<BeachTowSection>,
-    /// Where the file was read from (not a key: set on parsing; names it in errors and
-    /// anchors relative paths in it).
-    #[serde(skip)]
+    /// The mission and its section.
+    pub mission: Mission,
+    /// Where the file was read from (names it in errors and anchors relative paths in it).
     pub path: PathBuf,
 }
 
@@ -157,14 +207,80 @@ impl MissionFile {
 
     /// Parses and validates mission text; `origin` names it in errors.
     pub fn parse(text: &str, origin: &Path) -> Result<Self, CliError> {
-        let mut file: MissionFile = toml::from_str(text).map_err(|e| CliError::Input {
+        let bad = |message: String| CliError::Input {
             path: origin.to_path_buf(),
-            message: e.to_string(),
-        })?;
-        file.path = origin.to_path_buf();
+            message,
+        };
+        let file: FileText = toml::from_str(text).map_err(|e| bad(e.to_string()))?;
+        let kind = kind_name(file.kind);
+        let sections = [
+            ("drawbar_pull", file.drawbar_pull.is_some()),
+            ("grade_climb", file.grade_climb.is_some()),
+            ("beach_tow", file.beach_tow.is_some()),
+        ];
+        let own = kind.replace('-', "_");
+        if let Some((other, _)) = sections.iter().find(|(s, present)| *present && *s != own) {
+            return Err(bad(format!(
+                "section [{other}] does not belong to kind = \"{kind}\": allowed only [{own}]"
+            )));
+        }
+        let missing = || bad(format!("kind = \"{kind}\" needs a [{own}] section"));
+        let mission = match file.kind {
+            Kind::DrawbarPull => Mission::DrawbarPull(file.drawbar_pull.ok_or_else(missing)?),
+            Kind::GradeClimb => Mission::GradeClimb(file.grade_climb.ok_or_else(missing)?),
+            Kind::BeachTow => Mission::BeachTow(Box::new(file.beach_tow.ok_or_else(missing)?)),
+        };
+        let mut file = MissionFile {
+            name: file.name,
+            vehicle: file.vehicle,
+            soil: file.soil,
+            sim: file.sim,
+            mission,
+            path: origin.to_path_buf(),
+        };
         file.anchor_paths();
         file.validate(origin)?;
         Ok(file)
+    }
+
+    /// Which mission the file describes.
+    pub fn kind(&self) -> Kind {
+        self.mission.kind()
+    }
+
+    /// The `[drawbar_pull]` section, or an error naming the file when it is another kind.
+    pub fn drawbar_pull(&self) -> Result<&DrawbarPullSection, CliError> {
+        match &self.mission {
+            Mission::DrawbarPull(d) => Ok(d),
+            _ => Err(self.not_kind(Kind::DrawbarPull)),
+        }
+    }
+
+    /// The `[grade_climb]` section, or an error naming the file when it is another kind.
+    pub fn grade_climb(&self) -> Result<&GradeClimbSection, CliError> {
+        match &self.mission {
+            Mission::GradeClimb(g) => Ok(g),
+            _ => Err(self.not_kind(Kind::GradeClimb)),
+        }
+    }
+
+    /// The `[beach_tow]` section, or an error naming the file when it is another kind.
+    pub fn beach_tow(&self) -> Result<&BeachTowSection, CliError> {
+        match &self.mission {
+            Mission::BeachTow(b) => Ok(b),
+            _ => Err(self.not_kind(Kind::BeachTow)),
+        }
+    }
+
+    fn not_kind(&self, wanted: Kind) -> CliError {
+        CliError::Input {
+            path: self.path.clone(),
+            message: format!(
+                "field `kind` = \"{}\": this needs a {} mission",
+                kind_name(self.kind()),
+                kind_name(wanted)
+            ),
+        }
     }
 
     /// One rule for every file a mission names (`vehicle`, `soil`, `beach_tow.beach`): a
@@ -190,7 +306,8 @@ impl MissionFile {
         {
             self.soil = Some(anchor(s));
         }
-        if let Some(b) = self.beach_tow.as_mut().and_then(|b| b.beach.as_mut())
+        if let Mission::BeachTow(t) = &mut self.mission
+            && let Some(b) = t.beach.as_mut()
             && b.is_relative()
         {
             *b = dir.join(&*b);
@@ -261,24 +378,13 @@ impl MissionFile {
             "",
         )
         .map_err(w)?;
-        let missing = |section: &str| CliError::Input {
-            path: path.to_path_buf(),
-            message: format!(
-                "kind = \"{}\" needs a [{section}] section",
-                kind_name(self.kind)
-            ),
-        };
         let times = |o: &str, settle: f64, measure: f64| -> Result<(), CliError> {
             check_range(o, "settle_s", settle, 0.1, 600.0, "s").map_err(w)?;
             check_range(o, "measure_s", measure, 0.01, 600.0, "s").map_err(w)?;
             Ok(())
         };
-        match self.kind {
-            Kind::DrawbarPull => {
-                let d = self
-                    .drawbar_pull
-                    .as_ref()
-                    .ok_or_else(|| missing("drawbar_pull"))?;
+        match &self.mission {
+            Mission::DrawbarPull(d) => {
                 let o = "drawbar_pull";
                 check_range(o, "belt_speed_m_s", d.belt_speed_m_s, 0.05, 5.0, "m/s").map_err(w)?;
                 check_range(o, "operating_slip", d.operating_slip, 0.01, 0.9, "").map_err(w)?;
@@ -300,11 +406,7 @@ impl MissionFile {
                     .map_err(w)?;
                 }
             }
-            Kind::GradeClimb => {
-                let g = self
-                    .grade_climb
-                    .as_ref()
-                    .ok_or_else(|| missing("grade_climb"))?;
+            Mission::GradeClimb(g) => {
                 let o = "grade_climb";
                 check_range(o, "belt_speed_m_s", g.belt_speed_m_s, 0.05, 5.0, "m/s").map_err(w)?;
                 check_range(o, "operating_slip", g.operating_slip, 0.01, 0.9, "").map_err(w)?;
@@ -334,11 +436,7 @@ impl MissionFile {
                 }
                 times(o, g.settle_s, g.measure_s)?;
             }
-            Kind::BeachTow => self
-                .beach_tow
-                .as_ref()
-                .ok_or_else(|| missing("beach_tow"))?
-                .validate(path)?,
+            Mission::BeachTow(b) => b.validate(path)?,
         }
         self.soil()?;
         Ok(())

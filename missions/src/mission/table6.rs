@@ -1,17 +1,16 @@
 //! Table 6 from the simulated missions: the drawbar-pull rig at the operating slip for pre,
 //! mid and post, and the grade climb for pre and post, with the shipped mission settings.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
-use indicatif::ProgressBar;
 use rayon::prelude::*;
 
 use super::results::Results;
 use super::runner;
-use super::spec::MissionFile;
+use super::spec::{Mission, MissionFile};
 use crate::calibration::Calibration;
 use crate::error::CliError;
-use crate::record::RecordArgs;
+use crate::record::Recordings;
 use crate::table6::{PreMidPost, PrePost, Table6};
 use vehicle_models::{TrackDesign, Vehicle};
 
@@ -37,10 +36,11 @@ enum Metric {
     Grade(f64),
 }
 
-/// A run's figure and what its results warn of (labelled with the run).
+/// A run's figure, what its results warn of (labelled with the run) and its recordings.
 struct Run {
     metric: Metric,
     warnings: Vec<String>,
+    recordings: Vec<PathBuf>,
 }
 
 /// One mission run, recorded as `record` asks under the run name `run` (`FILE.<run>.rrd`).
@@ -48,13 +48,13 @@ fn one(
     mission: &MissionFile,
     vehicle: Vehicle,
     cal: &Calibration,
-    record: &RecordArgs,
+    record: &Recordings,
     run: &str,
 ) -> Result<Run, CliError> {
     let name = vehicle.name.clone();
     let mut sink = record.open(Some(run), &vehicle, &format!("{} {run}", mission.name))?;
-    let outcome = runner::run_observed(mission, vehicle, cal, &ProgressBar::hidden(), &mut sink);
-    crate::record::finish(sink)?;
+    let outcome = runner::run_observed(mission, vehicle, cal, &crate::progress::Silent, &mut sink);
+    let recordings = crate::record::finish(sink)?;
     let outcome = outcome?;
     if let Some(e) = outcome.error {
         return Err(CliError::Usage(format!("{} on {name}: {e}", mission.name)));
@@ -94,17 +94,18 @@ fn one(
             .into_iter()
             .map(|w| format!("{run} on {name}: {w}"))
             .collect(),
+        recordings,
     })
 }
 
 /// The shipped missions set to the calibration's operating slip, the rig at that slip only.
 fn missions_at(cal: &Calibration) -> Result<(MissionFile, MissionFile), CliError> {
     let (mut dp, mut grade) = shipped()?;
-    if let Some(d) = dp.drawbar_pull.as_mut() {
+    if let Mission::DrawbarPull(d) = &mut dp.mission {
         d.operating_slip = cal.operating_slip;
         d.slips.clear();
     }
-    if let Some(g) = grade.grade_climb.as_mut() {
+    if let Mission::GradeClimb(g) = &mut grade.mission {
         g.operating_slip = cal.operating_slip;
     }
     Ok((dp, grade))
@@ -119,8 +120,8 @@ pub fn verify_design(
     design: &TrackDesign,
     label: &str,
     cal: &Calibration,
-    record: &RecordArgs,
-) -> Result<(f64, f64), CliError> {
+    record: &Recordings,
+) -> Result<Verified, CliError> {
     let (dp, grade) = missions_at(cal)?;
     let mut vehicle = super::vehicle("post")?;
     let t = &mut vehicle.sidecar.track;
@@ -131,26 +132,49 @@ pub fn verify_design(
     t.v_angle_deg = design.v_angle_deg;
     vehicle.name = format!("post vehicle with the {} track", design.name);
     let jobs = [(&dp, vehicle.clone()), (&grade, vehicle)];
-    let m: Vec<Metric> = jobs
+    let runs: Vec<Run> = jobs
         .into_par_iter()
         .map(|(mission, v)| {
             let run = format!("{label}-{}", mission.name);
-            one(mission, v, cal, record, &run).map(|r| r.metric)
+            one(mission, v, cal, record, &run)
         })
         .collect::<Result<_, _>>()?;
-    match (&m[0], &m[1]) {
-        (Metric::Drawbar(d, _), Metric::Grade(g)) => Ok((*d, *g)),
+    match (&runs[0].metric, &runs[1].metric) {
+        (Metric::Drawbar(d, _), Metric::Grade(g)) => Ok(Verified {
+            drawbar_pull_n: *d,
+            max_gradability_deg: *g,
+            recordings: runs.into_iter().flat_map(|r| r.recordings).collect(),
+        }),
         _ => unreachable!("job 0 is the rig, job 1 the climb"),
     }
+}
+
+/// A design's simulated figures.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Verified {
+    /// Drawbar pull per track at the operating slip, N.
+    pub drawbar_pull_n: f64,
+    /// Maximum gradability, degrees.
+    pub max_gradability_deg: f64,
+    /// The recordings written.
+    pub recordings: Vec<PathBuf>,
+}
+
+/// Table 6 from the simulation, with what its runs warn of and the recordings they wrote.
+#[derive(Debug, Clone)]
+pub struct Simulated {
+    /// The figures.
+    pub table: Table6,
+    /// Warnings of the runs, each labelled with its run.
+    pub warnings: Vec<String>,
+    /// The recordings written.
+    pub recordings: Vec<PathBuf>,
 }
 
 /// Table 6 from the simulation, at the calibration's soil, grouser base and operating slip,
 /// with what the runs warn of (a drivetrain-limited rig, a ramp-limited climb, a soil too stiff
 /// for the step); `record` records each run as `FILE.<vehicle>-<mission>.rrd`.
-pub fn simulated(
-    cal: &Calibration,
-    record: &RecordArgs,
-) -> Result<(Table6, Vec<String>), CliError> {
+pub fn simulated(cal: &Calibration, record: &Recordings) -> Result<Simulated, CliError> {
     let (dp, grade) = missions_at(cal)?;
     let jobs = [
         (&dp, "pre"),
@@ -167,6 +191,7 @@ pub fn simulated(
         })
         .collect::<Result<_, _>>()?;
     let warnings = runs.iter().flat_map(|r| r.warnings.clone()).collect();
+    let recordings = runs.iter().flat_map(|r| r.recordings.clone()).collect();
     let m: Vec<Metric> = runs.into_iter().map(|r| r.metric).collect();
     let dp = |k: usize| match m[k] {
         Metric::Drawbar(d, p) => (d, p),
@@ -176,8 +201,8 @@ pub fn simulated(
         Metric::Grade(g) => g,
         Metric::Drawbar(..) => unreachable!("jobs 3–4 are grade runs"),
     };
-    Ok((
-        Table6 {
+    Ok(Simulated {
+        table: Table6 {
             ground_pressure_pa: PrePost {
                 pre: dp(0).1,
                 post: dp(2).1,
@@ -193,5 +218,6 @@ pub fn simulated(
             },
         },
         warnings,
-    ))
+        recordings,
+    })
 }

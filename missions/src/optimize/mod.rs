@@ -2,6 +2,7 @@
 //! Table 4 design space under the power (eq 29) and grouser-height (eq 30) constraints.
 
 pub mod grid;
+pub mod search;
 pub mod woa;
 
 use std::collections::BTreeMap;

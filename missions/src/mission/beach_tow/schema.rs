@@ -1,32 +1,15 @@
-//! The beach tow: the vehicle starts afloat off a beach (or anywhere on it), follows a path of
-//! waypoints inland by skid steering at a commanded belt speed, thrusting with its propulsor
-//! while afloat, and tows a pipeline hitched at its rear until it arrives, stalls or runs out
-//! of time.
-//!
-//! Guidance is line-of-sight path following (Fossen, *Handbook of Marine Craft Hydrodynamics
-//! and Motion Control*, 2011, §10.3.2): on the leg from waypoint k to k + 1 with course χ_k
-//! and cross-track error e (left of the leg +), the desired heading is χ_k − atan(e/Δ) for a
-//! look-ahead distance Δ; the leg switches when the hull passes the perpendicular through its
-//! end. Skid steering turns the heading error into a belt-speed difference (right minus left)
-//! K·(ψ_d − ψ), limited to the cruise belt speed so no belt reverses; the motors' speed
-//! controllers hold the belt speeds.
+//! `[beach_tow]` of a mission file: the course, the controller gains, the end conditions,
+//! the hull, the propulsor and the tow, and their validation against each other and the beach.
 
 use std::path::{Path, PathBuf};
 
-use indicatif::ProgressBar;
 use serde::{Deserialize, Serialize};
-use sim::experiment::Setup;
+use sim::pipeline::PipelineSpec;
 use sim::pipeline::limits::SEGMENTS;
-use sim::pipeline::{PipelineNumerics, PipelineSpec};
-use sim::water::{BoxHull, Propulsor, Water};
-use sim::{Observer, Recorder, Sample, Sim, SimError, Tee, TrackCommand};
+use sim::water::Propulsor;
 use terrain::beach::Beach;
 use terrain::error::check_range;
-use terrain::heightfield::Heightfield;
-use vehicle_models::{Side, TRACKS, Track};
 
-use super::results::{BeachTowResults, Header, Results, RunTrace, TensionStats};
-use super::runner::{Outcome, TRACE_EVERY};
 use crate::error::CliError;
 
 /// Clearance kept between the course and the beach strip's along-shore edges, m (the
@@ -144,7 +127,7 @@ pub struct BeachTowSection {
     pub capacity: Option<CapacitySection>,
 }
 
-fn input(path: &Path, message: String) -> CliError {
+pub(super) fn input(path: &Path, message: String) -> CliError {
     CliError::Input {
         path: path.to_path_buf(),
         message,
@@ -329,7 +312,7 @@ impl BeachTowSection {
     }
 
     /// The propulsor: at the rear of the hull box, thrusting along the hull's x.
-    fn propulsor(&self) -> Propulsor {
+    pub(super) fn propulsor(&self) -> Propulsor {
         Propulsor {
             bollard_pull_n: self.propulsor.bollard_pull_n,
             max_speed_m_s: self.propulsor.max_speed_m_s,
@@ -338,306 +321,4 @@ impl BeachTowSection {
             afloat_share: self.propulsor.afloat_share,
         }
     }
-}
-/// Mean of the four tracks' slips.
-pub fn mean_slip(sample: &Sample) -> f64 {
-    sample.slips().iter().sum::<f64>() / TRACKS as f64
-}
-
-/// Hull speed over the ground (horizontal), m/s.
-pub fn ground_speed(sample: &Sample) -> f64 {
-    sample.velocity_m_s[0].hypot(sample.velocity_m_s[1])
-}
-
-/// How the mission ended.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum End {
-    /// Passed the last waypoint.
-    Arrived,
-    /// Slip above the stall limit for the stall time.
-    Stalled,
-    /// Reached the time limit.
-    Timeout,
-}
-
-impl End {
-    /// The results spelling.
-    pub fn name(self) -> &'static str {
-        match self {
-            End::Arrived => "arrived",
-            End::Stalled => "stalled",
-            End::Timeout => "timeout",
-        }
-    }
-}
-
-/// Wraps an angle to (−π, π], rad.
-fn wrap(a: f64) -> f64 {
-    let t = std::f64::consts::TAU;
-    a - t * ((a + std::f64::consts::PI) / t).floor()
-}
-
-/// Line-of-sight path following over a list of legs.
-#[derive(Debug, Clone)]
-pub struct PathFollower {
-    points: Vec<[f64; 2]>,
-    leg: usize,
-    lookahead_m: f64,
-}
-
-impl PathFollower {
-    /// The path from `start` through `waypoints`, m, with look-ahead `lookahead_m`, m.
-    pub fn new(start: [f64; 2], waypoints: &[[f64; 2]], lookahead_m: f64) -> Self {
-        let mut points = vec![start];
-        points.extend_from_slice(waypoints);
-        Self {
-            points,
-            leg: 0,
-            lookahead_m,
-        }
-    }
-
-    /// Desired heading at hull position `p`, rad, and whether the last waypoint is passed.
-    /// Also returns the cross-track error, m (left of the leg +).
-    pub fn update(&mut self, p: [f64; 2]) -> (f64, f64, bool) {
-        loop {
-            let (a, b) = (self.points[self.leg], self.points[self.leg + 1]);
-            let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-            let length = dx.hypot(dy);
-            let (tx, ty) = (dx / length, dy / length);
-            let along = (p[0] - a[0]) * tx + (p[1] - a[1]) * ty;
-            let cross = -(p[0] - a[0]) * ty + (p[1] - a[1]) * tx;
-            if along >= length {
-                if self.leg + 2 < self.points.len() {
-                    self.leg += 1;
-                    continue;
-                }
-                return (ty.atan2(tx), cross, true);
-            }
-            let heading = ty.atan2(tx) - (cross / self.lookahead_m).atan();
-            return (heading, cross, false);
-        }
-    }
-}
-
-/// What a beach-tow run needs besides the mission section.
-pub struct RunOptions<'a> {
-    /// The mission file (names it in errors).
-    pub mission_path: &'a Path,
-    /// The soil of every zone in place of the beach's (the mission's `soil` or `--soil`).
-    pub soil: Option<&'a str>,
-    /// Start (x, y), m, in place of the section's; the path is then the section's waypoints
-    /// inland of it.
-    pub start_m: Option<[f64; 2]>,
-    /// Pipeline segments in place of the section's.
-    pub segments: Option<usize>,
-}
-
-/// Runs the beach tow of `b` with the vehicle, track geometry and numerics of `setup` (the
-/// soils are the beach's), feeding every step and mission event to `sink` as well.
-pub fn run(
-    setup: &Setup,
-    b: &BeachTowSection,
-    mut header: Header,
-    progress: &ProgressBar,
-    options: &RunOptions<'_>,
-    sink: &mut dyn Observer,
-) -> Result<Outcome, CliError> {
-    let beach = b.load_beach(options.mission_path, options.soil)?;
-    header.soil = beach.spec().name.clone();
-    let start = options.start_m.unwrap_or(b.start_m);
-    let pipeline = PipelineSection {
-        segments: options.segments.unwrap_or(b.pipeline.segments),
-        ..b.pipeline
-    };
-    let vehicle = &setup.vehicle;
-    let bed = Heightfield::from_beach(&beach, b.cell_m);
-    let water = Water::sea(beach.water_level());
-    let hull = BoxHull::new(b.hull_size_m);
-    let mut sim = Sim::new(vehicle, setup.geometry, bed, 0.0, start, setup.config)
-        .with_water(water, hull)
-        .with_propulsor(b.propulsor());
-    // Afloat where the water is deeper than the floating draft m/(ρ·L·B) (Archimedes, the
-    // track modules carrying no buoyancy): lift the vehicle to that draft.
-    let draft = vehicle.mass_kg() / (water.density_kg_m3 * b.hull_size_m[0] * b.hull_size_m[1]);
-    let bottom =
-        beach.height(start[0], start[1]) + vehicle.ground_depth_m() - 0.5 * b.hull_size_m[2];
-    let lift = water.level_m - draft - bottom;
-    if lift > 0.0 {
-        sim.lift(lift);
-    }
-    let mut sim = sim
-        .with_pipeline(pipeline.spec(), PipelineNumerics::default(), b.hitch_m)
-        .map_err(|e| input(options.mission_path, format!("beach_tow.pipeline: {e}")))?;
-    sim.command_propulsor(1.0);
-    let weight = vehicle.mass_kg() * terrain::GRAVITY;
-    let dt = setup.config.dt_s;
-    let steps = (b.time_limit_s / dt).ceil() as u64;
-    progress.set_length(steps);
-    let mut rec = Recorder::new(TRACE_EVERY);
-    let mut error = sim.settle(0.5, 0.25).err();
-    let mut tee = Tee(&mut rec, sink);
-    let x0 = sim.sample().position_m;
-    // From another start (the capacity sweep) the path is the waypoints inland of it.
-    let waypoints: Vec<[f64; 2]> = match options.start_m {
-        Some(p) => b
-            .waypoints_m
-            .iter()
-            .copied()
-            .filter(|w| w[0] > p[0])
-            .collect(),
-        None => b.waypoints_m.clone(),
-    };
-    let mut path = PathFollower::new(start, &waypoints, b.lookahead_m);
-    let (mut tension_sum, mut peak, mut energy) = (0.0, 0.0_f64, 0.0);
-    let (mut steady_sum, mut steady_n) = (0.0, 0usize);
-    let (mut slip_sum, mut sinkage_sum, mut aground) = ([0.0; TRACKS], [0.0; TRACKS], 0usize);
-    let (mut stalling_s, mut end, mut steps_run) = (0.0, End::Timeout, 0usize);
-    let (mut distance, mut last_xy) = (0.0, [x0[0], x0[1]]);
-    let (mut max_cross, mut stalled_at) = (0.0_f64, None);
-    let zone_name = |x: f64| beach.zone_at(x).1.to_string();
-    let mut zone = zone_name(x0[0]);
-    let mut afloat = sim.sample().buoyancy_n >= b.propulsor.afloat_share * weight;
-    tee.event(
-        0.0,
-        &format!(
-            "start at x = {:.2} m, y = {:.2} m ({zone}, {}), pipeline {} m",
-            x0[0],
-            x0[1],
-            if afloat { "afloat" } else { "aground" },
-            pipeline.spec().length_m()
-        ),
-    );
-    while error.is_none() && sim.time() < b.time_limit_s {
-        let s = sim.sample();
-        let (heading, cross, passed) = path.update([s.position_m[0], s.position_m[1]]);
-        if passed {
-            end = End::Arrived;
-            break;
-        }
-        max_cross = max_cross.max(cross.abs());
-        // Skid steering: to turn left (+) the right tracks run faster than the left.
-        let u = b.belt_speed_m_s;
-        let turn = (b.heading_gain_m_s_rad * wrap(heading - s.yaw_rad)).clamp(-u, u);
-        sim.command(Track::ALL.map(|t| match t.side() {
-            Side::Left => TrackCommand::Speed(u - 0.5 * turn),
-            Side::Right => TrackCommand::Speed(u + 0.5 * turn),
-        }));
-        if let Err(e) = sim.step(&mut tee) {
-            error = Some(e);
-            break;
-        }
-        steps_run += 1;
-        if steps_run % 100 == 0 {
-            progress.inc(100);
-        }
-        let s = sim.sample();
-        let t = sim.time();
-        distance += (s.position_m[0] - last_xy[0]).hypot(s.position_m[1] - last_xy[1]);
-        last_xy = [s.position_m[0], s.position_m[1]];
-        tension_sum += s.hitch_tension_n;
-        peak = peak.max(s.hitch_tension_n);
-        if let Some([a, c]) = b.steady_x_m
-            && s.position_m[0] >= a
-            && s.position_m[0] <= c
-        {
-            steady_sum += s.hitch_tension_n;
-            steady_n += 1;
-        }
-        energy += s.tracks.iter().map(|t| t.power_w).sum::<f64>() * dt;
-        let now_zone = zone_name(s.position_m[0]);
-        if now_zone != zone {
-            tee.event(
-                t,
-                &format!("enters {now_zone} at x = {:.2} m", s.position_m[0]),
-            );
-            zone = now_zone;
-        }
-        let now_afloat = s.buoyancy_n >= b.propulsor.afloat_share * weight;
-        if now_afloat != afloat {
-            tee.event(
-                t,
-                &format!(
-                    "{} at x = {:.2} m",
-                    if now_afloat { "afloat" } else { "grounded" },
-                    s.position_m[0]
-                ),
-            );
-            afloat = now_afloat;
-        }
-        if afloat {
-            energy += b.propulsor.input_power_w * dt;
-            stalling_s = 0.0;
-            continue;
-        }
-        aground += 1;
-        for (k, (i, t)) in s.slips().iter().zip(&s.tracks).enumerate() {
-            slip_sum[k] += i;
-            sinkage_sum[k] += t.sinkage_m;
-        }
-        stalling_s = if mean_slip(s) > b.stall_slip {
-            stalling_s + dt
-        } else {
-            0.0
-        };
-        if stalling_s >= b.stall_s {
-            end = End::Stalled;
-            stalled_at = Some(s.position_m[0]);
-            break;
-        }
-    }
-    progress.finish_and_clear();
-    let s = sim.sample().clone();
-    let t = sim.time();
-    let per_step = |v: f64, n: usize| if n == 0 { 0.0 } else { v / n as f64 };
-    header.error = error.as_ref().map(ToString::to_string);
-    let outcome = match &error {
-        Some(SimError::Stopped { .. }) => "interrupted",
-        Some(_) => "diverged",
-        None => end.name(),
-    };
-    let why = match (&error, end) {
-        (Some(e @ SimError::Stopped { .. }), _) => e.to_string(),
-        (Some(e), _) => format!("diverged: {e}"),
-        (None, End::Arrived) => format!("arrived at x = {:.2} m", s.position_m[0]),
-        (None, End::Stalled) => format!(
-            "stalled at x = {:.2} m ({}): mean slip above {} for {} s",
-            s.position_m[0], zone, b.stall_slip, b.stall_s
-        ),
-        (None, End::Timeout) => format!(
-            "timeout at x = {:.2} m after {} s",
-            s.position_m[0], b.time_limit_s
-        ),
-    };
-    tee.event(t, &why);
-    let spec = pipeline.spec();
-    let results = BeachTowResults {
-        header,
-        outcome: outcome.into(),
-        time_s: t,
-        distance_m: distance,
-        final_x_m: s.position_m[0],
-        final_y_m: s.position_m[1],
-        max_cross_track_m: max_cross,
-        pipeline_length_m: spec.length_m(),
-        pipeline_friction_n: spec.friction * spec.mass_kg() * terrain::GRAVITY,
-        hitch_tension_n: TensionStats {
-            mean: per_step(tension_sum, steps_run),
-            peak,
-            steady: (steady_n > 0).then(|| steady_sum / steady_n as f64),
-        },
-        energy_j: energy,
-        slip: slip_sum.map(|v| per_step(v, aground)),
-        sinkage_m: sinkage_sum.map(|v| per_step(v, aground)),
-        stalled_at_x_m: stalled_at,
-        stalled_zone: stalled_at.map(zone_name),
-    };
-    Ok(Outcome {
-        results: Results::BeachTow(results),
-        traces: vec![RunTrace {
-            label: 0.0,
-            samples: rec.samples,
-        }],
-        error,
-    })
 }
