@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 use terrain::Soil;
 use terrain::error::check_range;
 
-use crate::error::CliError;
+use crate::error::Error;
 use crate::table6::Table6;
 
 /// What the calibration fixes besides the soil.
@@ -58,24 +58,21 @@ pub struct Calibration {
 const DEFAULT_CALIBRATION: &str = include_str!("../../assets/calibration/beach-sand.toml");
 const DEFAULT_TARGETS: &str = include_str!("../../assets/calibration/table6-targets.toml");
 
-fn parse_toml<T: serde::de::DeserializeOwned>(text: &str, origin: &Path) -> Result<T, CliError> {
-    toml::from_str(text).map_err(|e| CliError::Input {
+fn parse_toml<T: serde::de::DeserializeOwned>(text: &str, origin: &Path) -> Result<T, Error> {
+    toml::from_str(text).map_err(|source| Error::Parse {
         path: origin.to_path_buf(),
-        message: e.to_string(),
+        source,
     })
 }
 
-fn read(path: &Path) -> Result<String, CliError> {
-    std::fs::read_to_string(path).map_err(|e| CliError::io(path, e))
+fn read(path: &Path) -> Result<String, Error> {
+    std::fs::read_to_string(path).map_err(|e| Error::io(path, e))
 }
 
 impl Calibration {
     /// Validates a calibration file's contents; `origin` names it in errors.
-    pub fn from_file_contents(file: CalibrationFile, origin: &Path) -> Result<Self, CliError> {
-        let wrap = |e: terrain::ParamError| CliError::Input {
-            path: origin.to_path_buf(),
-            message: e.to_string(),
-        };
+    pub fn from_file_contents(file: CalibrationFile, origin: &Path) -> Result<Self, Error> {
+        let wrap = |e| Error::value(origin, e);
         let o = "calibration";
         check_range(o, "grouser_base_m", file.grouser_base_m, 0.0, 0.5, "m").map_err(wrap)?;
         check_range(o, "operating_slip", file.operating_slip, 1e-6, 1.0, "").map_err(wrap)?;
@@ -95,7 +92,7 @@ impl Calibration {
             );
             for (field, v) in named {
                 if !(-1e12..=1e12).contains(&v) {
-                    return Err(CliError::Input {
+                    return Err(Error::Input {
                         path: origin.to_path_buf(),
                         message: format!(
                             "field `{field}` = {v}: allowed a finite number (the fit's summary)"
@@ -105,10 +102,8 @@ impl Calibration {
             }
         }
         Ok(Self {
-            soil: Soil::resolve(&file.soil).map_err(|e| CliError::Input {
-                path: origin.to_path_buf(),
-                message: format!("field `soil` = {:?}: {e}", file.soil),
-            })?,
+            soil: Soil::resolve(&file.soil)
+                .map_err(|e| Error::field(origin, format!("field `soil` = {:?}", file.soil), e))?,
             grouser_base_m: file.grouser_base_m,
             operating_slip: file.operating_slip,
             fit: file.fit,
@@ -116,13 +111,13 @@ impl Calibration {
     }
 
     /// The built-in calibration (`assets/calibration/beach-sand.toml`).
-    pub fn builtin() -> Result<Self, CliError> {
+    pub fn builtin() -> Result<Self, Error> {
         let origin = PathBuf::from("<built-in assets/calibration/beach-sand.toml>");
         Self::from_file_contents(parse_toml(DEFAULT_CALIBRATION, &origin)?, &origin)
     }
 
     /// A calibration file from disk.
-    pub fn load(path: &Path) -> Result<Self, CliError> {
+    pub fn load(path: &Path) -> Result<Self, Error> {
         Self::from_file_contents(parse_toml(&read(path)?, path)?, path)
     }
 }
@@ -196,19 +191,19 @@ pub struct Targets {
 
 impl Targets {
     /// The built-in target file.
-    pub fn builtin() -> Result<Self, CliError> {
+    pub fn builtin() -> Result<Self, Error> {
         let origin = PathBuf::from("<built-in assets/calibration/table6-targets.toml>");
         Self::parse(DEFAULT_TARGETS, &origin)
     }
 
     /// A target file from disk.
-    pub fn load(path: &Path) -> Result<Self, CliError> {
+    pub fn load(path: &Path) -> Result<Self, Error> {
         Self::parse(&read(path)?, path)
     }
 
-    fn parse(text: &str, origin: &Path) -> Result<Self, CliError> {
+    fn parse(text: &str, origin: &Path) -> Result<Self, Error> {
         let t: Targets = parse_toml(text, origin)?;
-        let bad = |field: &str, why: String| CliError::Input {
+        let bad = |field: &str, why: String| Error::Input {
             path: origin.to_path_buf(),
             message: format!("field `{field}`: {why}"),
         };
@@ -297,7 +292,7 @@ impl Targets {
             3000.0,
             "kg/m^3",
         )
-        .map_err(|e| bad("bulk_density_kg_m3", e.to_string()))?;
+        .map_err(|e| Error::value(origin, e))?;
         let tol = &t.tolerance;
         for (name, v) in [
             ("tolerance.drawbar_pull_rel", tol.drawbar_pull_rel),

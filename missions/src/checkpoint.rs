@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use serde::Serialize;
 use sim::observer::{Observer, Sample};
 
-use crate::error::CliError;
+use crate::error::Error;
 
 /// Simulated time between two checkpoints, s.
 pub const CHECKPOINT_S: f64 = 0.5;
@@ -58,13 +58,13 @@ pub struct Checkpoint {
     next_s: f64,
     state: Option<State>,
     events: Vec<(f64, String)>,
-    error: Option<CliError>,
+    error: Option<Error>,
 }
 
 impl Checkpoint {
     /// Starts the checkpoints of mission `mission` (of `kind`) on `vehicle` in `dir`, writing
     /// the first at once.
-    pub fn start(dir: &Path, mission: &str, kind: &str, vehicle: &str) -> Result<Self, CliError> {
+    pub fn start(dir: &Path, mission: &str, kind: &str, vehicle: &str) -> Result<Self, Error> {
         let c = Self {
             path: dir.join("results.json"),
             mission: mission.into(),
@@ -84,11 +84,11 @@ impl Checkpoint {
     }
 
     /// The first error writing a checkpoint, if any (the run goes on without checkpoints).
-    pub fn into_error(self) -> Option<CliError> {
+    pub fn into_error(self) -> Option<Error> {
         self.error
     }
 
-    fn write(&self) -> Result<(), CliError> {
+    fn write(&self) -> Result<(), Error> {
         let progress = Progress {
             incomplete: true,
             status: "running",
@@ -102,8 +102,8 @@ impl Checkpoint {
             state: self.state.clone(),
             events: &self.events,
         };
-        let json =
-            serde_json::to_string_pretty(&progress).map_err(|e| CliError::Usage(e.to_string()))?;
+        let json = serde_json::to_string_pretty(&progress)
+            .map_err(|e| Error::serialize("results.json", e))?;
         crate::output::write_atomic(&self.path, &(json + "\n"))
     }
 }

@@ -22,7 +22,7 @@ use terrain::Soil;
 use terrain::soil::SoilSpec;
 
 use crate::calibration::{Bound, FitSummary, Targets};
-use crate::error::CliError;
+use crate::error::Error;
 use crate::table6::{self, Table6};
 
 /// Names of the fitted quantities, in vector order.
@@ -283,9 +283,9 @@ fn polish(problem: &Problem, best: (Vec<f64>, f64), rounds: usize) -> (Vec<f64>,
 }
 
 /// Fits the eight unknowns to `targets` from `starts` starting points.
-pub fn calibrate(targets: &Targets, starts: usize, objective: Objective) -> Result<Fit, CliError> {
+pub fn calibrate(targets: &Targets, starts: usize, objective: Objective) -> Result<Fit, Error> {
     if starts == 0 {
-        return Err(CliError::Usage("--starts must be at least 1".into()));
+        return Err(Error::Usage("--starts must be at least 1".into()));
     }
     let problem = Problem::new(targets, Objective::LeastSquares);
     // u = asin(2t − 1) puts the start at unit-cube point t.
@@ -308,7 +308,7 @@ pub fn calibrate(targets: &Targets, starts: usize, objective: Objective) -> Resu
     let x = problem.params(&u);
     let soil = problem.soil(&x)?;
     let model = problem.table(&x).ok_or_else(|| {
-        CliError::Usage("calibration ended on a parameter set the model cannot evaluate".into())
+        Error::Fit("calibration ended on a parameter set the model cannot evaluate".into())
     })?;
     let (raw, norm) = problem.residuals(&model);
     let named = |v: [f64; 8]| -> BTreeMap<String, f64> {

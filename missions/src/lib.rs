@@ -18,4 +18,4 @@ pub mod table6;
 pub mod validity;
 pub mod whole;
 
-pub use error::CliError;
+pub use error::Error;

@@ -1,5 +1,5 @@
 use clap::Parser;
-use missions::error::exit;
+use missions::commands::exit;
 
 fn main() -> std::process::ExitCode {
     let cli = match missions::commands::Cli::try_parse() {
@@ -14,10 +14,10 @@ fn main() -> std::process::ExitCode {
         }
         Ok(()) => std::process::ExitCode::from(exit::SUCCESS),
         Err(e) => {
-            if !matches!(e, missions::CliError::BrokenPipe) {
+            if !matches!(e, missions::Error::BrokenPipe) {
                 eprintln!("error: {e}");
             }
-            std::process::ExitCode::from(e.exit_status())
+            std::process::ExitCode::from(exit::status(&e))
         }
     }
 }

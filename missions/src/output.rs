@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::error::CliError;
+use crate::error::Error;
 
 /// Longest name accepted where a name becomes a file or folder name, characters.
 pub const MAX_NAME_LEN: usize = 64;
@@ -44,10 +44,12 @@ pub fn file_part(label: &str) -> String {
 
 /// Creates the output folder `dir` (given by `flag`) and proves it writable with a probe file,
 /// before any simulation: a run never ends on an output folder it cannot write.
-pub fn prepare_dir(flag: &str, dir: &Path) -> Result<(), CliError> {
-    let refuse = |e: std::io::Error| CliError::Input {
-        path: dir.to_path_buf(),
-        message: format!("{flag}: output folder not writable: {e}"),
+pub fn prepare_dir(flag: &str, dir: &Path) -> Result<(), Error> {
+    let refuse = |e: std::io::Error| {
+        Error::flag(
+            format!("{flag} {}: output folder not writable", dir.display()),
+            e,
+        )
     };
     std::fs::create_dir_all(dir).map_err(refuse)?;
     // A probe of a name of its own (parallel sweep cases prepare one folder at once), removed
@@ -58,29 +60,28 @@ pub fn prepare_dir(flag: &str, dir: &Path) -> Result<(), CliError> {
 }
 
 /// Creates `dir` (and parents).
-pub fn create_dir(dir: &Path) -> Result<(), CliError> {
-    std::fs::create_dir_all(dir).map_err(|e| CliError::io(dir, e))
+pub fn create_dir(dir: &Path) -> Result<(), Error> {
+    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))
 }
 
 /// Writes `text` to `path`.
-pub fn write_file(path: &Path, text: &str) -> Result<(), CliError> {
-    std::fs::write(path, text).map_err(|e| CliError::io(path, e))
+pub fn write_file(path: &Path, text: &str) -> Result<(), Error> {
+    std::fs::write(path, text).map_err(|e| Error::io(path, e))
 }
 
 /// Writes `text` to `path` through a temporary file in the same folder and an atomic rename:
 /// a reader (or a kill) sees the old file or the new one, never half of one.
-pub fn write_atomic(path: &Path, text: &str) -> Result<(), CliError> {
+pub fn write_atomic(path: &Path, text: &str) -> Result<(), Error> {
     use std::io::Write as _;
     let dir = path
         .parent()
         .filter(|d| !d.as_os_str().is_empty())
         .unwrap_or(Path::new("."));
-    let mut temp = tempfile::NamedTempFile::new_in(dir).map_err(|e| CliError::io(path, e))?;
-    recording::make_readable(temp.as_file()).map_err(|e| CliError::io(path, e))?;
+    let mut temp = tempfile::NamedTempFile::new_in(dir).map_err(|e| Error::io(path, e))?;
+    recording::make_readable(temp.as_file()).map_err(|e| Error::io(path, e))?;
     temp.write_all(text.as_bytes())
-        .map_err(|e| CliError::io(path, e))?;
-    temp.persist(path)
-        .map_err(|e| CliError::io(path, e.error))?;
+        .map_err(|e| Error::io(path, e))?;
+    temp.persist(path).map_err(|e| Error::io(path, e.error))?;
     Ok(())
 }
 
@@ -106,11 +107,11 @@ fn identity(p: &Path) -> PathBuf {
 
 /// Refuses two outputs (flag, path) that name one file, which would silently overwrite one
 /// with the other.
-pub fn check_distinct(outputs: &[(&str, &Path)]) -> Result<(), CliError> {
+pub fn check_distinct(outputs: &[(&str, &Path)]) -> Result<(), Error> {
     for (k, (flag_a, a)) in outputs.iter().enumerate() {
         for (flag_b, b) in &outputs[k + 1..] {
             if identity(a) == identity(b) {
-                return Err(CliError::Usage(format!(
+                return Err(Error::Usage(format!(
                     "{flag_a} and {flag_b} both name {}: give each output its own file",
                     a.display()
                 )));

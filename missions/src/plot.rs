@@ -6,7 +6,7 @@ use std::sync::Once;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::error::CliError;
+use crate::error::Error;
 
 /// One named line.
 #[derive(Debug, Clone)]
@@ -43,9 +43,9 @@ fn register_font() {
 }
 
 /// Writes `chart` to `path`; the extension (`.png` or `.svg`) picks the format.
-pub fn write(path: &Path, chart: &Chart) -> Result<(), CliError> {
+pub fn write(path: &Path, chart: &Chart) -> Result<(), Error> {
     register_font();
-    let err = |e: String| CliError::Plot {
+    let err = |e: String| Error::Plot {
         path: path.to_path_buf(),
         message: e,
     };

@@ -7,7 +7,7 @@ use recording::dem_sink::DemRecorders;
 use recording::{Rates, Recorders};
 use vehicle_models::Vehicle;
 
-use crate::error::CliError;
+use crate::error::Error;
 
 /// Which recordings to write (the `--rrd` and `--mcap` flags).
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
@@ -44,7 +44,7 @@ impl Recordings {
         run: Option<&str>,
         vehicle: &Vehicle,
         title: &str,
-    ) -> Result<Recorders, CliError> {
+    ) -> Result<Recorders, Error> {
         let (rrd, mcap) = self.paths(run)?;
         Recorders::open(
             rrd.as_deref(),
@@ -54,11 +54,11 @@ impl Recordings {
             Rates::default(),
         )
         // Opening is before anything runs: a file that cannot be created is a bad output path.
-        .map_err(|e| CliError::Usage(e.to_string()))
+        .map_err(Error::RecordingPath)
     }
 
     /// The files of run `run` (see [`run_path`]), their folders created; also arms Ctrl-C.
-    fn paths(&self, run: Option<&str>) -> Result<(Option<PathBuf>, Option<PathBuf>), CliError> {
+    fn paths(&self, run: Option<&str>) -> Result<(Option<PathBuf>, Option<PathBuf>), Error> {
         recording::interrupt::install();
         self.check()?;
         let rrd = self.rrd.as_deref().map(|p| run_path(p, run));
@@ -80,10 +80,10 @@ impl Recordings {
 
     /// Refuses recordings that cannot be files before anything runs: a folder, or both flags
     /// naming one file.
-    pub fn check(&self) -> Result<(), CliError> {
+    pub fn check(&self) -> Result<(), Error> {
         for (flag, p) in [("--rrd", &self.rrd), ("--mcap", &self.mcap)] {
             if let Some(p) = p.as_deref().filter(|p| p.is_dir()) {
-                return Err(CliError::Usage(format!(
+                return Err(Error::Usage(format!(
                     "{flag} {}: is a folder; give a file",
                     p.display()
                 )));
@@ -108,7 +108,7 @@ impl Recordings {
         title: &str,
         bin_m: [f64; 3],
         shoe: &[terrain::dem::Shape],
-    ) -> Result<DemRecorders, CliError> {
+    ) -> Result<DemRecorders, Error> {
         let (rrd, mcap) = self.paths(run)?;
         DemRecorders::open(
             rrd.as_deref(),
@@ -119,15 +119,13 @@ impl Recordings {
             Rates::default(),
         )
         // Opening is before anything runs: a file that cannot be created is a bad output path.
-        .map_err(|e| CliError::Usage(e.to_string()))
+        .map_err(Error::RecordingPath)
     }
 }
 
 /// Closes `recorders`; returns the files written.
-pub fn finish(recorders: Recorders) -> Result<Vec<PathBuf>, CliError> {
-    recorders
-        .finish()
-        .map_err(|e| CliError::Recording(e.to_string()))
+pub fn finish(recorders: Recorders) -> Result<Vec<PathBuf>, Error> {
+    recorders.finish().map_err(Error::Recording)
 }
 
 #[cfg(test)]

@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 use terrain::performance::{self, Operating};
 use terrain::{Soil, TrackGeometry};
 
-use crate::error::CliError;
+use crate::error::Error;
 
 /// One axis: explicit values, or `{ from, to, steps }` evenly spaced (inclusive).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -228,8 +228,8 @@ pub struct SweepOutput {
 /// The error of a case left unevaluated by an interrupt.
 pub const INTERRUPTED: &str = "not evaluated: the sweep was interrupted";
 
-fn input_error(path: &Path, message: String) -> CliError {
-    CliError::Input {
+fn input_error(path: &Path, message: String) -> Error {
+    Error::Input {
         path: path.to_path_buf(),
         message,
     }
@@ -237,9 +237,12 @@ fn input_error(path: &Path, message: String) -> CliError {
 
 impl Plan {
     /// Reads and validates a plan file.
-    pub fn load(path: &Path) -> Result<Self, CliError> {
-        let text = std::fs::read_to_string(path).map_err(|e| CliError::io(path, e))?;
-        let plan: Plan = toml::from_str(&text).map_err(|e| input_error(path, e.to_string()))?;
+    pub fn load(path: &Path) -> Result<Self, Error> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let plan: Plan = toml::from_str(&text).map_err(|source| Error::Parse {
+            path: path.to_path_buf(),
+            source,
+        })?;
         plan.validate(path)?;
         Ok(plan)
     }
@@ -271,7 +274,7 @@ impl Plan {
 
     /// Checks the plan's size (before building any axis), axes non-empty and finite, soils
     /// resolve and the plot names real axes.
-    pub fn validate(&self, path: &Path) -> Result<(), CliError> {
+    pub fn validate(&self, path: &Path) -> Result<(), Error> {
         if self.soils.is_empty() {
             return Err(input_error(
                 path,
@@ -299,7 +302,8 @@ impl Plan {
             }
         }
         for s in &self.soils {
-            Soil::resolve(s).map_err(|e| input_error(path, format!("field `soils`: {e}")))?;
+            Soil::resolve(s)
+                .map_err(|e| Error::field(path, format!("field `soils` = {s:?}"), e))?;
         }
         for ((name, values), (lo, hi, unit)) in AXES.iter().zip(self.axes()).zip(AXIS_RANGES) {
             if values.is_empty() {
@@ -374,7 +378,7 @@ fn evaluate(
     v: &[f64; 8],
     index: usize,
     record: &crate::record::Recordings,
-) -> Result<Outcome, CliError> {
+) -> Result<Outcome, Error> {
     let g = TrackGeometry::from_mm_deg(v[0], v[1], v[2], v[3], v[4], v[5])?;
     let op = Operating::new(v[6], v[7], 0.0)?;
     match mode {
@@ -428,7 +432,7 @@ pub fn run(
     shard: Shard,
     record: &crate::record::Recordings,
     progress: impl Fn() + Sync,
-) -> Result<SweepOutput, CliError> {
+) -> Result<SweepOutput, Error> {
     let soils = plan
         .soils
         .iter()
@@ -443,7 +447,7 @@ pub fn run(
             let (s, inputs) = plan.case(index);
             let soil = &soils[s];
             let mut result = if recording::interrupt::requested() {
-                Err(CliError::Incomplete(INTERRUPTED.into()))
+                Err(Error::Incomplete(INTERRUPTED.into()))
             } else {
                 evaluate(plan.mode, soil, &inputs, index, record)
             };
@@ -477,9 +481,9 @@ pub fn run(
 }
 
 /// Joins shard outputs into the unsharded output; every shard 1..n of one plan must be there once.
-pub fn merge(parts: Vec<(std::path::PathBuf, SweepOutput)>) -> Result<SweepOutput, CliError> {
+pub fn merge(parts: Vec<(std::path::PathBuf, SweepOutput)>) -> Result<SweepOutput, Error> {
     let (first_path, first) = parts.first().ok_or_else(|| {
-        CliError::Usage(
+        Error::Usage(
             "sweep merge: no shards found: give shard files or folders holding \
                  sweep-shard-*.json"
                 .into(),
@@ -517,7 +521,7 @@ pub fn merge(parts: Vec<(std::path::PathBuf, SweepOutput)>) -> Result<SweepOutpu
         }
     }
     if let Some(k) = seen.iter().position(|s| !s) {
-        return Err(CliError::Usage(format!(
+        return Err(Error::Usage(format!(
             "sweep merge: shard {}/{n} is missing",
             k + 1
         )));

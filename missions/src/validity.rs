@@ -5,7 +5,7 @@
 
 use terrain::{Soil, TrackGeometry};
 
-use crate::error::CliError;
+use crate::error::Error;
 
 /// Belly clearance of the shipped vehicles (pre, mid and post share one hull), m.
 pub fn shipped_clearance_m() -> f64 {
@@ -22,15 +22,13 @@ pub fn check_soil_carries(
     geometry: &TrackGeometry,
     weight_n: f64,
     clearance_m: f64,
-) -> Result<(), CliError> {
+) -> Result<(), Error> {
     let pressure = weight_n / (geometry.width_m * geometry.length_m);
     soil.check_sinkage_modulus(geometry.width_m, pressure, clearance_m)
         .map(drop)
-        .map_err(|e| CliError::Input {
-            path: named.into(),
-            message: format!(
-                "{e}: the vehicle would be immobilised (the hull's belly is {clearance_m:.3} m above \
-                 the belts), where the terramechanics model does not apply"
-            ),
+        .map_err(|source| Error::Immobilised {
+            soil: named.into(),
+            clearance_m,
+            source,
         })
 }

@@ -113,7 +113,7 @@ fn table6_from_the_simulation_reproduces_the_model_and_the_paper_deltas() {
     uatv_tests::assert_paper_deltas(&sim, "sim");
 }
 
-fn cli(args: &[&str]) -> Result<(), missions::CliError> {
+fn cli(args: &[&str]) -> Result<(), missions::Error> {
     commands::run(Cli::try_parse_from(args).unwrap())
 }
 
@@ -244,6 +244,17 @@ fn bad_mission_files_name_file_field_and_range() {
     assert!(e.contains("[drawbar_pull]"), "{e}");
     let e = mission_error(&good.replace("kind = \"grade-climb\"", "kind = \"beach\""));
     assert!(e.contains("kind") && e.contains("drawbar-pull"), "{e}");
+    // A section of another kind beside the file's own is refused, not ignored.
+    let dp =
+        std::fs::read_to_string(missions::mission::spec::assets_dir().join("drawbar-pull.toml"))
+            .unwrap();
+    let rig = &dp[dp.find("[drawbar_pull]").unwrap()..];
+    let rig = &rig[..rig.find("\n[sim]").unwrap_or(rig.len())];
+    let e = mission_error(&format!("{good}\n{rig}"));
+    assert!(
+        e.contains("bad.toml") && e.contains("[drawbar_pull] does not belong"),
+        "{e}"
+    );
 }
 
 fn vehicle_error(urdf: &str, sidecar: &str) -> String {

@@ -3,7 +3,7 @@
 use clap::Args;
 
 use super::{SoilArgs, print_json};
-use crate::error::CliError;
+use crate::error::Error;
 use crate::mission::{bench, table6};
 
 /// Flags of `uatv bench`.
@@ -17,7 +17,7 @@ pub struct BenchArgs {
 }
 
 /// Runs `uatv bench`.
-pub fn run(args: &BenchArgs) -> Result<(), CliError> {
+pub fn run(args: &BenchArgs) -> Result<(), Error> {
     let cal = args.soil.resolve()?;
     let (drawbar, grade) = table6::shipped()?;
     let beach = crate::mission::spec::default_beach_tow()?;

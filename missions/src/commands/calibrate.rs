@@ -6,7 +6,7 @@ use clap::Args;
 
 use super::print_json;
 use crate::calibration::{CalibrationFile, Targets};
-use crate::error::CliError;
+use crate::error::Error;
 use crate::fit::{self, Objective, PARAMETERS};
 use crate::output::write_file;
 
@@ -42,7 +42,7 @@ pub struct CalibrateArgs {
 }
 
 /// Runs `uatv calibrate`.
-pub fn run(args: &CalibrateArgs) -> Result<(), CliError> {
+pub fn run(args: &CalibrateArgs) -> Result<(), Error> {
     let targets = match &args.targets {
         Some(p) => Targets::load(p)?,
         None => Targets::builtin()?,
@@ -55,7 +55,7 @@ pub fn run(args: &CalibrateArgs) -> Result<(), CliError> {
         crate::output::check_distinct(&outputs)?;
         for (flag, path) in outputs {
             if path.exists() && !args.replace {
-                return Err(CliError::Usage(format!(
+                return Err(Error::Usage(format!(
                     "{flag} {}: the file exists; give a new file, or --replace to overwrite it \
                      (only a fit within every tolerance replaces a file)",
                     path.display()
@@ -72,7 +72,8 @@ pub fn run(args: &CalibrateArgs) -> Result<(), CliError> {
     if !args.dry_run && !refused {
         let header = "# Written by `uatv calibrate` (bounded least-squares fit to the paper's Table 6).\n\
                       # Do not edit by hand: change assets/calibration/table6-targets.toml and re-run.\n";
-        let soil_text = toml::to_string(&fit.soil).map_err(|e| CliError::Usage(e.to_string()))?;
+        let soil_text =
+            toml::to_string(&fit.soil).map_err(|e| Error::serialize("fitted soil", e))?;
         let soil_name = fit.soil.name.clone();
         let cal = CalibrationFile {
             soil: soil_name,
@@ -80,12 +81,12 @@ pub fn run(args: &CalibrateArgs) -> Result<(), CliError> {
             operating_slip: fit.operating_slip,
             fit: Some(fit.summary()),
         };
-        let cal_text = toml::to_string(&cal).map_err(|e| CliError::Usage(e.to_string()))?;
+        let cal_text = toml::to_string(&cal).map_err(|e| Error::serialize("calibration", e))?;
         write_file(&args.soil_out, &format!("{header}{soil_text}"))?;
         write_file(&args.calibration_out, &format!("{header}{cal_text}"))?;
     }
     let refusal = || {
-        CliError::MissionFailed(format!(
+        Error::MissionFailed(format!(
             "the fit misses its tolerances (largest |residual|/tolerance {:.3} > 1): {} and {} \
              were not replaced",
             fit.max_normalised_residual,

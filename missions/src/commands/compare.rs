@@ -7,7 +7,7 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 
 use super::{SoilArgs, print_json};
-use crate::error::CliError;
+use crate::error::Error;
 use crate::mission::compare;
 use crate::mission::spec::{self, MissionFile};
 
@@ -38,14 +38,14 @@ pub struct CompareArgs {
 
 /// Runs `uatv compare`; `--rrd`/`--mcap` record each vehicle's mission run (not the capacity
 /// sweeps) to its own file, `FILE.<vehicle>.rrd`.
-pub fn run(args: &CompareArgs) -> Result<(), CliError> {
+pub fn run(args: &CompareArgs) -> Result<(), Error> {
     let mission = match &args.mission {
         Some(p) => MissionFile::load(p)?,
         None => spec::default_beach_tow()?,
     }
     .with_soil_flag(args.soil.soil.as_deref())?;
     if args.vehicles.is_empty() || args.vehicles.iter().any(|v| v.trim().is_empty()) {
-        return Err(CliError::Usage(format!(
+        return Err(Error::Usage(format!(
             "--vehicles {:?}: allowed a comma-separated list of pre, mid, post or URDF paths, \
              none empty",
             args.vehicles.join(",")
@@ -53,9 +53,10 @@ pub fn run(args: &CompareArgs) -> Result<(), CliError> {
     }
     for v in &args.vehicles {
         crate::mission::vehicle(v).map_err(|e| {
-            CliError::Usage(format!(
-                "--vehicles: {v:?}: {e}; allowed pre, mid, post or a URDF file"
-            ))
+            Error::flag(
+                format!("--vehicles: {v:?} (allowed pre, mid, post or a URDF file)"),
+                e,
+            )
         })?;
     }
     let out = args
@@ -91,7 +92,7 @@ pub fn run(args: &CompareArgs) -> Result<(), CliError> {
         out.display()
     );
     match c.runs.iter().find(|r| r.results.header.error.is_some()) {
-        Some(r) => Err(CliError::Incomplete(format!(
+        Some(r) => Err(Error::Incomplete(format!(
             "{}: {}: run stopped: {}; partial results kept in {}",
             mission.path.display(),
             r.name,

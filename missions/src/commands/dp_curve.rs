@@ -9,7 +9,7 @@ use vehicle_models::TRACK_WEIGHT_N;
 use vehicle_models::designs::TABLE6;
 
 use super::SoilArgs;
-use crate::error::CliError;
+use crate::error::Error;
 use crate::output::{create_dir, write_file};
 use crate::plot::{self, Chart, Series};
 
@@ -27,7 +27,7 @@ pub struct DpCurveArgs {
 }
 
 /// Runs `uatv dp-curve`.
-pub fn run(args: &DpCurveArgs) -> Result<(), CliError> {
+pub fn run(args: &DpCurveArgs) -> Result<(), Error> {
     let cal = args.soil.resolve()?;
     crate::output::prepare_dir("--out", &args.out)?;
     let geometries = TABLE6

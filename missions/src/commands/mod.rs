@@ -1,12 +1,12 @@
 //! The `uatv` subcommands.
 
 /// `println!` for the commands: a closed standard output (`uatv … | head`) returns
-/// [`CliError::BrokenPipe`] from the enclosing function instead of panicking.
+/// [`Error::BrokenPipe`] from the enclosing function instead of panicking.
 #[macro_export]
 macro_rules! say {
     ($($arg:tt)*) => {{
         use std::io::Write as _;
-        writeln!(std::io::stdout(), $($arg)*).map_err($crate::CliError::stdout)?
+        writeln!(std::io::stdout(), $($arg)*).map_err($crate::Error::stdout)?
     }};
 }
 
@@ -16,12 +16,13 @@ use clap::{Args, Parser, Subcommand};
 use terrain::Soil;
 
 use crate::calibration::Calibration;
-use crate::error::CliError;
+use crate::error::Error;
 
 pub mod bench;
 pub mod calibrate;
 pub mod compare;
 pub mod dp_curve;
+pub mod exit;
 pub mod model;
 pub mod optimize;
 mod progress;
@@ -81,7 +82,7 @@ pub enum Command {
 }
 
 /// Runs one parsed command line.
-pub fn run(cli: Cli) -> Result<(), CliError> {
+pub fn run(cli: Cli) -> Result<(), Error> {
     match cli.command {
         Command::Table6(a) => table6::run(&a),
         Command::Model(a) => model::run(&a),
@@ -112,22 +113,21 @@ pub struct SoilArgs {
 
 impl SoilArgs {
     /// The calibration, with the soil replaced when `--soil` is given.
-    pub fn resolve(&self) -> Result<Calibration, CliError> {
+    pub fn resolve(&self) -> Result<Calibration, Error> {
         let mut cal = match &self.calibration {
             Some(p) => Calibration::load(p)
-                .map_err(|e| CliError::Usage(format!("--calibration {}: {e}", p.display())))?,
+                .map_err(|e| Error::flag(format!("--calibration {}", p.display()), e))?,
             None => Calibration::builtin()?,
         };
         if let Some(s) = &self.soil {
-            cal.soil =
-                Soil::resolve(s).map_err(|e| CliError::Usage(format!("--soil {s:?}: {e}")))?;
+            cal.soil = Soil::resolve(s).map_err(|e| Error::flag(format!("--soil {s:?}"), e))?;
         }
         Ok(cal)
     }
 }
 
 /// Ends the program on clap's error or `--help`/`--version` text: printed as clap does, but
-/// a closed standard output ends quietly with [`crate::error::exit::BROKEN_PIPE`].
+/// a closed standard output ends quietly with [`exit::BROKEN_PIPE`].
 pub fn clap_exit(e: &clap::Error) -> std::process::ExitCode {
     use std::io::Write as _;
     let styled = e.render();
@@ -148,7 +148,7 @@ pub fn clap_exit(e: &clap::Error) -> std::process::ExitCode {
     };
     match written {
         Err(w) if w.kind() == std::io::ErrorKind::BrokenPipe => {
-            std::process::ExitCode::from(crate::error::exit::BROKEN_PIPE)
+            std::process::ExitCode::from(exit::BROKEN_PIPE)
         }
         _ => std::process::ExitCode::from(e.exit_code().clamp(0, 255) as u8),
     }
@@ -177,8 +177,9 @@ where
 }
 
 /// Prints `value` as pretty JSON on stdout.
-pub fn print_json<T: serde::Serialize>(value: &T) -> Result<(), CliError> {
-    let text = serde_json::to_string_pretty(value).map_err(|e| CliError::Usage(e.to_string()))?;
+pub fn print_json<T: serde::Serialize>(value: &T) -> Result<(), Error> {
+    let text =
+        serde_json::to_string_pretty(value).map_err(|e| Error::serialize("JSON output", e))?;
     crate::say!("{text}");
     Ok(())
 }

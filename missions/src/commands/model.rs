@@ -7,7 +7,7 @@ use terrain::{Soil, TrackGeometry, resistance};
 use vehicle_models::{TRACK_WEIGHT_N, TrackDesign};
 
 use super::{SoilArgs, print_json};
-use crate::error::CliError;
+use crate::error::Error;
 
 /// Track geometry: a named design, optionally with dimensions overridden.
 #[derive(Debug, Clone, Args)]
@@ -37,9 +37,9 @@ pub struct TrackArgs {
 
 impl TrackArgs {
     /// The validated geometry; `default_base_m` is used when `--grouser-base-mm` is absent.
-    pub fn geometry(&self, default_base_m: f64) -> Result<TrackGeometry, CliError> {
+    pub fn geometry(&self, default_base_m: f64) -> Result<TrackGeometry, Error> {
         let d = TrackDesign::by_name(&self.design).ok_or_else(|| {
-            CliError::Usage(format!(
+            Error::Usage(format!(
                 "--design `{}`: allowed values are pre, mid, post",
                 self.design
             ))
@@ -153,7 +153,7 @@ struct ModelReport {
 }
 
 /// Runs `uatv model`.
-pub fn run(args: &ModelArgs) -> Result<(), CliError> {
+pub fn run(args: &ModelArgs) -> Result<(), Error> {
     let cal = args.soil.resolve()?;
     let geometry = args.track.geometry(cal.grouser_base_m)?;
     let slip = args.slip.unwrap_or(cal.operating_slip);

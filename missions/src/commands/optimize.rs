@@ -9,7 +9,7 @@ use vehicle_models::TRACK_WEIGHT_N;
 use vehicle_models::design_space::{DesignSpace, TABLE4};
 
 use super::{SoilArgs, print_json};
-use crate::error::CliError;
+use crate::error::Error;
 use crate::optimize::TrackProblem;
 use crate::optimize::search::{Algo, TABLE5, VerifyReport, optimize, verify};
 use crate::optimize::woa::WoaSettings;
@@ -73,9 +73,9 @@ pub struct OptimizeArgs {
 }
 
 /// Runs `uatv optimize`.
-pub fn run(args: &OptimizeArgs) -> Result<(), CliError> {
+pub fn run(args: &OptimizeArgs) -> Result<(), Error> {
     let space = match &args.bounds {
-        Some(p) => DesignSpace::load(p).map_err(|e| CliError::Usage(e.to_string()))?,
+        Some(p) => DesignSpace::load(p).map_err(|e| Error::flag("--bounds", e))?,
         None => TABLE4,
     };
     let problem = TrackProblem {
@@ -108,7 +108,8 @@ pub fn run(args: &OptimizeArgs) -> Result<(), CliError> {
         });
     }
     create_dir(&args.out)?;
-    let text = serde_json::to_string_pretty(&report).map_err(|e| CliError::Usage(e.to_string()))?;
+    let text =
+        serde_json::to_string_pretty(&report).map_err(|e| Error::serialize("optimize.json", e))?;
     write_file(&args.out.join("optimize.json"), &text)?;
     let chart = Chart {
         title: format!("{:?} convergence: best penalised drawbar pull", args.algo),

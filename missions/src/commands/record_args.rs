@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use crate::error::CliError;
+use crate::error::Error;
 use crate::record::Recordings;
 
 /// Recording flags.
@@ -30,7 +30,7 @@ impl RecordArgs {
 }
 
 /// Prints where the files of finished recordings are.
-pub fn print_written(files: &[PathBuf]) -> Result<(), CliError> {
+pub fn print_written(files: &[PathBuf]) -> Result<(), Error> {
     for f in files {
         crate::say!("wrote recording {}", f.display());
     }

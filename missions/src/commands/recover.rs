@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use crate::error::CliError;
+use crate::error::Error;
 
 /// Flags of `uatv recover`.
 #[derive(Debug, Args)]
@@ -18,10 +18,10 @@ pub struct RecoverArgs {
 }
 
 /// Runs `uatv recover`.
-pub fn run(args: &RecoverArgs) -> Result<(), CliError> {
+pub fn run(args: &RecoverArgs) -> Result<(), Error> {
     let out = args.out.clone().unwrap_or_else(|| args.mcap.clone());
     let r = recording::recover::recover_mcap(&args.mcap, &out)
-        .map_err(|e| CliError::Usage(e.to_string()))?;
+        .map_err(|e| Error::flag("uatv recover", e))?;
     let to = r
         .last_time_s
         .map_or("no message".to_string(), |t| format!("t = {t:.3} s"));

@@ -10,7 +10,7 @@ use sim::experiment::STEADY_CV_LIMIT;
 
 use super::SoilArgs;
 use super::record_args::{RecordArgs, print_written};
-use crate::error::CliError;
+use crate::error::Error;
 use crate::mission::results::Results;
 use crate::mission::spec::{self, MissionFile};
 use crate::mission::{results, runner};
@@ -43,7 +43,7 @@ pub struct RunArgs {
 impl RunArgs {
     /// The mission to run: the file given, or the built-in beach tow, with `--soil` in place
     /// of its soil (an explicit flag always overrides the file).
-    pub fn mission(&self) -> Result<MissionFile, CliError> {
+    pub fn mission(&self) -> Result<MissionFile, Error> {
         match &self.mission {
             Some(p) => MissionFile::load(p),
             None => spec::default_beach_tow(),
@@ -62,7 +62,7 @@ impl RunArgs {
 /// Runs `uatv run`, recording to the files `--rrd`/`--mcap` name (and, for the default job,
 /// to `<out>/beach-tow.rrd`). The files are closed, valid, whether the run ends, fails or is
 /// interrupted by Ctrl-C.
-pub fn run(args: &RunArgs) -> Result<(), CliError> {
+pub fn run(args: &RunArgs) -> Result<(), Error> {
     let mission = args.mission()?;
     let out = args.out_dir(&mission);
     crate::output::prepare_dir("--out", &out)?;
@@ -103,7 +103,7 @@ fn run_with(
     cal: &crate::calibration::Calibration,
     out: &std::path::Path,
     sink: &mut dyn sim::Observer,
-) -> Result<(), CliError> {
+) -> Result<(), Error> {
     let progress = ProgressBar::new(1);
     progress.set_style(
         ProgressStyle::with_template("{bar:30} {pos}/{len} {msg} [{elapsed}]")
@@ -125,14 +125,14 @@ fn run_with(
         out.display()
     );
     match outcome.error {
-        Some(source) => Err(CliError::Simulation {
+        Some(source) => Err(Error::Simulation {
             path: mission.path.clone(),
             source,
             kept: out.to_path_buf(),
         }),
         None if args.fail_on_stall => match &outcome.results {
             Results::BeachTow(r) if r.outcome != crate::mission::beach_tow::End::Arrived.name() => {
-                Err(CliError::MissionFailed(format!(
+                Err(Error::MissionFailed(format!(
                     "{}: the beach tow {} (--fail-on-stall)",
                     mission.path.display(),
                     r.outcome
@@ -144,14 +144,14 @@ fn run_with(
     }
 }
 
-fn warnings(list: &[String]) -> Result<(), CliError> {
+fn warnings(list: &[String]) -> Result<(), Error> {
     for w in list {
         crate::say!("  warning: {w}");
     }
     Ok(())
 }
 
-fn summary(results: &Results) -> Result<(), CliError> {
+fn summary(results: &Results) -> Result<(), Error> {
     match results {
         Results::DrawbarPull(r) => {
             let h = &r.header;

@@ -6,7 +6,7 @@ use terrain::grouser::{self, ShoeThrust};
 use terrain::{Soil, TrackGeometry};
 
 use super::{SoilArgs, print_json};
-use crate::error::CliError;
+use crate::error::Error;
 use crate::table2::{self, Table2Row};
 
 /// Flags of `uatv shoe`.
@@ -107,7 +107,7 @@ pub fn table2_thrust(
     width_mm: f64,
     base_mm: f64,
     slip: f64,
-) -> Result<ShoeThrust, CliError> {
+) -> Result<ShoeThrust, Error> {
     let shoe = TrackGeometry::from_mm_deg(
         width_mm,
         row.grouser_spacing_mm,
@@ -119,13 +119,13 @@ pub fn table2_thrust(
     Ok(grouser::shoe_thrust(soil, &shoe, row.load_n, slip))
 }
 
-fn check_slip(slip: f64) -> Result<(), CliError> {
+fn check_slip(slip: f64) -> Result<(), Error> {
     terrain::error::check_range("shoe", "slip", slip, 0.0, 1.0, "")?;
     Ok(())
 }
 
 /// Runs `uatv shoe`.
-pub fn run(args: &ShoeArgs) -> Result<(), CliError> {
+pub fn run(args: &ShoeArgs) -> Result<(), Error> {
     let cal = args.soil.resolve()?;
     check_slip(args.slip)?;
     let mut base_mm = args.grouser_base_mm.unwrap_or(cal.grouser_base_m * 1e3);
@@ -150,7 +150,7 @@ pub fn run(args: &ShoeArgs) -> Result<(), CliError> {
                     terms: terms(&t),
                 })
             })
-            .collect::<Result<Vec<_>, CliError>>()?;
+            .collect::<Result<Vec<_>, Error>>()?;
         let report = Table2Report {
             soil: cal.soil.name().into(),
             slip: args.slip,

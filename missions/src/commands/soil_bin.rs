@@ -14,7 +14,7 @@ use terrain::{Soil, TrackGeometry, grouser};
 
 use super::print_json;
 use super::record_args::{RecordArgs, print_written};
-use crate::error::CliError;
+use crate::error::Error;
 use crate::output::{create_dir, write_file};
 use crate::plot::{self, Chart, Series};
 use crate::table2;
@@ -106,9 +106,9 @@ struct Report {
 type Case = (f64, f64, f64, f64);
 
 /// Runs `uatv soil-bin`.
-pub fn run(args: &SoilBinArgs) -> Result<(), CliError> {
+pub fn run(args: &SoilBinArgs) -> Result<(), Error> {
     if !args.dem {
-        return Err(CliError::Usage(
+        return Err(Error::Usage(
             "soil-bin needs --dem (the analytic shoe model alone is `uatv shoe`)".into(),
         ));
     }
@@ -135,7 +135,7 @@ pub fn run(args: &SoilBinArgs) -> Result<(), CliError> {
     if let Some(p) = args.plate_mm
         && !(p.is_finite() && p > 0.0)
     {
-        return Err(CliError::Usage(format!(
+        return Err(Error::Usage(format!(
             "soil-bin: --plate-mm must be a length above 0 mm, got {p}"
         )));
     }
@@ -166,7 +166,7 @@ pub fn run(args: &SoilBinArgs) -> Result<(), CliError> {
             let n = grousers(l) as f64;
             Ok(n * grouser::shoe_thrust(&soil, &g, w / n, slip).thrust_n)
         })
-        .collect::<Result<Vec<f64>, CliError>>()?;
+        .collect::<Result<Vec<f64>, Error>>()?;
     if let Some(dir) = &args.out {
         crate::output::prepare_dir("--out", dir)?;
     }
@@ -244,10 +244,10 @@ fn recorded_campaign(
     test: &DragTest,
     shoes: &[ShoeSpec],
     record: &RecordArgs,
-) -> Result<DragCampaign, CliError> {
+) -> Result<DragCampaign, Error> {
     let record = record.recordings();
-    let close = |r: DemRecorders| -> Result<(), CliError> {
-        print_written(&r.finish().map_err(|e| CliError::Recording(e.to_string()))?)
+    let close = |r: DemRecorders| -> Result<(), Error> {
+        print_written(&r.finish().map_err(Error::Recording)?)
     };
     let bin_m = [test.bin.length_m, test.bin.width_m, test.bin.depth_m];
     let mut current: Option<(usize, DemRecorders)> = None;
@@ -313,7 +313,7 @@ fn write_outputs(
     dir: &std::path::Path,
     rows: &[Row],
     campaign: &DragCampaign,
-) -> Result<(), CliError> {
+) -> Result<(), Error> {
     create_dir(dir)?;
     let mut csv = String::from("time_s");
     for r in rows {

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use clap::{Args, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 
-use crate::error::CliError;
+use crate::error::Error;
 use crate::output::{create_dir, write_file};
 use crate::plot;
 use crate::sweep::{self, Plan, Shard, SweepOutput};
@@ -50,9 +50,9 @@ fn write_outputs(
     dir: &Path,
     stem: &str,
     plan_path: Option<&Path>,
-) -> Result<(), CliError> {
+) -> Result<(), Error> {
     create_dir(dir)?;
-    let json = serde_json::to_string_pretty(out).map_err(|e| CliError::Usage(e.to_string()))?;
+    let json = serde_json::to_string_pretty(out).map_err(|e| Error::serialize("sweep JSON", e))?;
     write_file(&dir.join(format!("{stem}.json")), &json)?;
     write_file(&dir.join(format!("{stem}.csv")), &sweep::to_csv(out))?;
     if out.shard.n == 1
@@ -74,14 +74,14 @@ fn write_outputs(
             .iter()
             .filter(|r| r.error.as_deref() == Some(sweep::INTERRUPTED))
             .count();
-        return Err(CliError::Incomplete(format!(
+        return Err(Error::Incomplete(format!(
             "sweep interrupted: {left} of {} cases not evaluated (marked in {}/{stem}.json)",
             out.rows.len(),
             dir.display()
         )));
     }
     if let Some(first) = out.rows.iter().find(|r| r.error.is_some()) {
-        return Err(CliError::Incomplete(format!(
+        return Err(Error::Incomplete(format!(
             "{}{failed} of {} cases failed (each row's `error` in {}/{stem}.json says why); \
              the first, case {}: {}",
             plan_path.map_or(String::new(), |p| format!("{}: ", p.display())),
@@ -94,12 +94,12 @@ fn write_outputs(
     Ok(())
 }
 
-fn shard_files(inputs: &[PathBuf]) -> Result<Vec<PathBuf>, CliError> {
+fn shard_files(inputs: &[PathBuf]) -> Result<Vec<PathBuf>, Error> {
     let mut files = Vec::new();
     for p in inputs {
         if p.is_dir() {
             let mut found: Vec<PathBuf> = std::fs::read_dir(p)
-                .map_err(|e| CliError::io(p, e))?
+                .map_err(|e| Error::io(p, e))?
                 .filter_map(|e| e.ok().map(|e| e.path()))
                 .filter(|f| {
                     f.file_name()
@@ -117,32 +117,29 @@ fn shard_files(inputs: &[PathBuf]) -> Result<Vec<PathBuf>, CliError> {
 }
 
 /// Runs `uatv sweep`.
-pub fn run(args: &SweepArgs) -> Result<(), CliError> {
+pub fn run(args: &SweepArgs) -> Result<(), Error> {
     if let Some(SweepCommand::Merge { inputs, out }) = &args.command {
         let parts = shard_files(inputs)?
             .into_iter()
             .map(|f| {
-                let text = std::fs::read_to_string(&f).map_err(|e| CliError::io(&f, e))?;
+                let text = std::fs::read_to_string(&f).map_err(|e| Error::io(&f, e))?;
                 let part: SweepOutput =
-                    serde_json::from_str(&text).map_err(|e| CliError::Input {
-                        path: f.clone(),
-                        message: e.to_string(),
-                    })?;
+                    serde_json::from_str(&text).map_err(|e| Error::field(&f, "shard JSON", e))?;
                 Ok((f, part))
             })
-            .collect::<Result<Vec<_>, CliError>>()?;
+            .collect::<Result<Vec<_>, Error>>()?;
         crate::output::prepare_dir("--out", out)?;
         return write_outputs(&sweep::merge(parts)?, out, "sweep", None);
     }
     let path = args
         .plan
         .as_ref()
-        .ok_or_else(|| CliError::Usage("uatv sweep: give a plan file (or `merge`)".into()))?;
+        .ok_or_else(|| Error::Usage("uatv sweep: give a plan file (or `merge`)".into()))?;
     let plan = Plan::load(path)?;
     let record = args.record.recordings();
     record.check()?;
     if record.any() && plan.mode == sweep::Mode::Analytic {
-        return Err(CliError::Usage(format!(
+        return Err(Error::Usage(format!(
             "uatv sweep: --rrd/--mcap record simulated runs, and {} is an analytic plan              (mode = \"vehicle\" simulates each case)",
             path.display()
         )));

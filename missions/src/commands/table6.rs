@@ -5,7 +5,7 @@ use serde::Serialize;
 
 use super::{SoilArgs, print_json};
 use crate::calibration::Targets;
-use crate::error::CliError;
+use crate::error::Error;
 use crate::table6::{self, Table6};
 
 /// Flags of `uatv table6`.
@@ -32,7 +32,7 @@ struct Table6Report {
 }
 
 /// Runs `uatv table6`.
-pub fn run(args: &Table6Args) -> Result<(), CliError> {
+pub fn run(args: &Table6Args) -> Result<(), Error> {
     let cal = args.soil.resolve()?;
     let sim = crate::mission::table6::simulated(&cal, &args.record.recordings())?;
     super::record_args::print_written(&sim.recordings)?;
@@ -66,7 +66,7 @@ fn compare(
     (name_a, a): (&str, &Table6),
     (name_b, b): (&str, &Table6),
     with_pressure: bool,
-) -> Result<(), CliError> {
+) -> Result<(), Error> {
     crate::say!(
         "  {:<34} {name_a:>10} {name_b:>10} {:>8}",
         "metric",

@@ -9,7 +9,7 @@ use sim::experiment::{Setup, climb_point, drawbar_point};
 
 use super::spec::MissionFile;
 use crate::calibration::Calibration;
-use crate::error::CliError;
+use crate::error::Error;
 
 /// Simulated seconds per benchmark run.
 pub const RUN_S: f64 = 10.0;
@@ -61,11 +61,14 @@ const REPEATS: usize = 3;
 
 /// Best wall time of [`REPEATS`] runs of `f`, s (includes the 0.75 s settling, which is not
 /// counted as simulated time, so the factors are slightly conservative).
-fn timed(f: impl Fn() -> Result<(), sim::SimError>) -> Result<f64, CliError> {
+fn timed(f: impl Fn() -> Result<(), sim::SimError>) -> Result<f64, Error> {
     let mut best = f64::INFINITY;
     for _ in 0..REPEATS {
         let t = Instant::now();
-        f().map_err(|e| CliError::Usage(format!("benchmark run failed: {e}")))?;
+        f().map_err(|source| Error::Run {
+            run: "benchmark run".into(),
+            source,
+        })?;
         best = best.min(t.elapsed().as_secs_f64());
     }
     Ok(best)
@@ -79,7 +82,7 @@ pub fn beach_tow_rtf(
     vehicle: &str,
     cal: &Calibration,
     repeats: usize,
-) -> Result<f64, CliError> {
+) -> Result<f64, Error> {
     Ok(beach_tow_timed(mission, vehicle, cal, repeats, [false; 2])?.0)
 }
 
@@ -92,7 +95,7 @@ fn beach_tow_timed(
     cal: &Calibration,
     repeats: usize,
     record: [bool; 2],
-) -> Result<(f64, [f64; 2]), CliError> {
+) -> Result<(f64, [f64; 2]), Error> {
     let mut best: f64 = 0.0;
     let mut sizes = [0.0; 2];
     let dir = std::env::temp_dir().join(format!("uatv-bench-{}", std::process::id()));
@@ -105,18 +108,20 @@ fn beach_tow_timed(
         let mut sink = args.open(None, &v, "bench")?;
         let t = Instant::now();
         let out = super::runner::run_observed(mission, v, cal, &crate::progress::Silent, &mut sink);
-        sink.finish()
-            .map_err(|e| CliError::Recording(e.to_string()))?;
+        sink.finish().map_err(Error::Recording)?;
         let wall = t.elapsed().as_secs_f64();
         let out = out?;
-        if let Some(e) = out.error {
-            return Err(CliError::Usage(format!("benchmark run failed: {e}")));
+        if let Some(source) = out.error {
+            return Err(Error::Run {
+                run: format!("benchmark beach tow of {vehicle}"),
+                source,
+            });
         }
         let simulated = out.traces[0].samples.last().map_or(0.0, |s| s.time_s);
         best = best.max(simulated / wall);
         for (size, path) in sizes.iter_mut().zip([&args.rrd, &args.mcap]) {
             if let Some(p) = path {
-                let bytes = std::fs::metadata(p).map_err(|e| CliError::io(p, e))?.len();
+                let bytes = std::fs::metadata(p).map_err(|e| Error::io(p, e))?.len();
                 *size = bytes as f64 / (simulated / 60.0);
             }
         }
@@ -135,7 +140,7 @@ pub fn run(
     grade: &MissionFile,
     beach: &MissionFile,
     cal: &Calibration,
-) -> Result<Bench, CliError> {
+) -> Result<Bench, Error> {
     let vehicle = super::vehicle("post")?;
     let setup = |m: &MissionFile, stations: usize| {
         let config = sim::SimConfig {
@@ -148,12 +153,12 @@ pub fn run(
             cal.grouser_base_m,
             config,
         )
-        .map_err(CliError::from)
+        .map_err(Error::from)
     };
     let d = drawbar.drawbar_pull()?;
     let g = grade.grade_climb()?;
     let stations = drawbar.sim.stations;
-    let dp_rtf = |n: usize| -> Result<f64, CliError> {
+    let dp_rtf = |n: usize| -> Result<f64, Error> {
         let s = setup(drawbar, n)?;
         let wall = timed(|| {
             drawbar_point(

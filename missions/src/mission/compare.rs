@@ -15,7 +15,7 @@ use super::results::{BeachTowResults, Results, RunTrace};
 use super::runner;
 use super::spec::MissionFile;
 use crate::calibration::Calibration;
-use crate::error::CliError;
+use crate::error::Error;
 use crate::output::{create_dir, write_file};
 use crate::plot::{self, Chart, Series};
 use crate::progress::{Progress, Silent};
@@ -83,7 +83,7 @@ fn run_one(
     cal: &Calibration,
     options: &RunOptions<'_>,
     sink: &mut dyn Observer,
-) -> Result<runner::Outcome, CliError> {
+) -> Result<runner::Outcome, Error> {
     let (setup, header) = runner::prepare(mission, super::vehicle(vehicle)?, cal)?;
     beach_tow::run(&setup, mission.beach_tow()?, header, &Silent, options, sink)
 }
@@ -96,14 +96,14 @@ pub fn capacity(
     vehicle: &str,
     cal: &Calibration,
     on_run: &(dyn Fn() + Sync),
-) -> Result<Capacity, CliError> {
+) -> Result<Capacity, Error> {
     let b = mission.beach_tow()?;
-    let c = b.capacity.ok_or_else(|| CliError::Input {
+    let c = b.capacity.ok_or_else(|| Error::Input {
         path: mission.path.clone(),
         message: "the capacity sweep needs a [beach_tow.capacity] section".into(),
     })?;
     let mut runs = Vec::new();
-    let mut arrives = |n: usize| -> Result<bool, CliError> {
+    let mut arrives = |n: usize| -> Result<bool, Error> {
         let out = run_one(
             mission,
             vehicle,
@@ -163,7 +163,7 @@ pub fn compare(
     with_capacity: bool,
     progress: &dyn Progress,
     record: &crate::record::Recordings,
-) -> Result<(Comparison, Vec<RunTrace>, Vec<PathBuf>), CliError> {
+) -> Result<(Comparison, Vec<RunTrace>, Vec<PathBuf>), Error> {
     mission.beach_tow()?;
     let mut runs = Vec::new();
     let mut traces = Vec::new();
@@ -205,7 +205,7 @@ pub fn compare(
     let capacity = if with_capacity {
         progress.stage("capacity sweeps");
         let tick = || progress.advance(1);
-        let sweeps: Vec<Result<Capacity, CliError>> = {
+        let sweeps: Vec<Result<Capacity, Error>> = {
             use rayon::prelude::*;
             vehicles
                 .par_iter()
@@ -306,9 +306,9 @@ pub fn markdown(c: &Comparison) -> String {
 }
 
 /// Writes `compare.json`, `compare.md`, `timeseries.csv` and the plots into `dir`.
-pub fn write(dir: &Path, c: &Comparison, traces: &[RunTrace]) -> Result<(), CliError> {
+pub fn write(dir: &Path, c: &Comparison, traces: &[RunTrace]) -> Result<(), Error> {
     create_dir(dir)?;
-    let json = serde_json::to_string_pretty(c).map_err(|e| CliError::Usage(e.to_string()))?;
+    let json = serde_json::to_string_pretty(c).map_err(|e| Error::serialize("compare.json", e))?;
     write_file(&dir.join("compare.json"), &(json + "\n"))?;
     write_file(&dir.join("compare.md"), &markdown(c))?;
     write_file(

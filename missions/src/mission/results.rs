@@ -8,7 +8,7 @@ use sim::Sample;
 use vehicle_models::{TRACKS, Track};
 
 use super::spec::SimSection;
-use crate::error::CliError;
+use crate::error::Error;
 use crate::output::{create_dir, write_file};
 use crate::plot::{self, Chart, Series};
 
@@ -211,9 +211,10 @@ fn pairs(v: &[[f64; 2]]) -> Vec<(f64, f64)> {
 }
 
 /// Writes results.json, timeseries.csv and the plots into `dir`.
-pub fn write(dir: &Path, results: &Results, traces: &[RunTrace]) -> Result<(), CliError> {
+pub fn write(dir: &Path, results: &Results, traces: &[RunTrace]) -> Result<(), Error> {
     create_dir(dir)?;
-    let json = serde_json::to_string_pretty(results).map_err(|e| CliError::Usage(e.to_string()))?;
+    let json =
+        serde_json::to_string_pretty(results).map_err(|e| Error::serialize("results.json", e))?;
     // Atomic: it replaces the run's last checkpoint (`crate::checkpoint`).
     crate::output::write_atomic(&dir.join("results.json"), &(json + "\n"))?;
     let (label, charts) = match results {

@@ -10,7 +10,7 @@ use vehicle_models::Vehicle;
 use super::results::{DrawbarResults, GradeResults, Header, Results, RunTrace};
 use super::spec::{DrawbarPullSection, GradeClimbSection, Mission, MissionFile, kind_name};
 use crate::calibration::Calibration;
-use crate::error::CliError;
+use crate::error::Error;
 use crate::progress::Progress;
 
 /// Keep one sample in this many steps for the CSV and plots.
@@ -35,7 +35,7 @@ pub fn run(
     vehicle: Vehicle,
     calibration: &Calibration,
     progress: &dyn Progress,
-) -> Result<Outcome, CliError> {
+) -> Result<Outcome, Error> {
     run_observed(mission, vehicle, calibration, progress, &mut Discard)
 }
 
@@ -46,7 +46,7 @@ pub fn run_observed(
     calibration: &Calibration,
     progress: &dyn Progress,
     sink: &mut dyn Observer,
-) -> Result<Outcome, CliError> {
+) -> Result<Outcome, Error> {
     let (setup, header) = prepare(mission, vehicle, calibration)?;
     Ok(match &mission.mission {
         Mission::DrawbarPull(d) => drawbar(&setup, d, header, progress, sink),
@@ -72,7 +72,7 @@ pub fn prepare(
     mission: &MissionFile,
     vehicle: Vehicle,
     calibration: &Calibration,
-) -> Result<(Setup, Header), CliError> {
+) -> Result<(Setup, Header), Error> {
     let soil = match mission.soil()? {
         Some(s) => s,
         None => calibration.soil.clone(),
@@ -84,10 +84,7 @@ pub fn prepare(
         calibration.grouser_base_m,
         mission.sim.config(),
     )
-    .map_err(|e| CliError::Input {
-        path: vehicle_path,
-        message: e.to_string(),
-    })?;
+    .map_err(|e| Error::value(vehicle_path, e))?;
     // The beach tow's soils are its zones', each met only part of the way.
     if !matches!(mission.mission, Mission::BeachTow(_)) {
         let weight = setup.vehicle.mass_kg() * terrain::GRAVITY / vehicle_models::TRACKS as f64;

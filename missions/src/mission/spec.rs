@@ -7,7 +7,7 @@ use sim::{ContactParams, SimConfig};
 use terrain::error::check_range;
 
 use super::beach_tow::BeachTowSection;
-use crate::error::CliError;
+use crate::error::Error;
 
 /// Which mission a file describes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -191,45 +191,41 @@ pub struct MissionFile {
     pub path: PathBuf,
 }
 
-fn field(path: &Path, e: terrain::ParamError) -> CliError {
-    CliError::Input {
-        path: path.to_path_buf(),
-        message: e.to_string(),
-    }
-}
-
 impl MissionFile {
     /// Reads, parses and validates a mission file.
-    pub fn load(path: &Path) -> Result<Self, CliError> {
-        let text = std::fs::read_to_string(path).map_err(|e| CliError::io(path, e))?;
+    pub fn load(path: &Path) -> Result<Self, Error> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
         Self::parse(&text, path)
     }
 
     /// Parses and validates mission text; `origin` names it in errors.
-    pub fn parse(text: &str, origin: &Path) -> Result<Self, CliError> {
-        let bad = |message: String| CliError::Input {
+    pub fn parse(text: &str, origin: &Path) -> Result<Self, Error> {
+        let bad = |message: String| Error::Input {
             path: origin.to_path_buf(),
             message,
         };
-        let file: FileText = toml::from_str(text).map_err(|e| bad(e.to_string()))?;
+        let file: FileText = toml::from_str(text).map_err(|source| Error::Parse {
+            path: origin.to_path_buf(),
+            source,
+        })?;
         let kind = kind_name(file.kind);
+        let own = kind.replace('-', "_");
         let sections = [
             ("drawbar_pull", file.drawbar_pull.is_some()),
             ("grade_climb", file.grade_climb.is_some()),
             ("beach_tow", file.beach_tow.is_some()),
         ];
-        let own = kind.replace('-', "_");
-        if let Some((other, _)) = sections.iter().find(|(s, present)| *present && *s != own) {
-            return Err(bad(format!(
-                "section [{other}] does not belong to kind = \"{kind}\": allowed only [{own}]"
-            )));
-        }
         let missing = || bad(format!("kind = \"{kind}\" needs a [{own}] section"));
         let mission = match file.kind {
             Kind::DrawbarPull => Mission::DrawbarPull(file.drawbar_pull.ok_or_else(missing)?),
             Kind::GradeClimb => Mission::GradeClimb(file.grade_climb.ok_or_else(missing)?),
             Kind::BeachTow => Mission::BeachTow(Box::new(file.beach_tow.ok_or_else(missing)?)),
         };
+        if let Some((other, _)) = sections.iter().find(|(s, present)| *present && *s != own) {
+            return Err(bad(format!(
+                "section [{other}] does not belong to kind = \"{kind}\": allowed only [{own}]"
+            )));
+        }
         let mut file = MissionFile {
             name: file.name,
             vehicle: file.vehicle,
@@ -249,7 +245,7 @@ impl MissionFile {
     }
 
     /// The `[drawbar_pull]` section, or an error naming the file when it is another kind.
-    pub fn drawbar_pull(&self) -> Result<&DrawbarPullSection, CliError> {
+    pub fn drawbar_pull(&self) -> Result<&DrawbarPullSection, Error> {
         match &self.mission {
             Mission::DrawbarPull(d) => Ok(d),
             _ => Err(self.not_kind(Kind::DrawbarPull)),
@@ -257,7 +253,7 @@ impl MissionFile {
     }
 
     /// The `[grade_climb]` section, or an error naming the file when it is another kind.
-    pub fn grade_climb(&self) -> Result<&GradeClimbSection, CliError> {
+    pub fn grade_climb(&self) -> Result<&GradeClimbSection, Error> {
         match &self.mission {
             Mission::GradeClimb(g) => Ok(g),
             _ => Err(self.not_kind(Kind::GradeClimb)),
@@ -265,15 +261,15 @@ impl MissionFile {
     }
 
     /// The `[beach_tow]` section, or an error naming the file when it is another kind.
-    pub fn beach_tow(&self) -> Result<&BeachTowSection, CliError> {
+    pub fn beach_tow(&self) -> Result<&BeachTowSection, Error> {
         match &self.mission {
             Mission::BeachTow(b) => Ok(b),
             _ => Err(self.not_kind(Kind::BeachTow)),
         }
     }
 
-    fn not_kind(&self, wanted: Kind) -> CliError {
-        CliError::Input {
+    fn not_kind(&self, wanted: Kind) -> Error {
+        Error::Input {
             path: self.path.clone(),
             message: format!(
                 "field `kind` = \"{}\": this needs a {} mission",
@@ -316,9 +312,9 @@ impl MissionFile {
 
     /// The mission with an explicit `--soil` flag in place of its `soil` (a flag always
     /// overrides the file; the flag's path is the user's, relative to the working directory).
-    pub fn with_soil_flag(mut self, flag: Option<&str>) -> Result<Self, CliError> {
+    pub fn with_soil_flag(mut self, flag: Option<&str>) -> Result<Self, Error> {
         if let Some(f) = flag {
-            terrain::Soil::resolve(f).map_err(|e| CliError::Usage(format!("--soil {f}: {e}")))?;
+            terrain::Soil::resolve(f).map_err(|e| Error::flag(format!("--soil {f}"), e))?;
             self.soil = Some(f.to_string());
         }
         Ok(self)
@@ -326,28 +322,31 @@ impl MissionFile {
 
     /// The mission's soil, when it names one (`soil = …`), read and checked, the error naming
     /// the mission file and the field.
-    pub fn soil(&self) -> Result<Option<terrain::Soil>, CliError> {
+    pub fn soil(&self) -> Result<Option<terrain::Soil>, Error> {
         self.soil
             .as_deref()
             .map(|s| {
-                terrain::Soil::resolve(s).map_err(|e| CliError::Input {
-                    path: self.path.clone(),
-                    message: format!(
-                        "field `soil` = {s:?}: {e}; allowed a soil preset ({}) or a soil TOML \
-                         file (relative to the mission file)",
-                        terrain::soil::PRESET_NAMES.join(", ")
-                    ),
+                terrain::Soil::resolve(s).map_err(|e| {
+                    let allowed = terrain::soil::PRESET_NAMES.join(", ");
+                    Error::field(
+                        &self.path,
+                        format!(
+                            "field `soil` = {s:?} (allowed a soil preset ({allowed}) or a soil \
+                             TOML file, relative to the mission file)"
+                        ),
+                        e,
+                    )
                 })
             })
             .transpose()
     }
 
-    fn validate(&self, path: &Path) -> Result<(), CliError> {
-        crate::output::check_name("name", &self.name).map_err(|message| CliError::Input {
+    fn validate(&self, path: &Path) -> Result<(), Error> {
+        crate::output::check_name("name", &self.name).map_err(|message| Error::Input {
             path: path.to_path_buf(),
             message,
         })?;
-        let w = |e| field(path, e);
+        let w = |e| Error::value(path, e);
         let s = &self.sim;
         check_range("sim", "dt_s", s.dt_s, 1e-4, 0.01, "s").map_err(w)?;
         check_range(
@@ -378,7 +377,7 @@ impl MissionFile {
             "",
         )
         .map_err(w)?;
-        let times = |o: &str, settle: f64, measure: f64| -> Result<(), CliError> {
+        let times = |o: &str, settle: f64, measure: f64| -> Result<(), Error> {
             check_range(o, "settle_s", settle, 0.1, 600.0, "s").map_err(w)?;
             check_range(o, "measure_s", measure, 0.01, 600.0, "s").map_err(w)?;
             Ok(())
@@ -422,7 +421,7 @@ impl MissionFile {
                 .map_err(w)?;
                 for pair in g.slopes_deg.windows(2) {
                     if pair[1] <= pair[0] {
-                        return Err(CliError::Input {
+                        return Err(Error::Input {
                             path: path.to_path_buf(),
                             message: format!(
                                 "grade_climb: slopes_deg must increase, got {} then {}",
@@ -453,7 +452,7 @@ pub fn kind_name(kind: Kind) -> &'static str {
 }
 
 /// The default job's mission, `assets/missions/beach-tow.toml` (built in).
-pub fn default_beach_tow() -> Result<MissionFile, CliError> {
+pub fn default_beach_tow() -> Result<MissionFile, Error> {
     MissionFile::parse(
         include_str!("../../../assets/missions/beach-tow.toml"),
         Path::new("<built-in assets/missions/beach-tow.toml>"),

@@ -9,7 +9,7 @@ use super::results::Results;
 use super::runner;
 use super::spec::{Mission, MissionFile};
 use crate::calibration::Calibration;
-use crate::error::CliError;
+use crate::error::Error;
 use crate::record::Recordings;
 use crate::table6::{PreMidPost, PrePost, Table6};
 use vehicle_models::{TrackDesign, Vehicle};
@@ -18,7 +18,7 @@ const DRAWBAR: &str = include_str!("../../../assets/missions/drawbar-pull.toml")
 const GRADE: &str = include_str!("../../../assets/missions/grade-climb.toml");
 
 /// The shipped drawbar-pull and grade-climb missions.
-pub fn shipped() -> Result<(MissionFile, MissionFile), CliError> {
+pub fn shipped() -> Result<(MissionFile, MissionFile), Error> {
     Ok((
         MissionFile::parse(
             DRAWBAR,
@@ -50,14 +50,17 @@ fn one(
     cal: &Calibration,
     record: &Recordings,
     run: &str,
-) -> Result<Run, CliError> {
+) -> Result<Run, Error> {
     let name = vehicle.name.clone();
     let mut sink = record.open(Some(run), &vehicle, &format!("{} {run}", mission.name))?;
     let outcome = runner::run_observed(mission, vehicle, cal, &crate::progress::Silent, &mut sink);
     let recordings = crate::record::finish(sink)?;
     let outcome = outcome?;
-    if let Some(e) = outcome.error {
-        return Err(CliError::Usage(format!("{} on {name}: {e}", mission.name)));
+    if let Some(source) = outcome.error {
+        return Err(Error::Run {
+            run: format!("{} on {name}", mission.name),
+            source,
+        });
     }
     let mut warnings = match &outcome.results {
         Results::DrawbarPull(r) => r.warnings.clone(),
@@ -70,7 +73,7 @@ fn one(
         warnings.push("the steepest ramp was climbed: the gradability is a lower bound".into());
     }
     let missing = || {
-        CliError::Usage(format!(
+        Error::NoFigure(format!(
             "{} on {name} gave no figure{}",
             mission.name,
             if warnings.is_empty() {
@@ -99,7 +102,7 @@ fn one(
 }
 
 /// The shipped missions set to the calibration's operating slip, the rig at that slip only.
-fn missions_at(cal: &Calibration) -> Result<(MissionFile, MissionFile), CliError> {
+fn missions_at(cal: &Calibration) -> Result<(MissionFile, MissionFile), Error> {
     let (mut dp, mut grade) = shipped()?;
     if let Mission::DrawbarPull(d) = &mut dp.mission {
         d.operating_slip = cal.operating_slip;
@@ -121,7 +124,7 @@ pub fn verify_design(
     label: &str,
     cal: &Calibration,
     record: &Recordings,
-) -> Result<Verified, CliError> {
+) -> Result<Verified, Error> {
     let (dp, grade) = missions_at(cal)?;
     let mut vehicle = super::vehicle("post")?;
     let t = &mut vehicle.sidecar.track;
@@ -174,7 +177,7 @@ pub struct Simulated {
 /// Table 6 from the simulation, at the calibration's soil, grouser base and operating slip,
 /// with what the runs warn of (a drivetrain-limited rig, a ramp-limited climb, a soil too stiff
 /// for the step); `record` records each run as `FILE.<vehicle>-<mission>.rrd`.
-pub fn simulated(cal: &Calibration, record: &Recordings) -> Result<Simulated, CliError> {
+pub fn simulated(cal: &Calibration, record: &Recordings) -> Result<Simulated, Error> {
     let (dp, grade) = missions_at(cal)?;
     let jobs = [
         (&dp, "pre"),

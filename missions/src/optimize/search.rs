@@ -10,7 +10,7 @@ use vehicle_models::designs::POST;
 
 use super::woa::{self, WoaSettings};
 use super::{Design, Evaluation, TrackProblem, design, grid};
-use crate::error::CliError;
+use crate::error::Error;
 
 /// The search algorithm.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -49,7 +49,7 @@ pub fn verify(
     name: &'static str,
     x: &Design,
     record: &crate::record::Recordings,
-) -> Result<Verification, CliError> {
+) -> Result<Verification, Error> {
     let design = vehicle_models::TrackDesign {
         name,
         width_mm: x[0],
@@ -206,9 +206,9 @@ pub fn optimize(
     algo: Algo,
     settings: &WoaSettings,
     runs: usize,
-) -> Result<(OptimizeReport, Vec<Vec<f64>>), CliError> {
+) -> Result<(OptimizeReport, Vec<Vec<f64>>), Error> {
     if settings.whales == 0 || settings.iterations == 0 || runs == 0 {
-        return Err(CliError::Usage(
+        return Err(Error::Usage(
             "--whales, --iterations and --runs must be at least 1".into(),
         ));
     }

@@ -11,7 +11,7 @@
 use sim::TrackCommand;
 use vehicle_models::{Side, TRACKS, Track};
 
-/// Wraps an angle to (−π, π], rad.
+/// Wraps an angle to [−π, π), rad.
 fn wrap(a: f64) -> f64 {
     let t = std::f64::consts::TAU;
     a - t * ((a + std::f64::consts::PI) / t).floor()
@@ -107,7 +107,8 @@ mod tests {
     #[test]
     fn wrap_keeps_angles_in_the_half_open_circle() {
         let pi = std::f64::consts::PI;
-        assert!((wrap(3.0 * pi) - pi).abs() < 1e-12);
+        assert!((wrap(3.0 * pi) + pi).abs() < 1e-12);
+        assert!((wrap(pi) + pi).abs() < 1e-12);
         assert!((wrap(-0.5 * pi) + 0.5 * pi).abs() < 1e-12);
         assert!((wrap(2.5 * pi) - 0.5 * pi).abs() < 1e-12);
     }

@@ -10,9 +10,9 @@ use sim::{Observer, Recorder, Sim, SimError, Tee};
 use terrain::heightfield::Heightfield;
 
 use super::guidance::{PathFollower, SkidSteer};
-use super::schema::{BeachTowSection, PipelineSection, input};
+use super::schema::{BeachTowSection, PipelineSection};
 use super::statistics::TowStatistics;
-use crate::error::CliError;
+use crate::error::Error;
 use crate::mission::results::{BeachTowResults, Header, Results, RunTrace};
 use crate::mission::runner::{Outcome, TRACE_EVERY};
 use crate::progress::Progress;
@@ -64,7 +64,7 @@ pub fn run(
     progress: &dyn Progress,
     options: &RunOptions<'_>,
     sink: &mut dyn Observer,
-) -> Result<Outcome, CliError> {
+) -> Result<Outcome, Error> {
     let beach = b.load_beach(options.mission_path, options.soil)?;
     header.soil = beach.spec().name.clone();
     let start = options.start_m.unwrap_or(b.start_m);
@@ -90,7 +90,7 @@ pub fn run(
     }
     let mut sim = sim
         .with_pipeline(pipeline.spec(), PipelineNumerics::default(), b.hitch_m)
-        .map_err(|e| input(options.mission_path, format!("beach_tow.pipeline: {e}")))?;
+        .map_err(|e| Error::field(options.mission_path, "beach_tow.pipeline", e))?;
     sim.command_propulsor(1.0);
     let weight = vehicle.mass_kg() * terrain::GRAVITY;
     let dt = setup.config.dt_s;

@@ -10,7 +10,7 @@ use sim::water::Propulsor;
 use terrain::beach::Beach;
 use terrain::error::check_range;
 
-use crate::error::CliError;
+use crate::error::Error;
 
 /// Clearance kept between the course and the beach strip's along-shore edges, m (the
 /// vehicle is 1.8 m wide).
@@ -127,8 +127,8 @@ pub struct BeachTowSection {
     pub capacity: Option<CapacitySection>,
 }
 
-pub(super) fn input(path: &Path, message: String) -> CliError {
-    CliError::Input {
+fn input(path: &Path, message: String) -> Error {
+    Error::Input {
         path: path.to_path_buf(),
         message,
     }
@@ -143,13 +143,13 @@ impl BeachTowSection {
     /// The beach (undulation removed unless the mission keeps it); `soil` (a preset name or
     /// a soil file) replaces the soil of every zone when given. Errors name the mission file
     /// `mission` and the field.
-    pub fn load_beach(&self, mission: &Path, soil: Option<&str>) -> Result<Beach, CliError> {
+    pub fn load_beach(&self, mission: &Path, soil: Option<&str>) -> Result<Beach, Error> {
         let path = self.beach_path();
         let beach = match &path {
             Some(p) => Beach::from_toml_file(p),
             None => Beach::builtin(),
         }
-        .map_err(|e| input(mission, format!("field `beach_tow.beach`: {e}")))?;
+        .map_err(|e| Error::field(mission, "field `beach_tow.beach`", e))?;
         if soil.is_none() && (self.undulation || beach.spec().undulation.is_none()) {
             return Ok(beach);
         }
@@ -172,12 +172,12 @@ impl BeachTowSection {
             }
         }
         let origin = path.unwrap_or_else(|| "built-in beach".into());
-        Beach::new(spec, &origin).map_err(|e| input(mission, format!("field `soil`: {e}")))
+        Beach::new(spec, &origin).map_err(|e| Error::field(mission, "field `soil`", e))
     }
 
     /// Checks every field, naming it and its range, and the course against the beach.
-    pub fn validate(&self, path: &Path) -> Result<(), CliError> {
-        let w = |e: terrain::ParamError| input(path, e.to_string());
+    pub fn validate(&self, path: &Path) -> Result<(), Error> {
+        let w = |e| Error::value(path, e);
         let o = "beach_tow";
         check_range(o, "cell_m", self.cell_m, 0.02, 1.0, "m").map_err(w)?;
         check_range(o, "lookahead_m", self.lookahead_m, 0.5, 100.0, "m").map_err(w)?;
@@ -204,7 +204,7 @@ impl BeachTowSection {
         self.pipeline
             .spec()
             .validate()
-            .map_err(|e| input(path, format!("beach_tow.pipeline: {e}")))?;
+            .map_err(|e| Error::field(path, "beach_tow.pipeline", e))?;
         if let Some(c) = &self.capacity {
             let (lo, hi) = sim::pipeline::limits::SEGMENTS;
             check_range(
@@ -226,7 +226,7 @@ impl BeachTowSection {
             .map_or("the built-in beach".to_string(), |p| {
                 p.display().to_string()
             });
-        let inside = |field: &str, p: [f64; 2]| -> Result<(), CliError> {
+        let inside = |field: &str, p: [f64; 2]| -> Result<(), Error> {
             if p[0] >= x0 && p[0] <= x1 && p[1].abs() <= half {
                 return Ok(());
             }
@@ -273,7 +273,7 @@ impl BeachTowSection {
             ));
         }
         // The pipeline is laid back from the hitch: it must fit on the beach.
-        let fits = |field: &str, x: f64, segments: usize| -> Result<(), CliError> {
+        let fits = |field: &str, x: f64, segments: usize| -> Result<(), Error> {
             let spec = PipelineSpec {
                 segments,
                 ..self.pipeline.spec()
