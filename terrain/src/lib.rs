@@ -21,6 +21,7 @@ pub mod heightfield;
 pub mod performance;
 pub mod resistance;
 pub mod shear;
+pub mod shoe_plate;
 pub mod soil;
 pub mod track;
 

@@ -3,6 +3,7 @@
 use clap::Args;
 use serde::Serialize;
 use terrain::grouser::{self, ShoeThrust};
+use terrain::shoe_plate::{self, PlateThrust, Reading};
 use terrain::{Soil, TrackGeometry};
 
 use super::{SoilArgs, print_json};
@@ -40,6 +41,11 @@ pub struct ShoeArgs {
     slip: f64,
     #[command(flatten)]
     soil: SoilArgs,
+    /// Model the shoe as a plate this long, mm, carrying round(L/l) grousers l apart
+    /// (`terrain::shoe_plate`), in both readings of its pressures (printed eq 2 and vertical
+    /// equilibrium), beside the one-pitch shoe.
+    #[arg(long, value_parser = super::range(1.0, 10000.0, "mm"))]
+    plate_mm: Option<f64>,
     /// Run the paper's Table 2 matrix instead of one shoe.
     #[arg(long)]
     table2: bool,
@@ -72,6 +78,48 @@ struct ShoeReport {
     slip: f64,
     geometry: TrackGeometry,
     soil: String,
+    /// The plate readings, with `--plate-mm`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    plate: Option<PlateReport>,
+}
+
+/// A plate of `--plate-mm` in both readings.
+#[derive(Debug, Serialize)]
+struct PlateReport {
+    length_mm: f64,
+    /// The reading `thrust_n` reports.
+    default_reading: Reading,
+    /// Its thrust, N.
+    thrust_n: f64,
+    readings: Vec<PlateThrust>,
+}
+
+/// The reading the plate reports by default: vertical equilibrium, the one of the two in which
+/// the pressures carry the load the shoe is given.
+pub const DEFAULT_READING: Reading = Reading::Equilibrium;
+
+fn plate_report(
+    soil: &Soil,
+    shoe: &TrackGeometry,
+    length_mm: f64,
+    load_n: f64,
+    slip: f64,
+) -> Result<PlateReport, Error> {
+    let g = TrackGeometry::new(shoe.width_m, length_mm * 1e-3, shoe.grouser)?;
+    let readings: Vec<PlateThrust> = Reading::ALL
+        .iter()
+        .map(|&r| shoe_plate::plate_thrust(soil, &g, load_n, slip, r))
+        .collect();
+    let thrust_n = readings
+        .iter()
+        .find(|t| t.reading == DEFAULT_READING)
+        .map_or(f64::NAN, |t| t.thrust_n);
+    Ok(PlateReport {
+        length_mm,
+        default_reading: DEFAULT_READING,
+        thrust_n,
+        readings,
+    })
 }
 
 #[derive(Debug, Serialize)]
@@ -89,6 +137,9 @@ struct Table2Result {
     row: Table2Row,
     model_thrust_n: f64,
     terms: Terms,
+    /// The plate readings, with `--plate-mm`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    plate: Option<PlateReport>,
 }
 
 fn terms(t: &ShoeThrust) -> Terms {
@@ -100,14 +151,15 @@ fn terms(t: &ShoeThrust) -> Terms {
     }
 }
 
-/// Analytic thrust of one Table 2 row for a shoe of width `width_mm` and base `base_mm`.
+/// Analytic thrust of one Table 2 row for a one-pitch shoe of width `width_mm` and base
+/// `base_mm`, and the shoe.
 pub fn table2_thrust(
     soil: &Soil,
     row: &Table2Row,
     width_mm: f64,
     base_mm: f64,
     slip: f64,
-) -> Result<ShoeThrust, Error> {
+) -> Result<(ShoeThrust, TrackGeometry), Error> {
     let shoe = TrackGeometry::from_mm_deg(
         width_mm,
         row.grouser_spacing_mm,
@@ -116,7 +168,7 @@ pub fn table2_thrust(
         row.v_angle_deg,
         base_mm,
     )?;
-    Ok(grouser::shoe_thrust(soil, &shoe, row.load_n, slip))
+    Ok((grouser::shoe_thrust(soil, &shoe, row.load_n, slip), shoe))
 }
 
 fn check_slip(slip: f64) -> Result<(), Error> {
@@ -143,11 +195,16 @@ pub fn run(args: &ShoeArgs) -> Result<(), Error> {
         let rows = table2::ROWS
             .iter()
             .map(|row| {
-                let t = table2_thrust(&cal.soil, row, args.width_mm, base_mm, args.slip)?;
+                let (t, shoe) = table2_thrust(&cal.soil, row, args.width_mm, base_mm, args.slip)?;
+                let plate = args
+                    .plate_mm
+                    .map(|l| plate_report(&cal.soil, &shoe, l, row.load_n, args.slip))
+                    .transpose()?;
                 Ok(Table2Result {
                     row: *row,
                     model_thrust_n: t.thrust_n,
                     terms: terms(&t),
+                    plate,
                 })
             })
             .collect::<Result<Vec<_>, Error>>()?;
@@ -168,12 +225,23 @@ pub fn run(args: &ShoeArgs) -> Result<(), Error> {
             base_mm,
             args.slip
         );
+        let plate_head = args.plate_mm.map_or(String::new(), |l| {
+            format!("  plate {l} mm: printed/N equilibrium/N")
+        });
         crate::say!(
-            "  set              h/mm  V/deg  l/mm  load/N   T1/N    T2/N  T3+T4/N   T5/N  thrust/N"
+            "  set              h/mm  V/deg  l/mm  load/N   T1/N    T2/N  T3+T4/N   T5/N  thrust/N{plate_head}"
         );
         for r in &report.rows {
+            let plate = r.plate.as_ref().map_or(String::new(), |p| {
+                let t: Vec<String> = p
+                    .readings
+                    .iter()
+                    .map(|t| format!("{:>11.1}", t.thrust_n))
+                    .collect();
+                format!("  {:>5} {}", "", t.join(" "))
+            });
             crate::say!(
-                "  {:<16} {:>4} {:>6} {:>5} {:>7} {:>7.1} {:>7.1} {:>7.1} {:>7.1} {:>8.1}",
+                "  {:<16} {:>4} {:>6} {:>5} {:>7} {:>7.1} {:>7.1} {:>7.1} {:>7.1} {:>8.1}{plate}",
                 r.row.set,
                 r.row.grouser_height_mm,
                 r.row.v_angle_deg,
@@ -203,6 +271,10 @@ pub fn run(args: &ShoeArgs) -> Result<(), Error> {
     };
     terrain::error::check_range("shoe", "load_n", load_n, 0.0, 1e7, "N")?;
     let t = grouser::shoe_thrust(&cal.soil, &shoe, load_n, args.slip);
+    let plate = args
+        .plate_mm
+        .map(|l| plate_report(&cal.soil, &shoe, l, load_n, args.slip))
+        .transpose()?;
     let report = ShoeReport {
         thrust_n: t.thrust_n,
         terms: terms(&t),
@@ -213,6 +285,7 @@ pub fn run(args: &ShoeArgs) -> Result<(), Error> {
         slip: args.slip,
         geometry: shoe,
         soil: cal.soil.name().into(),
+        plate,
     };
     if args.json {
         return print_json(&report);
@@ -236,6 +309,42 @@ pub fn run(args: &ShoeArgs) -> Result<(), Error> {
         ("T soil thrust (eq 18)", t.thrust_n),
     ] {
         crate::say!("  {name:<24} {v:>10.2} N");
+    }
+    if let Some(p) = &report.plate {
+        crate::say!(
+            "plate {} mm with {} grousers (default reading: {})",
+            p.length_mm,
+            p.readings[0].grousers,
+            p.default_reading.name()
+        );
+        crate::say!(
+            "  {:<12} {:>9} {:>9} {:>8} {:>8} {:>8} {:>8} {:>8} {:>9} {:>9}",
+            "reading",
+            "p_base/kPa",
+            "p_tip/kPa",
+            "z/mm",
+            "T1/N",
+            "T2/N",
+            "T3+T4/N",
+            "T5/N",
+            "T/N",
+            "carried/N"
+        );
+        for t in &p.readings {
+            crate::say!(
+                "  {:<12} {:>9.2} {:>9.2} {:>8.2} {:>8.1} {:>8.1} {:>8.1} {:>8.1} {:>9.1} {:>9.1}",
+                t.reading.name(),
+                t.base_pressure_pa * 1e-3,
+                t.grouser_base_pressure_pa * 1e-3,
+                t.sinkage_m * 1e3,
+                t.t1,
+                t.t2,
+                t.t3_t4,
+                t.t5,
+                t.thrust_n,
+                t.carried_load_n
+            );
+        }
     }
     Ok(())
 }
