@@ -8,7 +8,7 @@ mod reference;
 
 use recording::{Rates, Recorders};
 use reference::{reader, verify_rrd};
-use sim::experiment::Setup;
+use sim::rigs::Setup;
 use sim::{Observer, Recorder, SimConfig, TrackCommand};
 use terrain::Soil;
 use vehicle_models::TRACKS;

@@ -7,10 +7,10 @@ use crate::belt::ContactParams;
 /// The defaults are chosen for speed at a stated accuracy (measured on the drawbar-pull rig,
 /// pre and post, i = 0.05–0.5, against dt = 1 ms, 4 iterations, 20 stations):
 /// - dt = 4 ms: the soil forces are explicit and the contact's tangent stiffness is bounded
-///   for the step ([`crate::station_soil::contact_stiffness_bound`], ω·dt ≤ 1), so every soil
+///   for the step ([`crate::soil::station::contact_stiffness_bound`], ω·dt ≤ 1), so every soil
 ///   runs stably; against 1 ms the steady drawbar pull moves by at most 0.1 % on every preset.
 ///   The calibrated sand keeps Bekker's sinkage up to 6.9 ms (post,
-///   [`crate::station_soil::bekker_step_limit`]) and runs up to 10 ms.
+///   [`crate::soil::station::bekker_step_limit`]) and runs up to 10 ms.
 /// - 2 solver iterations: the joints only carry the hull on its four pivots; more iterations
 ///   change nothing measurable in steady state.
 /// - 10 stations per track: each station's mobilisation is the exact mean over a linear

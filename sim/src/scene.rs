@@ -12,6 +12,11 @@ pub(crate) fn v64(v: Vec3) -> [f64; 3] {
     [f64::from(v.x), f64::from(v.y), f64::from(v.z)]
 }
 
+/// The f32 vector rapier takes for an f64 array (exact for arrays widened by [`v64`]).
+pub(crate) fn v32(a: [f64; 3]) -> Vec3 {
+    Vec3::new(a[0] as f32, a[1] as f32, a[2] as f32)
+}
+
 /// A rigid body's pose in the world frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BodyPose {
@@ -35,7 +40,7 @@ pub struct StationForce {
 pub struct TrackScene<'a> {
     /// Module body pose (origin at its pivot).
     pub pose: BodyPose,
-    /// The belt's contact stations, rear to front.
+    /// The belt's contact stations, rear to front (none on a soil model without stations).
     pub stations: &'a [StationForce],
 }
 
@@ -75,6 +80,6 @@ pub struct Scene<'a> {
     pub bed: &'a Heightfield,
     /// Still-water level, m (`None` without water).
     pub water_level_m: Option<f64>,
-    /// Particles of the DEM soil under tracks that run on one (`Sim::with_track_soil`).
+    /// Particles of the DEM soil under tracks that run on one (`crate::soil::SoilModel::particles`).
     pub particles: Vec<terrain::dem::ParticleSnapshot>,
 }

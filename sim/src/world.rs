@@ -7,11 +7,12 @@
 //! under its centre and sinkage is measured along the surface normal, so both give the same
 //! result on a plane (test `sim/tests/shaped_bed.rs`).
 //!
-//! Each step each track's soil model (the station model of `crate::station_soil`, or one set
-//! with [`Sim::with_track_soil`]) runs from the bodies' current poses and velocities (explicit
-//! in the soil forces), the forces and torques are summed per body and handed to rapier, and
-//! rapier advances one fixed step with the joints solved implicitly. Bodies have no
-//! colliders: all ground contact is the soil model. The hull's loads (water, propulsor,
+//! Each step each track's soil model (`crate::soil::SoilModel`: the analytic station bed by
+//! default, or one set with [`Sim::with_soil_model`]) runs from the bodies' current poses and
+//! velocities (explicit in the soil forces), the forces and torques are summed per body and
+//! handed to rapier, and rapier advances one fixed step with the joints solved implicitly.
+//! Bodies have no colliders: all ground contact is the soil model; a model that fails stops
+//! the step with an error naming the track. The hull's loads (water, propulsor,
 //! pipeline, rig) are in `attachments`, the checks that stop a diverging run in `divergence`.
 
 mod attachments;
@@ -29,17 +30,19 @@ use crate::drivetrain::{Motor, TrackCommand};
 use crate::error::SimError;
 use crate::observer::{Observer, Sample, TrackSample};
 use crate::pipeline::Pipeline;
-use crate::scene::{BodyPose, Load, Scene, TrackScene, v64};
-use crate::station_soil::{StationSoil, contact_stiffness_bound};
-use crate::track_soil::{TrackSoil, TrackState};
+use crate::scene::{BodyPose, Load, Scene, TrackScene, v32, v64};
+use crate::soil::station::{StationSoil, contact_stiffness_bound};
+use crate::soil::{SoilModel, TrackSoils, TrackState};
 
 /// One track module in the world.
 struct TrackBody {
     /// Which track it is (names it in messages).
     track: Track,
     handle: RigidBodyHandle,
-    /// The station soil model (its belt geometry also serves an overriding soil).
-    stations: StationSoil,
+    /// The soil under the track.
+    soil: Box<dyn SoilModel + Send>,
+    /// The belt's geometry (what the soil model is told).
+    geometry: TrackGeometry,
     motor: Motor,
     /// Depth of the belt's ground run below the module origin, m.
     belt_depth: f32,
@@ -70,8 +73,6 @@ pub struct Sim {
     /// The drawbar rig's carriage, if attached.
     rig: Option<RigidBodyHandle>,
     sample: Sample,
-    /// Soil models replacing a track's station model (`with_track_soil`).
-    track_soil: [Option<Box<dyn TrackSoil + Send>>; TRACKS],
 }
 
 fn mass_properties(i: &Inertial) -> MassProperties {
@@ -84,13 +85,10 @@ fn mass_properties(i: &Inertial) -> MassProperties {
     )
 }
 
-fn v32(a: [f64; 3]) -> Vec3 {
-    Vec3::new(a[0] as f32, a[1] as f32, a[2] as f32)
-}
-
 impl Sim {
     /// The vehicle at rest with its hull origin over (x, y), m, belts touching the surface of
-    /// `bed`, on a slope `slope_rad` (rad, + climbs toward +x), each track with `geometry`.
+    /// `bed`, on a slope `slope_rad` (rad, + climbs toward +x), each track with `geometry` on
+    /// the analytic station bed ([`StationSoil`]).
     pub fn new(
         vehicle: &Vehicle,
         geometry: TrackGeometry,
@@ -156,12 +154,13 @@ impl Sim {
             TrackBody {
                 track,
                 handle,
-                stations: StationSoil::new(
+                soil: Box::new(StationSoil::new(
                     geometry,
                     config.stations,
                     config.contact,
                     track_weight_n / terrain::GRAVITY,
-                ),
+                )),
+                geometry,
                 motor: Motor::new(vehicle.sidecar.drivetrain),
                 belt_depth: depth,
                 command: TrackCommand::Hold,
@@ -184,16 +183,26 @@ impl Sim {
             pipeline: None,
             rig: None,
             sample: Sample::default(),
-            track_soil: Default::default(),
         }
     }
 
-    /// Replaces `track`'s station model with `soil`: each step the soil gets the module's
-    /// state and its load goes to the module and the belt motor (`crate::track_soil`). The bed
-    /// under that track is not marked.
-    pub fn with_track_soil(mut self, track: Track, soil: Box<dyn TrackSoil + Send>) -> Self {
-        self.track_soil[track] = Some(soil);
+    /// Puts `track` on the soil model `model`: each step it gets the module's state and the
+    /// shared bed, and its load goes to the module and the belt motor.
+    pub fn with_soil_model(mut self, track: Track, model: Box<dyn SoilModel + Send>) -> Self {
+        self.tracks[track].soil = model;
         self
+    }
+
+    /// Puts each track set in `soils` on its model ([`Sim::with_soil_model`]); the others
+    /// keep theirs.
+    pub fn with_soils(self, soils: TrackSoils) -> Self {
+        Track::ALL.into_iter().zip(soils.into_models()).fold(
+            self,
+            |sim, (track, model)| match model {
+                Some(m) => sim.with_soil_model(track, m),
+                None => sim,
+            },
+        )
     }
 
     /// Sets the four track commands (vehicle order, index with a [`Track`]).
@@ -243,23 +252,19 @@ impl Sim {
     pub fn step(&mut self, observer: &mut dyn Observer) -> Result<(), SimError> {
         let dt = self.config.dt_s;
         let mut total_x = 0.0;
-        for (t, soil) in self.tracks.iter_mut().zip(&mut self.track_soil) {
+        for t in &mut self.tracks {
             let rb = &self.world.bodies[t.handle];
-            let belt_speed = t.motor.belt_speed();
-            // The motor carries the belt's thrust: an overriding soil's tractive force, the
-            // station model's shear thrust (its resistances act on the module, not the belt).
-            let (load, belt_force) = match soil {
-                Some(soil) => {
-                    let geometry = t.stations.geometry();
-                    let state = TrackState::of(rb, belt_speed, geometry, t.belt_depth);
-                    let load = soil.step(&state, dt);
-                    (load, load.tractive_n)
-                }
-                None => t
-                    .stations
-                    .step(rb, belt_speed, t.belt_depth, &mut self.bed, dt),
-            };
-            t.motor.step(t.command, belt_force, dt);
+            let state = TrackState::of(rb, t.motor.belt_speed(), &t.geometry, t.belt_depth);
+            let load = t
+                .soil
+                .step(&state, &mut self.bed, dt)
+                .map_err(|e| SimError::Soil {
+                    time_s: self.time_s,
+                    track: t.track,
+                    model: t.soil.name(),
+                    reason: e.0,
+                })?;
+            t.motor.step(t.command, load.belt_force_n, dt);
             t.sample = TrackSample {
                 normal_n: load.normal_n,
                 tractive_n: load.tractive_n,
@@ -321,16 +326,15 @@ impl Sim {
             hull: pose(self.hull),
             tracks: self.tracks.each_ref().map(|t| TrackScene {
                 pose: pose(t.handle),
-                stations: t.stations.forces(),
+                stations: t.soil.stations(),
             }),
             load,
             bed: &self.bed,
             water_level_m: self.afloat.as_ref().map(|a| a.water.level_m),
             particles: self
-                .track_soil
+                .tracks
                 .iter()
-                .flatten()
-                .filter_map(|s| s.particles())
+                .filter_map(|t| t.soil.particles())
                 .collect(),
         }
     }

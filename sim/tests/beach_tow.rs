@@ -2,8 +2,8 @@
 //! draft Archimedes' principle predicts, upright; its propulsor drives it to the speed where
 //! thrust equals drag; towing on sand, the hitch carries the pipeline's Coulomb friction.
 
-use sim::experiment::Setup;
 use sim::pipeline::{PipelineNumerics, PipelineSpec};
+use sim::rigs::Setup;
 use sim::water::{BoxHull, Propulsor, Water};
 use sim::{Recorder, Sim, SimConfig, TrackCommand};
 use terrain::Soil;

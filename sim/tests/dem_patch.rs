@@ -1,9 +1,10 @@
-//! One track of the drawbar-pull rig on a moving DEM sand patch (`sim::track_soil`), the
-//! other three on the analytic station model.
+//! One track of the drawbar-pull rig on a moving DEM sand patch (`sim::soil::dem_patch`), the
+//! other three on the analytic station bed.
 
-use sim::experiment::{Setup, drawbar_point};
-use sim::track_soil::dem_drawbar_point;
-use sim::{Discard, Recorder};
+use sim::rigs::{Setup, drawbar_point, drawbar_point_with};
+use sim::soil::dem_patch::{DemPatchOptions, DemPatchSoil};
+use sim::soil::shared::SharedSoil;
+use sim::{Discard, Recorder, Sim, SimConfig, SimError, TrackSoils};
 use vehicle_models::{TRACKS, Track};
 
 mod fixtures;
@@ -30,31 +31,32 @@ fn patched_track_against_analytic_experiment() {
     let measure = env("DEM_PATCH_MEASURE_S", 1.0);
     let scale = env("DEM_PATCH_SCALE", 5.0);
     let t0 = std::time::Instant::now();
-    let mut rec = Recorder::new(1);
-    let base = drawbar_point(&s, slip, 1.0, settle, measure, &mut rec).unwrap();
-    let t_base = t0.elapsed().as_secs_f64();
-    let window: Vec<_> = rec.samples.iter().filter(|x| x.time_s > settle).collect();
-    let fl = |f: fn(&sim::observer::TrackSample) -> f64| {
-        window.iter().map(|x| f(&x.tracks[Track::Fl])).sum::<f64>() / window.len() as f64
-    };
-    eprintln!(
-        "analytic-only FL track: tractive {:.0} N, normal {:.0} N, sinkage {:.1} mm",
-        fl(|t| t.tractive_n),
-        fl(|t| t.normal_n),
-        fl(|t| t.sinkage_m) * 1e3
-    );
-    let t0 = std::time::Instant::now();
-    let p = dem_drawbar_point(
+    let base = drawbar_point(
         &s,
+        TrackSoils::analytic(),
         slip,
         1.0,
         settle,
         measure,
-        Track::Fl,
-        scale,
         &mut Discard,
     )
     .unwrap();
+    let t_base = t0.elapsed().as_secs_f64();
+    let fl = base.tracks[Track::Fl];
+    eprintln!(
+        "analytic-only FL track: tractive {:.0} N, normal {:.0} N, sinkage {:.1} mm",
+        fl.tractive_n,
+        fl.normal_n,
+        fl.sinkage_m * 1e3
+    );
+    let t0 = std::time::Instant::now();
+    let patch = DemPatchOptions {
+        track: Track::Fl,
+        scale,
+    };
+    let (_, p) =
+        drawbar_point_with(&s, slip, 1.0, settle, measure, Some(&patch), &mut Discard).unwrap();
+    let p = p.expect("a patched point");
     let t_dem = t0.elapsed().as_secs_f64();
     eprintln!(
         "slip {slip}: analytic-only rig DP/track {:.0} N ({t_base:.1} s wall); patched rig \
@@ -74,39 +76,67 @@ fn patched_track_against_analytic_experiment() {
     );
 }
 
-/// The coupling's plumbing: with the front-left track on coarse DEM sand (24 mm particles)
-/// the rig runs without diverging, and the four tracks' normal loads, the patched one
-/// included, carry the vehicle's weight (vertical momentum balance of the whole vehicle).
+/// The coupling's plumbing, through the general rig with a patch model on one track: with the
+/// front-left track on coarse DEM sand (24 mm particles) the rig runs without diverging, and
+/// the four tracks' normal loads, the patched one included, carry the vehicle's weight
+/// (vertical momentum balance of the whole vehicle).
 #[test]
 fn patched_vehicle_stays_in_vertical_equilibrium() {
     let s = setup();
-    let p = dem_drawbar_point(&s, 0.2, 1.0, 0.25, 0.25, Track::Fl, 8.0, &mut Discard).unwrap();
+    let soil = DemPatchSoil::new(&s.geometry, 8.0, s.ground_run_start(Track::Fl)).unwrap();
+    let shared = SharedSoil::new(soil);
+    let soils = TrackSoils::analytic().with(Track::Fl, Box::new(shared.clone()));
+    let p = drawbar_point(&s, soils, 0.2, 1.0, 0.25, 0.25, &mut Discard).unwrap();
+    let (particles, substeps) = shared.with(|s| (s.patch.world().particles.len(), s.substeps));
+    let (patched, rear) = (p.tracks[Track::Fl], p.tracks[Track::Rl]);
     let weight = s.vehicle.mass_kg() * terrain::GRAVITY;
-    let carried = TRACKS as f64 * p.point.normal_n;
+    let carried = TRACKS as f64 * p.normal_n;
     eprintln!(
         "patched track: normal {:.0} N, tractive {:.0} N, sinkage {:.1} mm; analytic rear-left: \
          normal {:.0} N, tractive {:.0} N; all four carry {carried:.0} N of {weight:.0} N; \
-         {} particles, {} sub-steps per step",
-        p.patch_normal_n,
-        p.patch_tractive_n,
-        p.patch_sinkage_m * 1e3,
-        p.analytic_normal_n,
-        p.analytic_tractive_n,
-        p.particles,
-        p.substeps
+         {particles} particles, {substeps} sub-steps per step",
+        patched.normal_n,
+        patched.tractive_n,
+        patched.sinkage_m * 1e3,
+        rear.normal_n,
+        rear.tractive_n,
     );
     assert!(
         (carried - weight).abs() < 0.05 * weight,
         "tracks carry {carried} N of {weight} N"
     );
     assert!(
-        p.patch_normal_n > 0.1 * weight / TRACKS as f64,
+        patched.normal_n > 0.1 * weight / TRACKS as f64,
         "{} N",
-        p.patch_normal_n
+        patched.normal_n
     );
-    assert!(
-        p.substeps >= 10,
-        "{} DEM sub-steps per vehicle step",
-        p.substeps
-    );
+    assert!(substeps >= 10, "{substeps} DEM sub-steps per vehicle step");
+}
+
+/// A patch that cannot step (here: a vehicle step beyond the patch's 1 s range) stops the
+/// simulation with the patch's own error, naming the track and the model, instead of giving
+/// the track a zero load.
+#[test]
+fn a_patch_that_cannot_step_is_an_error_naming_the_track() {
+    let s = setup();
+    let soil = DemPatchSoil::new(&s.geometry, 8.0, s.ground_run_start(Track::Fr)).unwrap();
+    let config = SimConfig {
+        dt_s: 1.5,
+        ..s.config
+    };
+    let mut sim = Sim::new(&s.vehicle, s.geometry, s.bed(2.0), 0.0, [0.0, 0.0], config)
+        .with_soil_model(Track::Fr, Box::new(soil));
+    let err = sim.step(&mut Recorder::new(1)).unwrap_err();
+    let SimError::Soil {
+        track,
+        model,
+        reason,
+        ..
+    } = &err
+    else {
+        panic!("expected a soil-model error, got {err}");
+    };
+    assert_eq!((*track, *model), (Track::Fr, "DEM patch"), "{err}");
+    assert!(reason.contains("dt_s"), "{err}");
+    assert!(err.to_string().contains("track fr"), "{err}");
 }

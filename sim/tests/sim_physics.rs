@@ -1,7 +1,7 @@
 //! Physical checks of the full-vehicle simulation: static sinkage, parking, holding and
 //! sliding on slopes, multi-pass ruts, skid steering, divergence detection.
 
-use sim::experiment::Setup;
+use sim::rigs::Setup;
 use sim::{Recorder, Sample, Sim, SimError, TrackCommand};
 use terrain::{Soil, resistance, shear, track};
 use vehicle_models::{Side, TRACKS, Track};
@@ -187,13 +187,21 @@ fn skid_steer_turns_in_place() {
 fn a_blow_up_is_caught_as_divergence() {
     let mut s = setup("post");
     // Track modules with 1/500 of their rotational inertia: the soil contact's stiffness is bounded
-    // for the track's 1 t share of the vehicle in heave (`sim::station_soil`), so the explicit pitch
+    // for the track's 1 t share of the vehicle in heave (`sim::soil::station`), so the explicit pitch
     // step of these is unstable (ω·dt ≈ 25).
     for t in &mut s.vehicle.tracks {
         t.inertial.inertia_kg_m2 = t.inertial.inertia_kg_m2.map(|i| i / 500.0);
     }
-    let err =
-        sim::experiment::drawbar_point(&s, 0.2, 1.0, 2.0, 1.0, &mut sim::Discard).unwrap_err();
+    let err = sim::rigs::drawbar_point(
+        &s,
+        sim::TrackSoils::analytic(),
+        0.2,
+        1.0,
+        2.0,
+        1.0,
+        &mut sim::Discard,
+    )
+    .unwrap_err();
     println!("{err}");
     let SimError::Diverged { time_s, what } = &err else {
         panic!("expected divergence, got {err}");

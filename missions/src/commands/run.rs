@@ -6,7 +6,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
-use sim::experiment::STEADY_CV_LIMIT;
+use sim::rigs::STEADY_CV_LIMIT;
 
 use super::SoilArgs;
 use crate::error::CliError;

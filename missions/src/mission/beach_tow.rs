@@ -15,9 +15,9 @@ use std::path::{Path, PathBuf};
 
 use indicatif::ProgressBar;
 use serde::{Deserialize, Serialize};
-use sim::experiment::Setup;
 use sim::pipeline::limits::SEGMENTS;
 use sim::pipeline::{PipelineNumerics, PipelineSpec};
+use sim::rigs::Setup;
 use sim::water::{BoxHull, Propulsor, Water};
 use sim::{Observer, Recorder, Sample, Sim, SimError, Tee, TrackCommand};
 use terrain::beach::Beach;

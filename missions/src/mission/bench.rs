@@ -4,8 +4,8 @@ use std::collections::BTreeMap;
 use std::time::Instant;
 
 use serde::Serialize;
-use sim::Discard;
-use sim::experiment::{Setup, climb_point, drawbar_point};
+use sim::rigs::{Setup, climb_point, drawbar_point};
+use sim::{Discard, TrackSoils};
 
 use super::spec::MissionFile;
 use crate::calibration::Calibration;
@@ -167,6 +167,7 @@ pub fn run(
         let wall = timed(|| {
             drawbar_point(
                 &s,
+                TrackSoils::analytic(),
                 d.operating_slip,
                 d.belt_speed_m_s,
                 RUN_S - 1.0,
@@ -180,7 +181,16 @@ pub fn run(
     let s = setup(grade, grade.sim.stations)?;
     let slope = g.slopes_deg[g.slopes_deg.len() / 2];
     let grade_wall = timed(|| {
-        climb_point(&s, slope, g.belt_speed_m_s, RUN_S - 1.0, 1.0, &mut Discard).map(|_| ())
+        climb_point(
+            &s,
+            TrackSoils::analytic(),
+            slope,
+            g.belt_speed_m_s,
+            RUN_S - 1.0,
+            1.0,
+            &mut Discard,
+        )
+        .map(|_| ())
     })?;
     let dp = dp_rtf(stations)?;
     let mut by_stations = Vec::new();

@@ -59,7 +59,7 @@ pub struct DrawbarResults {
     /// With `[drawbar_pull.dem_patch]`: the DEM-patched track against the analytic track on
     /// the same side, at each slip (absent without a patch).
     #[serde(skip_serializing_if = "Vec::is_empty")]
-    pub dem_patch: Vec<sim::track_soil::PatchedDrawbarPoint>,
+    pub dem_patch: Vec<sim::rigs::PatchedDrawbarPoint>,
 }
 
 /// Results of the grade climb.

@@ -2,8 +2,8 @@
 //! beach tow (`super::beach_tow`).
 
 use indicatif::ProgressBar;
-use sim::experiment::{STEADY_CV_LIMIT, Setup, climb_point};
-use sim::{Discard, Observer, Recorder, SimError, Tee};
+use sim::rigs::{STEADY_CV_LIMIT, Setup, climb_point};
+use sim::{Discard, Observer, Recorder, SimError, Tee, TrackSoils};
 use terrain::performance::{self, Operating};
 use terrain::{resistance, track};
 use vehicle_models::Vehicle;
@@ -139,10 +139,10 @@ fn sweep_slips(d: &DrawbarPullSection) -> Vec<f64> {
 const SLIP_MISMATCH: f64 = 0.01;
 
 /// The warning for a soil too stiff for the step: its contact stiffness is bounded
-/// (`sim::station_soil::contact_stiffness_bound`), so the track sinks more than Bekker's.
+/// (`sim::soil::station::contact_stiffness_bound`), so the track sinks more than Bekker's.
 fn toe_warning(setup: &Setup) -> Option<String> {
     let dt = setup.config.dt_s;
-    let limit = sim::station_soil::bekker_step_limit(&setup.vehicle, &setup.geometry, &setup.soil);
+    let limit = sim::soil::station::bekker_step_limit(&setup.vehicle, &setup.geometry, &setup.soil);
     (dt > limit).then(|| {
         format!(
             "{} is too stiff for dt_s = {dt} s: its contact stiffness is bounded for a stable \
@@ -196,7 +196,7 @@ pub fn drawbar(
         progress.set_message(format!("slip {i:.2}"));
         let mut rec = Recorder::new(TRACE_EVERY);
         sink.event(0.0, &format!("drawbar-pull rig at slip {i}: start"));
-        let point = sim::track_soil::drawbar_point_with(
+        let point = sim::rigs::drawbar_point_with(
             setup,
             i,
             d.belt_speed_m_s,
@@ -311,6 +311,7 @@ pub fn grade(
         sink.event(0.0, &format!("grade climb of {slope} deg: start"));
         let p = climb_point(
             setup,
+            TrackSoils::analytic(),
             slope,
             g.belt_speed_m_s,
             g.settle_s,

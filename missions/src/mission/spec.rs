@@ -87,9 +87,9 @@ pub struct DrawbarPullSection {
     /// Averaging window after settling, s.
     pub measure_s: f64,
     /// One track on a moving DEM sand patch instead of the analytic model
-    /// (`[drawbar_pull.dem_patch]`, `sim::track_soil`).
+    /// (`[drawbar_pull.dem_patch]`, `sim::soil::dem_patch`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub dem_patch: Option<sim::track_soil::DemPatchOptions>,
+    pub dem_patch: Option<sim::soil::dem_patch::DemPatchOptions>,
 }
 
 /// `[grade_climb]`: ramps of increasing slope.

@@ -3,6 +3,7 @@
 
 use super::{Sim, TrackBody};
 use crate::error::SimError;
+use crate::scene::v32;
 
 /// Speed above which the state is taken as runaway, m/s (the vehicle tops out near 2 m/s).
 const RUNAWAY_SPEED_M_S: f32 = 50.0;
@@ -67,7 +68,8 @@ impl Sim {
             if t.sample.normal_n <= 0.0 {
                 continue;
             }
-            let v_normal = f64::from(self.world.bodies[t.handle].linvel().dot(t.stations.up()));
+            let up = v32(t.soil.surface_normal());
+            let v_normal = f64::from(self.world.bodies[t.handle].linvel().dot(up));
             let fall = (2.0 * terrain::GRAVITY * t.sample.sinkage_m.max(0.0)).sqrt();
             if v_normal.abs() > BOUNCE_SPEED_M_S + fall {
                 return Err(SimError::Diverged {

@@ -2,19 +2,19 @@
 //! with Bekker's pressure–sinkage and Janosi–Hanamoto shear (`crate::belt`), plus the motion
 //! resistances of eqs 26–28, and the bounds the explicit step puts on the contact.
 //!
-//! Each step [`StationSoil::step`] takes the module's rigid body and belt speed and returns the
-//! soil's load on it ([`TrackLoad`], as a `crate::track_soil::TrackSoil` does) and the belt's
-//! shear thrust for the motor; it marks the bed with the belt's rut.
+//! Each step [`StationSoil`] (a [`SoilModel`]) takes the module's state and returns the soil's
+//! load on it, with the belt's shear thrust as the motor's load; it marks the shared bed with
+//! the belt's rut.
 
 use glam::Vec3;
-use rapier3d::prelude::{Pose, RigidBody};
+use rapier3d::prelude::Pose;
 use terrain::heightfield::Heightfield;
 use terrain::{TrackGeometry, resistance};
 use vehicle_models::{TRACKS, Vehicle};
 
+use super::{SoilError, SoilModel, TrackLoad, TrackState};
 use crate::belt::{Belt, ContactParams};
-use crate::scene::{StationForce, v64};
-use crate::track_soil::TrackLoad;
+use crate::scene::{StationForce, v32, v64};
 
 /// The bound on the soil's tangent contact stiffness under a track of `geometry` on `vehicle`
 /// at step `dt_s`, s (the linear toe, `Heightfield::set_toe_stiffness`), Pa/m.
@@ -42,7 +42,8 @@ pub fn bekker_step_limit(vehicle: &Vehicle, geometry: &TrackGeometry, soil: &ter
 }
 
 /// One track's station model: its belt and the per-station state of the last step.
-pub(crate) struct StationSoil {
+#[derive(Debug, Clone)]
+pub struct StationSoil {
     belt: Belt,
     params: ContactParams,
     /// The track's share of the vehicle mass, kg (it sets the heave damping).
@@ -60,7 +61,7 @@ pub(crate) struct StationSoil {
 impl StationSoil {
     /// A belt of `stations` stations under `geometry` at rest, with the contact law `params`,
     /// carrying a mass share of `sprung_kg`, kg.
-    pub(crate) fn new(
+    pub fn new(
         geometry: TrackGeometry,
         stations: usize,
         params: ContactParams,
@@ -78,36 +79,19 @@ impl StationSoil {
         }
     }
 
-    /// The belt's geometry.
-    pub(crate) fn geometry(&self) -> &TrackGeometry {
-        self.belt.geometry()
-    }
-
-    /// Each station's soil force in the last step (zero before the first).
-    pub(crate) fn forces(&self) -> &[StationForce] {
-        &self.forces
-    }
-
-    /// The surface normal under the track in the last step (+z before the first).
-    pub(crate) fn up(&self) -> Vec3 {
-        self.up
-    }
-
-    /// One step of the module `rb` whose belt's ground run lies `belt_depth` m below its origin
-    /// and runs at `belt_speed`, m/s: advances the belt's shear displacement, marks `bed`,
-    /// and returns the soil's load (world force, torque about the centre of mass) and the
-    /// belt's shear thrust along the track, N (what loads the motor; the resistances act on
-    /// the module, not through the belt).
-    pub(crate) fn step(
-        &mut self,
-        rb: &RigidBody,
-        belt_speed: f64,
-        belt_depth: f32,
-        bed: &mut Heightfield,
-        dt: f64,
-    ) -> (TrackLoad, f64) {
-        let pose = *rb.position();
-        let com = rb.center_of_mass();
+    /// One step of the module in `state` (its belt's ground run `state.belt_depth_m` below its
+    /// origin, running at `state.belt_speed_m_s`): advances the belt's shear displacement,
+    /// marks `bed`, and returns the soil's load (world force, torque about the centre of
+    /// mass), the belt's shear thrust along the track as its belt force (what loads the
+    /// motor; the resistances act on the module, not through the belt).
+    fn load(&mut self, state: &TrackState, bed: &mut Heightfield, dt: f64) -> TrackLoad {
+        // The f32 pose and velocities rapier holds (the state widened them exactly), so the
+        // station arithmetic is rapier's own.
+        let pose = Pose::from_parts(v32(state.position_m), state.rotation());
+        let com = v32(state.com_m);
+        let (linvel, angvel) = (v32(state.velocity_m_s), v32(state.angular_velocity_rad_s));
+        let velocity_at_point = |p: Vec3| linvel + angvel.cross(p - com);
+        let (belt_speed, belt_depth) = (state.belt_speed_m_s, state.belt_depth_m as f32);
         let geometry = *self.belt.geometry();
         let (b, ds) = (geometry.width_m, self.belt.station_length());
         // Ground-plane axes along and across the track in the tangent plane of the surface under
@@ -124,7 +108,7 @@ impl StationSoil {
         for k in 0..n {
             let p =
                 pose.transform_point(Vec3::new(self.belt.station_x(k) as f32, 0.0, -belt_depth));
-            let v = rb.velocity_at_point(p);
+            let v = velocity_at_point(p);
             self.v_rel[k] = [f64::from(v.dot(ex)) - belt_speed, f64::from(v.dot(ey))];
             points.push((p, v));
         }
@@ -185,7 +169,7 @@ impl StationSoil {
 
         // Motion resistances oppose the track's ground velocity, regularised as tanh(v/v₀).
         let params = &self.params;
-        let v_ground = f64::from(rb.linvel().dot(ex));
+        let v_ground = f64::from(linvel.dot(ex));
         let direction = (v_ground / params.resistance_speed_m_s).tanh();
         // Rolling resistance W·f (eq 28) with the soil's normal load for W cos θ, at the contact
         // centre. It opposes the belt's rolling (a braked track sliding has none), as tanh(u_t/v₀).
@@ -217,18 +201,41 @@ impl StationSoil {
         apply(ex * (-resist * direction) as f32, lead_p);
         let resist_x = rolling - resist * direction;
 
-        let load = TrackLoad {
+        TrackLoad {
             force_n: v64(force),
             torque_nm: v64(torque),
             tractive_n: belt_x + resist_x,
+            belt_force_n: belt_x,
             normal_n: normal,
             sinkage_m: if touching > 0 {
                 sinkage_sum / touching as f64
             } else {
                 0.0
             },
-        };
-        (load, belt_x)
+        }
+    }
+}
+
+impl SoilModel for StationSoil {
+    fn name(&self) -> &'static str {
+        "analytic station bed"
+    }
+
+    fn step(
+        &mut self,
+        state: &TrackState,
+        bed: &mut Heightfield,
+        dt_s: f64,
+    ) -> Result<TrackLoad, SoilError> {
+        Ok(self.load(state, bed, dt_s))
+    }
+
+    fn stations(&self) -> &[StationForce] {
+        &self.forces
+    }
+
+    fn surface_normal(&self) -> [f64; 3] {
+        v64(self.up)
     }
 }
 

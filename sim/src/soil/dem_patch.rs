@@ -1,0 +1,136 @@
+//! A moving DEM sand patch (`terrain::dem::rigs::patch`) as a track's soil model: the
+//! module's ground run is the patch's belt, the rest of the vehicle unchanged.
+//!
+//! Each vehicle step the patch gets the belt's imposed motion from the module's state and
+//! returns the sand's mean load over the step, which rapier applies to the module; its
+//! tractive part loads the belt motor. A patch that cannot step (a `ParamError`) is an error,
+//! never a zero load.
+
+use glam::{Mat3, Vec3};
+use terrain::dem::rigs::belt::BeltSpec;
+use terrain::dem::rigs::patch::{BeltState, DemPatch, PatchSpec};
+use terrain::dem::{Rot3, V3};
+use terrain::heightfield::Heightfield;
+use terrain::{ParamError, TrackGeometry};
+use vehicle_models::Track;
+
+use super::{SoilError, SoilModel, TrackLoad, TrackState};
+
+fn v3(a: [f64; 3]) -> V3 {
+    V3::new(a[0], a[1], a[2])
+}
+
+/// [`SoilModel`] on a [`DemPatch`]: the module's ground run as the patch's belt.
+#[derive(Debug, Clone)]
+pub struct DemPatchSoil {
+    /// The patch.
+    pub patch: DemPatch,
+    /// The last load's DEM sub-step count (0 before the first step).
+    pub substeps: usize,
+}
+
+impl DemPatchSoil {
+    /// A patch of `scale` × 3 mm particles (Table 1 sand) under a track of `geometry` whose
+    /// ground-run centre starts at `centre_m`, m (world, heading +x).
+    pub fn new(
+        geometry: &TrackGeometry,
+        scale: f64,
+        centre_m: [f64; 3],
+    ) -> Result<Self, ParamError> {
+        let belt = belt_of(geometry);
+        let spec = PatchSpec::for_belt(&belt, scale)?;
+        Ok(Self {
+            patch: DemPatch::new(&spec, belt, v3(centre_m))?,
+            substeps: 0,
+        })
+    }
+}
+
+/// The belt of a track: its contact length and width, its grousers (the grouser base d as
+/// their thickness), and a 50 mm plate.
+pub fn belt_of(g: &TrackGeometry) -> BeltSpec {
+    BeltSpec {
+        length_m: g.length_m,
+        width_m: g.width_m,
+        grouser_height_m: g.grouser.height_m,
+        grouser_spacing_m: g.grouser.spacing_m.min(g.length_m),
+        grouser_thickness_m: g.grouser.base_m.clamp(1e-3, g.grouser.spacing_m),
+        v_angle_rad: g.grouser.v_angle_rad.min(80f64.to_radians()),
+        plate_thickness_m: 0.05,
+    }
+}
+
+/// The module's rotation as the patch's rows (the module's axes are the matrix columns).
+fn rotation_of(m: Mat3) -> Rot3 {
+    let col = |c: Vec3| V3::new(f64::from(c.x), f64::from(c.y), f64::from(c.z));
+    let (cx, cy, cz) = (col(m.x_axis), col(m.y_axis), col(m.z_axis));
+    Rot3 {
+        rows: [
+            V3::new(cx.x, cy.x, cz.x),
+            V3::new(cx.y, cy.y, cz.y),
+            V3::new(cx.z, cy.z, cz.z),
+        ],
+    }
+}
+
+impl SoilModel for DemPatchSoil {
+    fn name(&self) -> &'static str {
+        "DEM patch"
+    }
+
+    /// The patch's sand has its own ground: `bed` is left alone.
+    fn step(
+        &mut self,
+        state: &TrackState,
+        _bed: &mut Heightfield,
+        dt_s: f64,
+    ) -> Result<TrackLoad, SoilError> {
+        let centre = v3(state.ground_run_centre());
+        let com = v3(state.com_m);
+        let w = v3(state.angular_velocity_rad_s);
+        let belt = BeltState {
+            centre,
+            rotation: rotation_of(Mat3::from_quat(state.rotation())),
+            velocity: v3(state.velocity_m_s) + w.cross(centre - com),
+            angular_velocity: w,
+            belt_speed_m_s: state.belt_speed_m_s,
+        };
+        let load = self.patch.step(&belt, dt_s)?;
+        self.substeps = load.substeps;
+        let f = v3(load.force_n);
+        let torque = v3(load.torque_nm) + (centre - com).cross(f);
+        Ok(TrackLoad {
+            force_n: load.force_n,
+            torque_nm: torque.to_array(),
+            tractive_n: load.tractive_n,
+            belt_force_n: load.tractive_n,
+            normal_n: load.normal_n,
+            sinkage_m: load.sinkage_m,
+        })
+    }
+
+    fn particles(&self) -> Option<terrain::dem::ParticleSnapshot> {
+        Some(self.patch.world().snapshot())
+    }
+}
+
+/// A DEM patch under one track (mission files' `[drawbar_pull.dem_patch]`).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DemPatchOptions {
+    /// The patched track: `"fl"` (default), `"fr"`, `"rl"` or `"rr"` (or its vehicle-order
+    /// index 0–3).
+    #[serde(default = "default_track")]
+    pub track: Track,
+    /// Particle radius over Table 1's 3 mm (coarse graining), ≥ 1.
+    #[serde(default = "default_scale")]
+    pub scale: f64,
+}
+
+fn default_track() -> Track {
+    Track::Fl
+}
+
+fn default_scale() -> f64 {
+    5.0
+}
