@@ -13,10 +13,12 @@
 //! handed to rapier, and rapier advances one fixed step with the joints solved implicitly.
 //! Bodies have no colliders: all ground contact is the soil model; a model that fails stops
 //! the step with an error naming the track. The hull's loads (water, propulsor,
-//! pipeline, rig) are in `attachments`, the checks that stop a diverging run in `divergence`.
+//! pipeline, rig) are in `attachments`, the checks that stop a diverging run in `divergence`,
+//! the tracks' soil models in `soils`.
 
 mod attachments;
 mod divergence;
+mod soils;
 
 use glam::{Quat, Vec3};
 use rapier3d::prelude::*;
@@ -31,8 +33,8 @@ use crate::error::SimError;
 use crate::observer::{Observer, Sample, TrackSample};
 use crate::pipeline::Pipeline;
 use crate::scene::{BodyPose, Load, Scene, TrackScene, v32, v64};
+use crate::soil::SoilModel;
 use crate::soil::station::{StationSoil, contact_stiffness_bound};
-use crate::soil::{SoilModel, TrackSoils, TrackState};
 
 /// One track module in the world.
 struct TrackBody {
@@ -186,25 +188,6 @@ impl Sim {
         }
     }
 
-    /// Puts `track` on the soil model `model`: each step it gets the module's state and the
-    /// shared bed, and its load goes to the module and the belt motor.
-    pub fn with_soil_model(mut self, track: Track, model: Box<dyn SoilModel + Send>) -> Self {
-        self.tracks[track].soil = model;
-        self
-    }
-
-    /// Puts each track set in `soils` on its model ([`Sim::with_soil_model`]); the others
-    /// keep theirs.
-    pub fn with_soils(self, soils: TrackSoils) -> Self {
-        Track::ALL.into_iter().zip(soils.into_models()).fold(
-            self,
-            |sim, (track, model)| match model {
-                Some(m) => sim.with_soil_model(track, m),
-                None => sim,
-            },
-        )
-    }
-
     /// Sets the four track commands (vehicle order, index with a [`Track`]).
     pub fn command(&mut self, commands: [TrackCommand; TRACKS]) {
         for (t, c) in self.tracks.iter_mut().zip(commands) {
@@ -253,8 +236,7 @@ impl Sim {
         let dt = self.config.dt_s;
         let mut total_x = 0.0;
         for t in &mut self.tracks {
-            let rb = &self.world.bodies[t.handle];
-            let state = TrackState::of(rb, t.motor.belt_speed(), &t.geometry, t.belt_depth);
+            let state = t.state(&self.world);
             let load = t
                 .soil
                 .step(&state, &mut self.bed, dt)

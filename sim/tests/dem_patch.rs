@@ -1,7 +1,7 @@
 //! One track of the drawbar-pull rig on a moving DEM sand patch (`sim::soil::dem_patch`), the
 //! other three on the analytic station bed.
 
-use sim::rigs::{Setup, drawbar_point, drawbar_point_with};
+use sim::rigs::{Setup, climb_point, drawbar_point, drawbar_point_with};
 use sim::soil::dem_patch::{DemPatchOptions, DemPatchSoil};
 use sim::soil::shared::SharedSoil;
 use sim::{Discard, Recorder, Sim, SimConfig, SimError, TrackSoils};
@@ -127,6 +127,7 @@ fn a_patch_that_cannot_step_is_an_error_naming_the_track() {
     let mut sim = Sim::new(&s.vehicle, s.geometry, s.bed(2.0), 0.0, [0.0, 0.0], config)
         .with_soil_model(Track::Fr, Box::new(soil));
     let err = sim.step(&mut Recorder::new(1)).unwrap_err();
+    eprintln!("{err}");
     let SimError::Soil {
         track,
         model,
@@ -139,4 +140,20 @@ fn a_patch_that_cannot_step_is_an_error_naming_the_track() {
     assert_eq!((*track, *model), (Track::Fr, "DEM patch"), "{err}");
     assert!(reason.contains("dt_s"), "{err}");
     assert!(err.to_string().contains("track fr"), "{err}");
+}
+
+/// On the grade-climb rig a slope is tilted gravity over a level bed, which a patch's level
+/// sand cannot stand for: the rig stops with the patch's error instead of climbing on it.
+#[test]
+fn a_patch_under_tilted_gravity_is_an_error_not_a_climb() {
+    let s = setup();
+    let soil = DemPatchSoil::new(&s.geometry, 8.0, s.ground_run_start(Track::Rl)).unwrap();
+    let soils = TrackSoils::analytic().with(Track::Rl, Box::new(soil));
+    let err = climb_point(&s, soils, 10.0, 1.0, 0.25, 0.25, &mut Discard).unwrap_err();
+    eprintln!("{err}");
+    let SimError::Soil { track, reason, .. } = &err else {
+        panic!("expected a soil-model error, got {err}");
+    };
+    assert_eq!(*track, Track::Rl, "{err}");
+    assert!(reason.contains("tilted 10.00°"), "{err}");
 }

@@ -55,6 +55,7 @@ fn a_failing_soil_model_stops_the_step_naming_the_track_and_model() {
         }),
     );
     let err = sim.run(1.0, &mut Discard).unwrap_err();
+    eprintln!("{err}");
     let SimError::Soil {
         time_s,
         track,
@@ -127,4 +128,26 @@ fn the_analytic_station_bed_through_the_interface_gives_the_loads_of_before() {
         "{mean_normal} against {}",
         by_default.normal_n
     );
+}
+
+/// Where the rigs lay a soil of a track's own (`Setup::ground_run_start`) is where the world
+/// puts that track's ground run: under its pivot, on the bed's surface.
+#[test]
+fn the_rigs_ground_run_start_is_where_the_world_puts_each_track() {
+    let s = fixtures::setup("post");
+    let sim = Sim::new(
+        &s.vehicle,
+        s.geometry,
+        s.bed(2.0),
+        0.0,
+        [0.0, 0.0],
+        s.config,
+    );
+    for t in Track::ALL {
+        let at = sim.track_state(t).ground_run_centre();
+        let start = s.ground_run_start(t);
+        // The world holds poses in f32: agreement to its rounding at the vehicle's size.
+        let gap = (0..3).map(|k| (at[k] - start[k]).abs()).fold(0.0, f64::max);
+        assert!(gap < 1e-6, "track {t}: world {at:?}, rigs {start:?}");
+    }
 }

@@ -16,6 +16,11 @@ use vehicle_models::Track;
 
 use super::{SoilError, SoilModel, TrackLoad, TrackState};
 
+/// Largest angle between the world's gravity and −z the patch runs under, rad (f32 rounding of
+/// a vertical gravity is far below it): its sand falls along −z, so under a slope modelled by
+/// tilted gravity (the grade-climb rig) it would be level sand under a tilted vehicle.
+const GRAVITY_TILT_LIMIT_RAD: f64 = 1e-6;
+
 fn v3(a: [f64; 3]) -> V3 {
     V3::new(a[0], a[1], a[2])
 }
@@ -78,13 +83,24 @@ impl SoilModel for DemPatchSoil {
         "DEM patch"
     }
 
-    /// The patch's sand has its own ground: `bed` is left alone.
+    /// The patch's sand has its own ground: `bed` is left alone. Gravity tilted from −z (a
+    /// slope under tilted gravity) is an error: the sand would not be on that slope.
     fn step(
         &mut self,
         state: &TrackState,
         _bed: &mut Heightfield,
         dt_s: f64,
     ) -> Result<TrackLoad, SoilError> {
+        let [gx, gy, gz] = state.gravity_m_s2;
+        let tilt = gx.hypot(gy).atan2(-gz);
+        if tilt > GRAVITY_TILT_LIMIT_RAD {
+            return Err(SoilError(format!(
+                "its sand falls along −z, but gravity is tilted {:.2}° from it (a slope \
+                 modelled by tilted gravity, as on the grade-climb rig): a patch is level sand \
+                 under vertical gravity",
+                tilt.to_degrees()
+            )));
+        }
         let centre = v3(state.ground_run_centre());
         let com = v3(state.com_m);
         let w = v3(state.angular_velocity_rad_s);

@@ -39,16 +39,20 @@ pub struct TrackState {
     pub belt_depth_m: f64,
     /// Belt geometry (width, contact length, grousers).
     pub geometry: TrackGeometry,
+    /// The world's gravity this step, m/s² (tilted on a slope modelled by tilted gravity,
+    /// ramped while the vehicle settles).
+    pub gravity_m_s2: [f64; 3],
 }
 
 impl TrackState {
     /// The state of module `rb` with its belt of `geometry` running at `belt_speed_m_s`, m/s,
-    /// its ground run `belt_depth_m` m below the module origin.
+    /// its ground run `belt_depth_m` m below the module origin, under `gravity_m_s2`, m/s².
     pub(crate) fn of(
         rb: &RigidBody,
         belt_speed_m_s: f64,
         geometry: &TrackGeometry,
         belt_depth_m: f32,
+        gravity_m_s2: [f64; 3],
     ) -> Self {
         let p = rb.position();
         let q = p.rotation;
@@ -61,6 +65,7 @@ impl TrackState {
             belt_speed_m_s,
             belt_depth_m: f64::from(belt_depth_m),
             geometry: *geometry,
+            gravity_m_s2,
         }
     }
 
