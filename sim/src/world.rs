@@ -12,9 +12,9 @@
 //! velocities (explicit in the soil forces), the forces and torques are summed per body and
 //! handed to rapier, and rapier advances one fixed step with the joints solved implicitly.
 //! Bodies have no colliders: all ground contact is the soil model; a model that fails stops
-//! the step with an error naming the track. The hull's loads (water, propulsor,
-//! pipeline, rig) are in `attachments`, the checks that stop a diverging run in `divergence`,
-//! the tracks' soil models in `soils`.
+//! the step with an error naming the track. The hull's loads (water, propulsor, pipeline,
+//! rig) are in `attachments`, the checks that stop a diverging run in `divergence`, the
+//! tracks' soil models in `soils`.
 
 mod attachments;
 mod divergence;

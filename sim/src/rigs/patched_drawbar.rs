@@ -72,7 +72,7 @@ pub fn drawbar_point_with(
         |e| SimError::Soil {
             time_s: 0.0,
             track,
-            model: "DEM patch",
+            model: DemPatchSoil::NAME,
             reason: e.to_string(),
         },
     )?;

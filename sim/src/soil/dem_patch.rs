@@ -35,6 +35,9 @@ pub struct DemPatchSoil {
 }
 
 impl DemPatchSoil {
+    /// The model's name in messages ([`SoilModel::name`]).
+    pub const NAME: &'static str = "DEM patch";
+
     /// A patch of `scale` × 3 mm particles (Table 1 sand) under a track of `geometry` whose
     /// ground-run centre starts at `centre_m`, m (world, heading +x).
     pub fn new(
@@ -80,7 +83,7 @@ fn rotation_of(m: Mat3) -> Rot3 {
 
 impl SoilModel for DemPatchSoil {
     fn name(&self) -> &'static str {
-        "DEM patch"
+        Self::NAME
     }
 
     /// The patch's sand has its own ground: `bed` is left alone. Gravity tilted from −z (a
