@@ -157,3 +157,33 @@ fn a_patch_under_tilted_gravity_is_an_error_not_a_climb() {
     assert_eq!(*track, Track::Rl, "{err}");
     assert!(reason.contains("tilted 10.00°"), "{err}");
 }
+
+/// A patch that cannot be set up (particles below Table 1's size) is an error naming the
+/// track and the model, before any run.
+#[test]
+fn a_patch_that_cannot_be_set_up_names_the_track() {
+    let s = setup();
+    let patch = DemPatchOptions {
+        track: Track::Rr,
+        scale: 0.5,
+    };
+    let err = patch
+        .model(&s.geometry, s.ground_run_start(Track::Rr))
+        .unwrap_err();
+    eprintln!("{err}");
+    let SimError::Soil {
+        time_s,
+        track,
+        model,
+        reason,
+    } = &err
+    else {
+        panic!("expected a soil-model error, got {err}");
+    };
+    assert_eq!(
+        (*time_s, *track, *model),
+        (0.0, Track::Rr, "DEM patch"),
+        "{err}"
+    );
+    assert!(reason.contains("scale"), "{err}");
+}

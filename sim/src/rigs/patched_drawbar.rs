@@ -8,7 +8,7 @@ use super::{DrawbarPoint, Setup, drawbar_point};
 use crate::error::SimError;
 use crate::observer::Observer;
 use crate::soil::TrackSoils;
-use crate::soil::dem_patch::{DemPatchOptions, DemPatchSoil};
+use crate::soil::dem_patch::DemPatchOptions;
 use crate::soil::shared::SharedSoil;
 
 /// One drawbar-pull point with one track on a DEM patch, and the comparison it is for (means
@@ -68,15 +68,7 @@ pub fn drawbar_point_with(
     };
     let t0 = std::time::Instant::now();
     let track = o.track;
-    let soil = DemPatchSoil::new(&setup.geometry, o.scale, setup.ground_run_start(track)).map_err(
-        |e| SimError::Soil {
-            time_s: 0.0,
-            track,
-            model: DemPatchSoil::NAME,
-            reason: e.to_string(),
-        },
-    )?;
-    let shared = SharedSoil::new(soil);
+    let shared = SharedSoil::new(o.model(&setup.geometry, setup.ground_run_start(track))?);
     let soils = TrackSoils::analytic().with(track, Box::new(shared.clone()));
     let point = drawbar_point(
         setup, soils, slip, belt_speed, settle_s, measure_s, observer,

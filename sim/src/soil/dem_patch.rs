@@ -15,6 +15,7 @@ use terrain::{ParamError, TrackGeometry};
 use vehicle_models::Track;
 
 use super::{SoilError, SoilModel, TrackLoad, TrackState};
+use crate::error::SimError;
 
 /// Largest angle between the world's gravity and −z the patch runs under, rad (f32 rounding of
 /// a vertical gravity is far below it): its sand falls along −z, so under a slope modelled by
@@ -36,7 +37,7 @@ pub struct DemPatchSoil {
 
 impl DemPatchSoil {
     /// The model's name in messages ([`SoilModel::name`]).
-    pub const NAME: &'static str = "DEM patch";
+    const NAME: &'static str = "DEM patch";
 
     /// A patch of `scale` × 3 mm particles (Table 1 sand) under a track of `geometry` whose
     /// ground-run centre starts at `centre_m`, m (world, heading +x).
@@ -144,6 +145,25 @@ pub struct DemPatchOptions {
     /// Particle radius over Table 1's 3 mm (coarse graining), ≥ 1.
     #[serde(default = "default_scale")]
     pub scale: f64,
+}
+
+impl DemPatchOptions {
+    /// The patch these options put under their track, whose belt has `geometry` and whose
+    /// ground-run centre starts at `centre_m`, m (`Setup::ground_run_start` on a rig,
+    /// `Sim::track_state` elsewhere); a patch that cannot be set up is an error naming the
+    /// track and the model.
+    pub fn model(
+        &self,
+        geometry: &TrackGeometry,
+        centre_m: [f64; 3],
+    ) -> Result<DemPatchSoil, SimError> {
+        DemPatchSoil::new(geometry, self.scale, centre_m).map_err(|e| SimError::Soil {
+            time_s: 0.0,
+            track: self.track,
+            model: DemPatchSoil::NAME,
+            reason: e.to_string(),
+        })
+    }
 }
 
 fn default_track() -> Track {
