@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use sim::experiment::Setup;
+use sim::rigs::Setup;
 use sim::pipeline::PipelineNumerics;
 use sim::water::{BoxHull, Water};
 use sim::{Observer, Recorder, Sim, SimError, Tee};
