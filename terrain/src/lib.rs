@@ -15,6 +15,7 @@ pub mod constraints;
 pub mod dem;
 pub mod earth_pressure;
 pub mod error;
+pub mod fit;
 pub mod geometry;
 pub mod grouser;
 pub mod heightfield;

@@ -209,6 +209,12 @@ fn surface_height(world: &DemWorld) -> f64 {
     tops[..n].iter().sum::<f64>() / n as f64
 }
 
+/// Highest particle top (z + R) of the bed, m: where a body lowered onto it first touches.
+pub fn highest_top(world: &DemWorld) -> f64 {
+    let p = &world.particles;
+    (0..p.len()).fold(f64::NEG_INFINITY, |a, i| a.max(p.pos[i].z + p.radius[i]))
+}
+
 /// Bulk density of the bed interior, kg/m³: particle mass with centres inside the box that
 /// keeps two mean diameters from the side walls and floor and two below the surface, over the box
 /// volume. Counting by centre is unbiased away from walls, where the packing is homogeneous;
