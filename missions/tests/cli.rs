@@ -148,6 +148,18 @@ fn bad_input_is_named() {
         !ok && err.contains("--plate-mm") && err.contains("1 ..= 10000 mm"),
         "{err}"
     );
+    let (ok, _, err) = uatv(&["soil-test", "--dem", "--scale", "0.5"]);
+    assert!(
+        !ok && err.contains("--scale") && err.contains("1 ..= 8"),
+        "{err}"
+    );
+    let (ok, _, err) = uatv(&["soil-test"]);
+    assert!(!ok && err.contains("--dem"), "{err}");
+    // A --write folder that cannot be made (its parent is a file) is refused before any test runs.
+    let blocker = tempfile::NamedTempFile::new().unwrap();
+    let target = blocker.path().join("dem-sand.toml");
+    let (ok, _, err) = uatv(&["soil-test", "--dem", "--write", target.to_str().unwrap()]);
+    assert!(!ok && err.contains("--write") && err.contains("not writable"), "{err}");
 
     let dir = tempfile::tempdir().unwrap();
     let soil = dir.path().join("wet.toml");

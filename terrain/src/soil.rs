@@ -288,7 +288,7 @@ impl From<Soil> for SoilSpec {
 }
 
 /// Names of the built-in presets, in the order `uatv` lists them.
-pub const PRESET_NAMES: [&str; 7] = [
+pub const PRESET_NAMES: [&str; 8] = [
     "beach-sand",
     "dry-sand",
     "lete-sand",
@@ -296,10 +296,11 @@ pub const PRESET_NAMES: [&str; 7] = [
     "clay",
     "saturated-sand",
     "swash-sand",
+    "dem-sand",
 ];
 
 /// The preset files in `assets/soils/`, embedded so the program runs from any folder.
-const PRESETS: [(&str, &str); 7] = [
+const PRESETS: [(&str, &str); 8] = [
     (
         "beach-sand",
         include_str!("../../assets/soils/beach-sand.toml"),
@@ -322,4 +323,6 @@ const PRESETS: [(&str, &str); 7] = [
         "swash-sand",
         include_str!("../../assets/soils/swash-sand.toml"),
     ),
+    // Measured on the DEM sand by `uatv soil-test --dem` (README, *Virtual soil tests*).
+    ("dem-sand", include_str!("../../assets/soils/dem-sand.toml")),
 ];

@@ -28,6 +28,7 @@ pub mod recover;
 pub mod run;
 pub mod shoe;
 pub mod soil_bin;
+pub mod soil_test;
 pub mod sweep;
 pub mod table6;
 
@@ -66,6 +67,8 @@ pub enum Command {
     Optimize(optimize::OptimizeArgs),
     /// DEM soil bin: single-shoe drag test (`--dem`), the paper's Table 2 matrix (`--table2`).
     SoilBin(soil_bin::SoilBinArgs),
+    /// Virtual soil tests on the DEM sand (`--dem`): plate sinkage, shear box, density, repose.
+    SoilTest(soil_test::SoilTestArgs),
     /// Evaluate a design-space plan in parallel (`--shard k/n` for clusters; `sweep merge`).
     Sweep(sweep::SweepArgs),
     /// Run a simulated mission (full vehicle in rapier on deformable soil): results, CSV, plots.
@@ -89,6 +92,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Optimize(a) => optimize::run(&a),
         Command::Sweep(a) => sweep::run(&a),
         Command::SoilBin(a) => soil_bin::run(&a),
+        Command::SoilTest(a) => soil_test::run(&a),
         Command::Run(a) => run::run(&a),
         Command::Bench(a) => bench::run(&a),
         Command::Compare(a) => compare::run(&a),
@@ -99,7 +103,8 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
 /// Soil and calibration selection shared by the model commands.
 #[derive(Debug, Clone, Args)]
 pub struct SoilArgs {
-    /// Soil preset (beach-sand, dry-sand, lete-sand, sandy-loam, clay) or a soil TOML file;
+    /// Soil preset (beach-sand, dry-sand, lete-sand, sandy-loam, clay, saturated-sand,
+    /// swash-sand, dem-sand) or a soil TOML file;
     /// default: the calibrated beach sand.
     #[arg(long)]
     pub soil: Option<String>,

@@ -17,6 +17,9 @@ const END_MARGIN_PER_WIDTH: f64 = 0.5;
 /// Depth of the bed in plate widths: the plate sinks at most 0.75 b (see
 /// [`PlateTest::for_width`]), leaving more than a width of sand under it.
 const DEPTH_PER_WIDTH: f64 = 2.0;
+/// Pressure at which the plate is taken to have reached the sand, Pa: the datum of the
+/// fitted sinkage (see [`PlateCurve::points`]), 2 % of the 50 kPa the test must reach.
+pub const CONTACT_PRESSURE_PA: f64 = 1e3;
 /// Plate thickness, m (rigid: only its bottom and the first millimetres of its sides touch sand).
 const PLATE_THICKNESS_M: f64 = 0.02;
 
@@ -29,7 +32,7 @@ pub struct PlateTest {
     pub length_m: f64,
     /// Constant penetration speed, m/s.
     pub speed_m_s: f64,
-    /// The test ends when the mean pressure of a sample reaches this below the surface, Pa.
+    /// The test ends when the mean pressure of a sample reaches this, Pa.
     pub max_pressure_pa: f64,
     /// The test ends at this sinkage below the bed surface if the pressure has not been reached, m.
     pub max_sinkage_m: f64,
@@ -113,13 +116,30 @@ pub struct PlateCurve {
 }
 
 impl PlateCurve {
-    /// The (z, p) points with z > 0 and p > 0: what Bekker's relation describes.
-    pub fn points(&self) -> Vec<(f64, f64)> {
+    /// Sinkage at which the pressure first reaches [`CONTACT_PRESSURE_PA`], m (below the
+    /// footprint surface; negative when above it). NaN if it never does.
+    pub fn contact_sinkage_m(&self) -> f64 {
         self.sinkage_m
             .iter()
             .zip(&self.pressure_pa)
-            .filter(|&(&z, &p)| z > 0.0 && p > 0.0)
-            .map(|(&z, &p)| (z, p))
+            .find(|&(_, &p)| p >= CONTACT_PRESSURE_PA)
+            .map_or(f64::NAN, |(&z, _)| z)
+    }
+
+    /// The (z, p) points Bekker's relation is fitted to: z from the first contact
+    /// ([`Self::contact_sinkage_m`]), as a bevameter's load cell zeroes its sinkage, z > 0.
+    ///
+    /// The surface of a bed of coarse-grained particles is rough by a grain (18 mm at scale
+    /// 6): measured from the footprint surface the plate carries tens of kPa at "negative
+    /// sinkage" while it flattens the top grains; real sand's roughness is a fraction of a
+    /// millimetre, so its surface and first contact coincide.
+    pub fn points(&self) -> Vec<(f64, f64)> {
+        let z0 = self.contact_sinkage_m();
+        self.sinkage_m
+            .iter()
+            .zip(&self.pressure_pa)
+            .filter(|&(&z, &p)| z > z0 && p > 0.0)
+            .map(|(&z, &p)| (z - z0, p))
             .collect()
     }
 }
@@ -213,7 +233,7 @@ pub fn press(
         let (z, p) = (z / k, fz / k / area);
         curve.sinkage_m.push(z);
         curve.pressure_pa.push(p);
-        if (p >= test.max_pressure_pa && z > 0.0) || z >= test.max_sinkage_m {
+        if p >= test.max_pressure_pa || z >= test.max_sinkage_m {
             break;
         }
     }

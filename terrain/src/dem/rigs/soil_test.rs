@@ -335,7 +335,7 @@ impl SoilTestReport {
             .tests
             .plate_sinkage
             .iter()
-            .map(|c| format!("{} × {} m", c.test.width_m, c.test.length_m))
+            .map(|c| format!("{:.2} × {:.2} m", c.test.width_m, c.test.length_m))
             .collect();
         let normals: Vec<String> = self
             .tests
@@ -351,8 +351,9 @@ impl SoilTestReport {
              #   stresses {normals} kPa; rms residual {mc_rms:.0} Pa{c_bound}.\n\
              # K: the paper's eq 4 on the rising branches (each over its peak), pooled; least-squares\n\
              #   Janosi–Hanamoto on the same points gives {k_ls:.2} mm (rms {k_ls_rms:.3} of the peak).\n\
-             # kc, kphi, n: plate sinkage, plates {plates}, to {pmax:.0} kPa, least squares\n\
-             #   in pressure on both plates: rms residual {b_rms:.0} Pa ({b_rel:.1} % of the mean pressure){b_bound}.\n\
+             # kc, kphi, n: plate sinkage, plates {plates}, to {pmax:.0} kPa (sinkage from first\n\
+             #   contact), least squares in pressure on both plates: rms residual {b_rms:.0} Pa\n\
+             #   ({b_rel:.1} % of the mean pressure){b_bound}.\n\
              # Bulk density: interior of the {bw} m plate's settled bin. Angle of repose {repose:.1} deg.\n\
              # Regenerate with the command above; do not edit by hand.\n",
             scale = self.scale,

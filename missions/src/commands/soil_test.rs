@@ -1,0 +1,146 @@
+//! `uatv soil-test --dem`: the virtual soil tests on the DEM sand (plate sinkage, direct
+//! shear, density, repose) and the soil they define. All physics lives in
+//! `terrain::dem::rigs::soil_test`.
+
+use std::path::PathBuf;
+
+use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
+use terrain::dem::rigs::soil_test::{SoilTest, SoilTestReport};
+
+use super::print_json;
+use crate::error::CliError;
+
+/// Default particle scale: 12 mm particles, about 3 minutes on this project's 2-core machine.
+pub const DEFAULT_SCALE: f64 = 4.0;
+
+/// Flags of `uatv soil-test`.
+#[derive(Args, Debug)]
+pub struct SoilTestArgs {
+    /// Run the tests on the DEM sand of the paper's Table 1 (required: there is no other sand
+    /// to test).
+    #[arg(long)]
+    pub dem: bool,
+    /// Particle size over the paper's 3 mm (coarse graining); the cost grows as scale⁻⁴
+    /// (4: 12 mm particles, minutes; 6: 18 mm, under a minute).
+    #[arg(long, default_value_t = DEFAULT_SCALE, value_parser = super::range(1.0, 8.0, "(× the paper's 3 mm particle)"))]
+    pub scale: f64,
+    /// Print JSON (`derived`, `fits`, `tests` with the raw curves, `scale`, `wall_s`).
+    #[arg(long)]
+    pub json: bool,
+    /// Write the derived soil, named `dem-sand`, to this TOML file (the form of
+    /// `assets/soils/*.toml`, with its provenance in comments).
+    #[arg(long)]
+    pub write: Option<PathBuf>,
+}
+
+/// Name of the written soil (the preset `assets/soils/dem-sand.toml` is one such file).
+const SOIL_NAME: &str = "dem-sand";
+
+/// Runs `uatv soil-test`.
+pub fn run(args: &SoilTestArgs) -> Result<(), CliError> {
+    if !args.dem {
+        return Err(CliError::Usage(
+            "soil-test needs --dem (the tests run on the DEM sand)".into(),
+        ));
+    }
+    if let Some(path) = &args.write {
+        let dir = path
+            .parent()
+            .filter(|d| !d.as_os_str().is_empty())
+            .unwrap_or(std::path::Path::new("."));
+        crate::output::prepare_dir("--write", dir)?;
+    }
+    let test = SoilTest::at_scale(args.scale)?;
+    let stages = test.stages();
+    let bar = ProgressBar::new(stages.len() as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{bar:30} {pos}/{len} {msg} [{elapsed}]")
+            .expect("the template is valid"),
+    );
+    let mut started = 0;
+    let report = test.run(&mut |stage| {
+        bar.set_position(started);
+        bar.set_message(stage.to_string());
+        started += 1;
+    })?;
+    bar.finish_and_clear();
+    if let Some(path) = &args.write {
+        crate::output::write_atomic(path, &report.soil_toml(SOIL_NAME)?)?;
+    }
+    if args.json {
+        print_json(&report)?;
+    } else {
+        summary(&report)?;
+    }
+    if let Some(path) = &args.write {
+        eprintln!("wrote {}", path.display());
+    }
+    Ok(())
+}
+
+/// The derived soil, the fits' residuals and the wall times, one screen.
+fn summary(r: &SoilTestReport) -> Result<(), CliError> {
+    let (d, f) = (&r.derived, &r.fits);
+    crate::say!(
+        "DEM soil tests at scale {} ({:.1} mm particles; bins of {:?} particles), {:.0} s wall",
+        r.scale,
+        r.particle_radius_m * 1e3,
+        r.particles,
+        r.wall_s
+    );
+    crate::say!(
+        "  c = {:.0} Pa, φ = {:.1}° (Mohr–Coulomb on {} peak strengths, rms {:.0} Pa{})",
+        d.cohesion_pa,
+        d.friction_angle_deg,
+        r.tests.shear_box.len(),
+        f.mohr_coulomb.rms_pa,
+        if f.mohr_coulomb.cohesion_on_bound {
+            ", c held at 0"
+        } else {
+            ""
+        }
+    );
+    for c in &r.tests.shear_box {
+        crate::say!(
+            "    σ {:6.0} Pa: peak τ {:6.0} Pa at j = {:4.1} mm (τ/σ {:.2})",
+            c.normal_pa,
+            c.peak_pa,
+            c.peak_displacement_m * 1e3,
+            c.peak_pa / c.normal_pa
+        );
+    }
+    crate::say!(
+        "  K = {:.2} mm (eq 4), {:.2} mm (least squares, rms {:.3} of the peak)",
+        d.shear_modulus_k_m * 1e3,
+        f.k_least_squares.k_m * 1e3,
+        f.k_least_squares.rms_pa
+    );
+    crate::say!(
+        "  kc = {:.4e} N/m^(n+1), kφ = {:.4e} N/m^(n+2), n = {:.3} (rms {:.0} Pa, {:.1} %{})",
+        d.kc,
+        d.kphi,
+        d.n,
+        f.bekker.rms_pa,
+        f.bekker.relative_rms * 100.0,
+        if f.bekker.on_bound.is_empty() {
+            String::new()
+        } else {
+            format!("; on a bound: {}", f.bekker.on_bound.join(", "))
+        }
+    );
+    crate::say!(
+        "  bulk density {:.0} kg/m³, angle of repose {:.1}°",
+        d.bulk_density_kg_m3,
+        d.angle_of_repose_deg
+    );
+    let w = &r.wall_by_test;
+    crate::say!(
+        "  wall: plates {:?} s, shear fill {:.1} s, shear {:?} s, repose {:.1} s",
+        w.plates_s.iter().map(|s| s.round()).collect::<Vec<_>>(),
+        w.shear_fill_s,
+        w.shear_s.iter().map(|s| s.round()).collect::<Vec<_>>(),
+        w.repose_s
+    );
+    Ok(())
+}
