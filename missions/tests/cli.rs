@@ -159,7 +159,10 @@ fn bad_input_is_named() {
     let blocker = tempfile::NamedTempFile::new().unwrap();
     let target = blocker.path().join("dem-sand.toml");
     let (ok, _, err) = uatv(&["soil-test", "--dem", "--write", target.to_str().unwrap()]);
-    assert!(!ok && err.contains("--write") && err.contains("not writable"), "{err}");
+    assert!(
+        !ok && err.contains("--write") && err.contains("not writable"),
+        "{err}"
+    );
 
     let dir = tempfile::tempdir().unwrap();
     let soil = dir.path().join("wet.toml");

@@ -287,12 +287,7 @@ pub fn shear_modulus_eq4(curve: &[(f64, f64)], tau_max_pa: f64) -> Result<f64, P
         }
     }
     if den >= 0.0 {
-        return Err(error(
-            o,
-            "points",
-            0.0,
-            ">= 1 with j > 0 and 0 < τ < τmax",
-        ));
+        return Err(error(o, "points", 0.0, ">= 1 with j > 0 and 0 < τ < τmax"));
     }
     Ok(-num / den)
 }

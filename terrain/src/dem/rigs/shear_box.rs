@@ -139,7 +139,10 @@ fn box_walls(side: f64, z0: f64, z1: f64, reach: f64) -> Vec<Shape> {
     let long = 0.5 * side + 2.0 * t + reach;
     vec![
         wall(V3::new(-t, 0.5 * side, zc), V3::new(t, 0.5 * side, hz)),
-        wall(V3::new(side + t, 0.5 * side, zc), V3::new(t, 0.5 * side, hz)),
+        wall(
+            V3::new(side + t, 0.5 * side, zc),
+            V3::new(t, 0.5 * side, hz),
+        ),
         wall(V3::new(0.5 * side, -t, zc), V3::new(long, t, hz)),
         wall(V3::new(0.5 * side, side + t, zc), V3::new(long, t, hz)),
     ]
@@ -192,10 +195,7 @@ pub fn shear(bed: &SoilBed, spec: &ShearBox, pressure_pa: f64) -> Result<ShearCu
     )?;
     let mut world = bed.world.clone();
     let ring = split_box(&mut world, spec, spec.travel_m)?;
-    let rough = world.surface_law(
-        Some(&world.params().material),
-        &world.params().interaction,
-    )?;
+    let rough = world.surface_law(Some(&world.params().material), &world.params().interaction)?;
     let side = spec.side_m;
     let area = side * side;
     let load = pressure_pa * area;

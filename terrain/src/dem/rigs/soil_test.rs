@@ -269,8 +269,11 @@ pub fn fit_all(tests: &Curves) -> Result<Fits, ParamError> {
         .map(|c| (c.normal_pa, c.peak_pa))
         .collect();
     let mohr_coulomb = fit::mohr_coulomb(&strengths)?;
-    let branches: Vec<Vec<(f64, f64)>> =
-        tests.shear_box.iter().map(ShearCurve::rising_branch).collect();
+    let branches: Vec<Vec<(f64, f64)>> = tests
+        .shear_box
+        .iter()
+        .map(ShearCurve::rising_branch)
+        .collect();
     let k_eq4_by_test_m = tests
         .shear_box
         .iter()
