@@ -11,8 +11,8 @@ use terrain::dem::rigs::soil_test::{SoilTest, SoilTestReport};
 use super::print_json;
 use crate::error::CliError;
 
-/// Default particle scale: 12 mm particles, about 3 minutes on this project's 2-core machine.
-pub const DEFAULT_SCALE: f64 = 4.0;
+/// Default particle scale: 15 mm particles, about 3 minutes on this project's 2-core machine.
+pub const DEFAULT_SCALE: f64 = 5.0;
 
 /// Flags of `uatv soil-test`.
 #[derive(Args, Debug)]
@@ -22,7 +22,8 @@ pub struct SoilTestArgs {
     #[arg(long)]
     pub dem: bool,
     /// Particle size over the paper's 3 mm (coarse graining); the cost grows as scale⁻⁴
-    /// (4: 12 mm particles, minutes; 6: 18 mm, under a minute).
+    /// (on this project's shared 2-core machine: 4, 12 mm particles, 10 min; 5, 3 min;
+    /// 6, 1 min).
     #[arg(long, default_value_t = DEFAULT_SCALE, value_parser = super::range(1.0, 8.0, "(× the paper's 3 mm particle)"))]
     pub scale: f64,
     /// Print JSON (`derived`, `fits`, `tests` with the raw curves, `scale`, `wall_s`).

@@ -338,7 +338,20 @@ impl SoilTestReport {
             .tests
             .plate_sinkage
             .iter()
-            .map(|c| format!("{:.2} × {:.2} m", c.test.width_m, c.test.length_m))
+            .map(|c| {
+                let reached = c.pressure_pa.iter().fold(0.0f64, |a, &p| a.max(p));
+                let limit = if reached < c.test.max_pressure_pa {
+                    ", at the sinkage limit"
+                } else {
+                    ""
+                };
+                format!(
+                    "{:.2} × {:.2} m (to {:.1} kPa{limit})",
+                    c.test.width_m,
+                    c.test.length_m,
+                    reached * 1e-3
+                )
+            })
             .collect();
         let normals: Vec<String> = self
             .tests
@@ -354,8 +367,8 @@ impl SoilTestReport {
              #   stresses {normals} kPa; rms residual {mc_rms:.0} Pa{c_bound}.\n\
              # K: the paper's eq 4 on the rising branches (each over its peak), pooled; least-squares\n\
              #   Janosi–Hanamoto on the same points gives {k_ls:.2} mm (rms {k_ls_rms:.3} of the peak).\n\
-             # kc, kphi, n: plate sinkage, plates {plates}, to {pmax:.0} kPa (sinkage from first\n\
-             #   contact), least squares in pressure on both plates: rms residual {b_rms:.0} Pa\n\
+             # kc, kphi, n: plate sinkage, plates {plates},\n\
+             #   sinkage from first contact, least squares in pressure on both plates: rms residual {b_rms:.0} Pa\n\
              #   ({b_rel:.1} % of the mean pressure){b_bound}.\n\
              # Bulk density: interior of the {bw} m plate's settled bin. Angle of repose {repose:.1} deg.\n\
              # Regenerate with the command above; do not edit by hand.\n",
@@ -369,11 +382,6 @@ impl SoilTestReport {
             k_ls = f.k_least_squares.k_m * 1e3,
             k_ls_rms = f.k_least_squares.rms_pa,
             plates = widths.join(" and "),
-            pmax = self
-                .tests
-                .plate_sinkage
-                .first()
-                .map_or(0.0, |c| c.test.max_pressure_pa * 1e-3),
             b_rms = f.bekker.rms_pa,
             b_rel = f.bekker.relative_rms * 100.0,
             b_bound = if f.bekker.on_bound.is_empty() {
