@@ -42,7 +42,13 @@ fn soils() -> Vec<String> {
 /// Slips of the rig: the shipped mission's 0.05–0.7 and the ends of the range, 0 and 0.9.
 const SLIPS: [f64; 10] = [0.0, 0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.9];
 
-fn outcome(name: &str, soil: &str, vehicle: &str) -> Results {
+/// Preset and vehicle pairs the model refuses before anything runs, their static sinkage
+/// (eq 1 at W/(bL)) deeper than the belly clearance: `dem-sand`, measured on the DEM sand
+/// (README, *Virtual soil tests*), sinks the pre vehicle 0.27 m at 56.7 kPa.
+const IMMOBILISED: [(&str, &str); 1] = [("dem-sand", "pre")];
+
+/// The mission `name` on `soil` with `vehicle`, as `uatv run` would start it.
+fn start(name: &str, soil: &str, vehicle: &str) -> Result<runner::Outcome, missions::CliError> {
     let mut m = MissionFile::load(&assets_dir().join(name)).unwrap();
     m.soil = Some(soil.to_string());
     if let Some(d) = m.drawbar_pull.as_mut() {
@@ -50,7 +56,11 @@ fn outcome(name: &str, soil: &str, vehicle: &str) -> Results {
     }
     let cal = Calibration::builtin().unwrap();
     let v = missions::mission::vehicle(vehicle).unwrap();
-    let out = runner::run(&m, v, &cal, &ProgressBar::hidden()).unwrap();
+    runner::run(&m, v, &cal, &ProgressBar::hidden())
+}
+
+fn outcome(name: &str, soil: &str, vehicle: &str) -> Results {
+    let out = start(name, soil, vehicle).unwrap();
     assert!(
         out.error.is_none(),
         "{name} {soil} {vehicle}: {:?}",
@@ -59,11 +69,26 @@ fn outcome(name: &str, soil: &str, vehicle: &str) -> Results {
     out.results
 }
 
+/// Every soil with pre and post, less the [`IMMOBILISED`] pairs.
 fn cases() -> Vec<(String, &'static str)> {
     soils()
         .into_iter()
         .flat_map(|s| [(s.clone(), "pre"), (s, "post")])
+        .filter(|(s, v)| !IMMOBILISED.contains(&(s.as_str(), *v)))
         .collect()
+}
+
+#[test]
+fn a_soil_that_immobilises_the_vehicle_is_refused_by_name() {
+    for (soil, vehicle) in IMMOBILISED {
+        for mission in ["drawbar-pull.toml", "grade-climb.toml"] {
+            let e = start(mission, soil, vehicle)
+                .err()
+                .unwrap_or_else(|| panic!("{mission} on {soil} with {vehicle} ran"))
+                .to_string();
+            assert!(e.contains(soil) && e.contains("immobilised"), "{e}");
+        }
+    }
 }
 
 #[test]

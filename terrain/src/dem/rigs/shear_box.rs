@@ -41,10 +41,10 @@ pub struct ShearBox {
 
 impl ShearBox {
     /// A 0.3 m box with 0.2 m of sand (ASTM D3080 asks for a side of at least 10 and a height
-    /// of at least 6 largest grain diameters: met for grains up to 20 mm, i.e. every scale
-    /// to 3.3 with 3 mm grains; coarser, the box holds fewer grains across), consolidated
-    /// 0.15 s and sheared at 0.1 m/s to 60 mm (20 % of the side: under 50 kPa the soft
-    /// Table 1 grains still gain strength at 45 mm).
+    /// of at least 6 largest grain diameters: met for grains up to 30 mm across, a mean radius
+    /// of 13.6 mm with the ±10 % spread, scale 4.5 of Table 1's 3 mm; coarser, the box holds
+    /// fewer grains across), consolidated 0.15 s and sheared at 0.1 m/s to 60 mm (20 % of the
+    /// side: under 50 kPa the soft Table 1 grains still gain strength at 45 mm).
     pub const STANDARD: ShearBox = ShearBox {
         side_m: 0.3,
         height_m: 0.2,

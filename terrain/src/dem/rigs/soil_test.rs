@@ -41,14 +41,20 @@ pub struct SoilTest {
 }
 
 /// A test under way, for progress displays.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Stage {
-    /// Filling the bin of plate k and pushing it in.
-    Plate(usize),
+    /// Filling the bin of a plate and pushing it in.
+    Plate {
+        /// Plate width, m.
+        width_m: f64,
+    },
     /// Filling the shear box.
     ShearFill,
-    /// Shearing at pressure k.
-    Shear(usize),
+    /// Shearing at one platen pressure.
+    Shear {
+        /// Platen pressure, Pa.
+        pressure_pa: f64,
+    },
     /// The angle-of-repose column.
     Repose,
 }
@@ -56,9 +62,9 @@ pub enum Stage {
 impl std::fmt::Display for Stage {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            Stage::Plate(k) => write!(f, "plate sinkage, b = {} m", PLATE_WIDTHS_M[*k]),
+            Stage::Plate { width_m } => write!(f, "plate sinkage, b = {width_m} m"),
             Stage::ShearFill => write!(f, "filling the shear box"),
-            Stage::Shear(k) => write!(f, "shear box, {} kPa", SHEAR_PRESSURES_PA[*k] * 1e-3),
+            Stage::Shear { pressure_pa } => write!(f, "shear box, {} kPa", pressure_pa * 1e-3),
             Stage::Repose => write!(f, "angle of repose"),
         }
     }
@@ -94,7 +100,8 @@ pub struct Fits {
     pub mohr_coulomb: MohrCoulombFit,
     /// K by eq 4 on the pooled rising branches, each normalised by its peak, m.
     pub k_eq4_m: f64,
-    /// Janosi–Hanamoto least squares on the same pooled, normalised points.
+    /// Janosi–Hanamoto least squares on the same pooled, normalised points (its τmax and rms
+    /// are fractions of the peak, not Pa).
     pub k_least_squares: JanosiFit,
     /// Per shear test: K by eq 4 (τmax = its peak), m.
     pub k_eq4_by_test_m: Vec<f64>,
@@ -166,9 +173,17 @@ impl SoilTest {
 
     /// The stages in the order [`Self::run`] runs them.
     pub fn stages(&self) -> Vec<Stage> {
-        let mut s: Vec<Stage> = (0..self.plates.len()).map(Stage::Plate).collect();
+        let mut s: Vec<Stage> = self
+            .plates
+            .iter()
+            .map(|p| Stage::Plate { width_m: p.width_m })
+            .collect();
         s.push(Stage::ShearFill);
-        s.extend((0..self.shear_pressures_pa.len()).map(Stage::Shear));
+        s.extend(
+            self.shear_pressures_pa
+                .iter()
+                .map(|&p| Stage::Shear { pressure_pa: p }),
+        );
         s.push(Stage::Repose);
         s
     }
@@ -181,9 +196,11 @@ impl SoilTest {
         let params = |bin: &BinSpec| DemParams::table1(bin.min_radius());
         let mut particles = Vec::new();
         let (mut plates, mut plates_s) = (Vec::new(), Vec::new());
-        let mut density = f64::NAN;
+        let (mut density, mut widest) = (f64::NAN, 0.0);
         for (k, test) in self.plates.iter().enumerate() {
-            progress(Stage::Plate(k));
+            progress(Stage::Plate {
+                width_m: test.width_m,
+            });
             let t = Instant::now();
             let bin = test.bin(radius, 1 + k as u64);
             let bed = fill(&bin, params(&bin)?)?;
@@ -191,7 +208,10 @@ impl SoilTest {
             plates.push(press(&bed, test, &self.plate_interaction)?);
             plates_s.push(t.elapsed().as_secs_f64());
             // The widest plate's bed is the largest: its interior density is the best estimate.
-            density = bulk_density(&bed);
+            if test.width_m > widest {
+                widest = test.width_m;
+                density = bulk_density(&bed);
+            }
         }
         progress(Stage::ShearFill);
         let t = Instant::now();
@@ -200,8 +220,8 @@ impl SoilTest {
         particles.push(bed.world.particles.len());
         let shear_fill_s = t.elapsed().as_secs_f64();
         let (mut shears, mut shear_s) = (Vec::new(), Vec::new());
-        for (k, &p) in self.shear_pressures_pa.iter().enumerate() {
-            progress(Stage::Shear(k));
+        for &p in &self.shear_pressures_pa {
+            progress(Stage::Shear { pressure_pa: p });
             let t = Instant::now();
             shears.push(shear(&bed, &self.shear_box, p)?);
             shear_s.push(t.elapsed().as_secs_f64());
