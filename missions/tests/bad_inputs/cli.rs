@@ -81,6 +81,12 @@ const FLAGS: &[Flag] = &[
         "1 ..= 20",
         &["nan", "-1", "0"],
     ),
+    (
+        &["soil-test", "--dem"],
+        "--scale",
+        "1 ..= 8",
+        &["nan", "-1", "0", "9"],
+    ),
     (QUICK_BIN, "--width-mm", "1 ..= 5000", &["nan", "-280", "0"]),
     (
         QUICK_BIN,
