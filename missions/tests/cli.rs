@@ -365,3 +365,50 @@ fn compare_writes_a_side_by_side_table_and_plots() {
     let (ok, _, err) = uatv(&["compare", drawbar]);
     assert!(!ok && err.contains("beach-tow"), "{err}");
 }
+
+/// The soil tests at the coarsest scale (24 mm particles, ≈ 15 s): the JSON's shape, and a
+/// written soil file that loads as a soil.
+#[test]
+fn soil_test_json_and_written_soil() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("dem-sand.toml");
+    let v = json(&[
+        "soil-test",
+        "--dem",
+        "--scale",
+        "8",
+        "--json",
+        "--write",
+        file.to_str().unwrap(),
+    ]);
+    for k in [
+        "cohesion_pa",
+        "friction_angle_deg",
+        "shear_modulus_k_m",
+        "kc",
+        "kphi",
+        "n",
+        "bulk_density_kg_m3",
+    ] {
+        assert!(v["derived"][k].is_f64(), "derived.{k}");
+    }
+    assert_eq!(v["scale"], 8.0);
+    assert!(v["wall_s"].as_f64().unwrap() > 0.0);
+    assert_eq!(v["tests"]["plate_sinkage"].as_array().unwrap().len(), 2);
+    assert_eq!(v["tests"]["shear_box"].as_array().unwrap().len(), 4);
+    assert!(
+        v["tests"]["shear_box"][0]["shear_pa"]
+            .as_array()
+            .unwrap()
+            .len()
+            > 10
+    );
+    let soil = terrain::Soil::from_toml_file(&file).unwrap();
+    assert_eq!(soil.name(), "dem-sand");
+    assert_eq!(soil.kphi(), v["derived"]["kphi"].as_f64().unwrap());
+    assert!(
+        std::fs::read_to_string(&file)
+            .unwrap()
+            .contains("# Written by `uatv soil-test --dem --scale 8`")
+    );
+}

@@ -137,11 +137,20 @@ fn summary(r: &SoilTestReport) -> Result<(), CliError> {
     );
     let w = &r.wall_by_test;
     crate::say!(
-        "  wall: plates {:?} s, shear fill {:.1} s, shear {:?} s, repose {:.1} s",
-        w.plates_s.iter().map(|s| s.round()).collect::<Vec<_>>(),
+        "  wall: plates {} s, shear fill {:.1} s, shear {} s, repose {:.1} s",
+        seconds(&w.plates_s),
         w.shear_fill_s,
-        w.shear_s.iter().map(|s| s.round()).collect::<Vec<_>>(),
+        seconds(&w.shear_s),
         w.repose_s
     );
     Ok(())
+}
+
+/// Wall times as "1.0 / 6.3", s.
+fn seconds(times: &[f64]) -> String {
+    times
+        .iter()
+        .map(|t| format!("{t:.1}"))
+        .collect::<Vec<_>>()
+        .join(" / ")
 }
