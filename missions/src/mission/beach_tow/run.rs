@@ -3,8 +3,8 @@
 
 use std::path::Path;
 
-use sim::rigs::Setup;
 use sim::pipeline::PipelineNumerics;
+use sim::rigs::Setup;
 use sim::water::{BoxHull, Water};
 use sim::{Observer, Recorder, Sim, SimError, Tee};
 use terrain::heightfield::Heightfield;
