@@ -36,13 +36,7 @@ fn spacing_trend() {
             }
         })
         .collect();
-    // Room for the longest plate, the travel and four diameters at each end.
-    let longest = shoes.iter().map(|s| s.plate_length()).fold(0.0, f64::max);
-    let margin = 8.0 * test.bin.radius_m;
-    test.bin.length_m = test
-        .bin
-        .length_m
-        .max(longest + test.timeline.travel() + margin + 0.01);
+    let test = test.with_room_for(&shoes);
     let c = test.run(&shoes).unwrap();
     for (s, r) in shoes.iter().zip(&c.records) {
         let sink = r.sinkage_m.last().copied().unwrap_or(0.0);

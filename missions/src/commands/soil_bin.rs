@@ -10,6 +10,7 @@ use recording::dem_sink::{DemRecorders, ShoeSample};
 use serde::Serialize;
 use terrain::dem::rigs::shoe::{GROUSER_THICKNESS_M, ShoeSpec};
 use terrain::dem::rigs::shoe_drag::{DragCampaign, DragSample, DragTest, Timeline};
+use terrain::shoe_plate::{self, PlateThrust, Reading};
 use terrain::{Soil, TrackGeometry, grouser};
 
 use super::print_json;
@@ -59,6 +60,10 @@ pub struct SoilBinArgs {
     /// `terrain/tests/dem_soil_bin.rs`; the bin must hold the plate and its travel).
     #[arg(long, value_parser = super::range(1.0, 10000.0, "mm"))]
     pub plate_mm: Option<f64>,
+    /// Soil of the analytic shoe beside the DEM (a preset or a soil TOML file; e.g. `dem-sand`,
+    /// the DEM sand's own measured parameters); default: the calibrated beach sand.
+    #[arg(long)]
+    pub soil: Option<String>,
     /// Directory for `thrust_vs_time.csv` and `thrust_vs_time.png`.
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -80,7 +85,14 @@ struct Row {
     dem_thrust_std_n: f64,
     dem_vertical_n: f64,
     dem_final_sinkage_mm: f64,
-    model_thrust_n: f64,
+    /// The analytic thrust the DEM is set against, N: with `--plate-mm` the plate model
+    /// (`terrain::shoe_plate`) in its default reading, else the one-pitch shoe (eqs 8–18).
+    analytic_thrust_n: f64,
+    /// A plate as n one-pitch shoes each carrying W/n, n·T(W/n), N.
+    per_pitch_thrust_n: f64,
+    /// The plate model in both readings (printed, equilibrium), with `--plate-mm`.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    plate: Vec<PlateThrust>,
 }
 
 #[derive(Debug, Serialize)]
@@ -100,6 +112,9 @@ struct Report {
     timeline: Timeline,
     model_soil: String,
     model_slip: f64,
+    /// The plate reading `analytic_thrust_n` takes, with `--plate-mm`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    plate_reading: Option<Reading>,
 }
 
 /// A shoe as (height mm, spacing mm, V-angle °, load N).
@@ -153,20 +168,34 @@ pub fn run(args: &SoilBinArgs) -> Result<(), Error> {
         DragTest::quick()
     } else {
         DragTest::paper(args.scale)?
+    }
+    .with_room_for(&shoes);
+    let soil = match &args.soil {
+        Some(s) => Soil::resolve(s).map_err(|e| Error::flag(format!("--soil {s:?}"), e))?,
+        None => Soil::preset("beach-sand")?,
     };
-    let soil = Soil::preset("beach-sand")?;
     let slip = 1.0;
-    // A plate of n pitches is taken as n one-pitch shoes each carrying W/n (eqs 8–18 are per
-    // pitch): its analytic thrust is n·T(W/n).
+    // The DEM shoe's grouser base strip is its grouser's thickness.
+    let base_mm = GROUSER_THICKNESS_M * 1e3;
     let model = cases
         .iter()
         .map(|&(h, l, v, w)| {
-            let g =
-                TrackGeometry::from_mm_deg(args.width_mm, l, h, l, v, GROUSER_THICKNESS_M * 1e3)?;
+            let g = TrackGeometry::from_mm_deg(args.width_mm, l, h, l, v, base_mm)?;
             let n = grousers(l) as f64;
-            Ok(n * grouser::shoe_thrust(&soil, &g, w / n, slip).thrust_n)
+            let per_pitch = n * grouser::shoe_thrust(&soil, &g, w / n, slip).thrust_n;
+            let plate: Vec<PlateThrust> = match args.plate_mm {
+                Some(length) => {
+                    let g = TrackGeometry::from_mm_deg(args.width_mm, length, h, l, v, base_mm)?;
+                    Reading::ALL
+                        .iter()
+                        .map(|&r| shoe_plate::plate_thrust(&soil, &g, w, slip, r))
+                        .collect()
+                }
+                None => Vec::new(),
+            };
+            Ok((per_pitch, plate))
         })
-        .collect::<Result<Vec<f64>, Error>>()?;
+        .collect::<Result<Vec<_>, Error>>()?;
     if let Some(dir) = &args.out {
         crate::output::prepare_dir("--out", dir)?;
     }
@@ -179,7 +208,7 @@ pub fn run(args: &SoilBinArgs) -> Result<(), Error> {
         .iter()
         .zip(&campaign.records)
         .zip(&model)
-        .map(|((&(h, l, v, w), r), &m)| Row {
+        .map(|((&(h, l, v, w), r), (per_pitch, plate))| Row {
             grouser_height_mm: h,
             grouser_spacing_mm: l,
             grousers: grousers(l),
@@ -189,7 +218,12 @@ pub fn run(args: &SoilBinArgs) -> Result<(), Error> {
             dem_thrust_std_n: r.steady_thrust_std_n,
             dem_vertical_n: r.steady_vertical_n,
             dem_final_sinkage_mm: r.sinkage_m.last().copied().unwrap_or(0.0) * 1e3,
-            model_thrust_n: m,
+            analytic_thrust_n: plate
+                .iter()
+                .find(|t| t.reading == super::shoe::DEFAULT_READING)
+                .map_or(*per_pitch, |t| t.thrust_n),
+            per_pitch_thrust_n: *per_pitch,
+            plate: plate.clone(),
         })
         .collect();
     if let Some(dir) = &args.out {
@@ -209,6 +243,7 @@ pub fn run(args: &SoilBinArgs) -> Result<(), Error> {
         timeline: test.timeline,
         model_soil: soil.name().to_string(),
         model_slip: slip,
+        plate_reading: args.plate_mm.map(|_| super::shoe::DEFAULT_READING),
     };
     if args.json {
         return print_json(&report);
@@ -221,10 +256,24 @@ pub fn run(args: &SoilBinArgs) -> Result<(), Error> {
         report.bulk_density_kg_m3,
         report.time_step_s
     );
-    crate::say!("  h/mm  l/mm   n  α/°   W/N   DEM/N  (σ/N)  model/N");
+    crate::say!(
+        "  analytic on {}{}",
+        report.model_soil,
+        report
+            .plate_reading
+            .map_or(String::new(), |r| format!(", plate reading {}", r.name()))
+    );
+    crate::say!(
+        "  h/mm  l/mm   n  α/°   W/N   DEM/N  (σ/N)  analytic/N  DEM/analytic  printed/N  equilibrium/N"
+    );
     for r in &report.rows {
+        let readings: Vec<String> = r
+            .plate
+            .iter()
+            .map(|t| format!("{:>10.1}", t.thrust_n))
+            .collect();
         crate::say!(
-            "  {:4.0} {:5.0} {:3} {:4.0} {:6.0} {:7.1} ({:5.1}) {:7.1}",
+            "  {:4.0} {:5.0} {:3} {:4.0} {:6.0} {:7.1} ({:5.1}) {:10.1} {:13.2} {}",
             r.grouser_height_mm,
             r.grouser_spacing_mm,
             r.grousers,
@@ -232,7 +281,9 @@ pub fn run(args: &SoilBinArgs) -> Result<(), Error> {
             r.load_n,
             r.dem_thrust_n,
             r.dem_thrust_std_n,
-            r.model_thrust_n
+            r.analytic_thrust_n,
+            r.dem_thrust_n / r.analytic_thrust_n,
+            readings.join("  ")
         );
     }
     Ok(())

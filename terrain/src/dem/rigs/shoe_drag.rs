@@ -317,6 +317,18 @@ impl DragTest {
         }
     }
 
+    /// The test with its bin lengthened where needed to hold the longest of `shoes`, its
+    /// travel and four particle diameters at each end.
+    pub fn with_room_for(mut self, shoes: &[ShoeSpec]) -> Self {
+        let longest = shoes.iter().map(|s| s.plate_length()).fold(0.0, f64::max);
+        let margin = 8.0 * self.bin.radius_m;
+        self.bin.length_m = self
+            .bin
+            .length_m
+            .max(longest + self.timeline.travel() + margin + 0.01);
+        self
+    }
+
     /// Fills the bin once (Table 1 sand at this coarse graining).
     pub fn prepare(&self) -> Result<SoilBed, ParamError> {
         fill(&self.bin, DemParams::table1(self.bin.min_radius())?)
