@@ -44,6 +44,22 @@ pub struct BinSpec {
 }
 
 impl BinSpec {
+    /// A `length_m` × `width_m` bed `depth_m` deep of particles of mean radius `radius_m`,
+    /// ±10 % (m), settled 0.3 s, deposited at [`FILL_FRICTION`], from generator seed `seed`: the
+    /// bed of the soil tests.
+    pub fn settled(length_m: f64, width_m: f64, depth_m: f64, radius_m: f64, seed: u64) -> Self {
+        Self {
+            length_m,
+            width_m,
+            depth_m,
+            radius_m,
+            radius_spread: 0.1,
+            settle_s: 0.3,
+            fill_friction: FILL_FRICTION,
+            seed,
+        }
+    }
+
     /// Checks every field; the error names it and its allowed range.
     pub fn validate(&self) -> Result<(), ParamError> {
         let o = "soil bin";

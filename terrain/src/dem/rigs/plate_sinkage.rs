@@ -5,7 +5,7 @@
 
 use serde::Serialize;
 
-use super::bin::{BinSpec, FILL_FRICTION, SoilBed, highest_top};
+use super::bin::{BinSpec, SoilBed, highest_top};
 use crate::dem::{Interaction, RigidBody, Rot3, Shape, V3};
 use crate::error::{ParamError, check_range};
 
@@ -88,16 +88,13 @@ impl PlateTest {
     /// The bin this plate is tested in: a width of sand beside each long side, half a width
     /// beyond each end, two widths deep; particles of mean radius `radius_m` (±10 %).
     pub fn bin(&self, radius_m: f64, seed: u64) -> BinSpec {
-        BinSpec {
-            length_m: self.width_m * (1.0 + 2.0 * SIDE_MARGIN_PER_WIDTH),
-            width_m: self.length_m + 2.0 * END_MARGIN_PER_WIDTH * self.width_m,
-            depth_m: DEPTH_PER_WIDTH * self.width_m,
+        BinSpec::settled(
+            self.width_m * (1.0 + 2.0 * SIDE_MARGIN_PER_WIDTH),
+            self.length_m + 2.0 * END_MARGIN_PER_WIDTH * self.width_m,
+            DEPTH_PER_WIDTH * self.width_m,
             radius_m,
-            radius_spread: 0.1,
-            settle_s: 0.3,
-            fill_friction: FILL_FRICTION,
             seed,
-        }
+        )
     }
 }
 

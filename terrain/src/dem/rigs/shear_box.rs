@@ -9,7 +9,7 @@
 
 use serde::Serialize;
 
-use super::bin::{BinSpec, FILL_FRICTION, SoilBed, highest_top};
+use super::bin::{BinSpec, SoilBed, highest_top};
 use crate::dem::{DemWorld, Interaction, RigidBody, Rot3, Shape, V3};
 use crate::error::{ParamError, check_range};
 
@@ -75,16 +75,7 @@ impl ShearBox {
 
     /// The bin the box is filled as: its inside, particles of mean radius `radius_m` (±10 %).
     pub fn bin(&self, radius_m: f64, seed: u64) -> BinSpec {
-        BinSpec {
-            length_m: self.side_m,
-            width_m: self.side_m,
-            depth_m: self.height_m,
-            radius_m,
-            radius_spread: 0.1,
-            settle_s: 0.3,
-            fill_friction: FILL_FRICTION,
-            seed,
-        }
+        BinSpec::settled(self.side_m, self.side_m, self.height_m, radius_m, seed)
     }
 }
 
