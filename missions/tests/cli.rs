@@ -106,6 +106,38 @@ fn shoe_json_and_table2() {
 }
 
 #[test]
+fn shoe_plate_reports_both_readings_and_the_equilibrium_one_carries_the_load() {
+    let v = json(&[
+        "shoe",
+        "--pressure-kpa",
+        "5",
+        "--spacing-mm",
+        "90",
+        "--v-angle-deg",
+        "60",
+        "--grouser-base-mm",
+        "5",
+        "--plate-mm",
+        "300",
+        "--json",
+    ]);
+    let load = v["load_n"].as_f64().unwrap();
+    let plate = &v["plate"];
+    assert_eq!(plate["default_reading"], "equilibrium");
+    let readings = plate["readings"].as_array().unwrap();
+    let by = |name: &str| readings.iter().find(|r| r["reading"] == name).unwrap();
+    let (printed, equilibrium) = (by("printed"), by("equilibrium"));
+    assert_eq!(equilibrium["grousers"], 3);
+    let carried = |r: &serde_json::Value| r["carried_load_n"].as_f64().unwrap();
+    assert!(
+        (carried(equilibrium) / load - 1.0).abs() < 1e-9,
+        "{equilibrium}"
+    );
+    assert!(carried(printed) > load, "{printed}");
+    assert_eq!(plate["thrust_n"], equilibrium["thrust_n"]);
+}
+
+#[test]
 fn dp_curve_writes_csv_and_plots() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("dp");
