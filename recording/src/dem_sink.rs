@@ -71,7 +71,8 @@ fn shoe_boxes(shapes: &[Shape]) -> Vec<ShoeBox> {
                 rotation: rotation(rot),
                 half: xyz(*half),
             }),
-            Shape::Plane { .. } => None,
+            // The drag-test shoe is boxes only.
+            Shape::Plane { .. } | Shape::Idler { .. } => None,
         })
         .collect()
 }

@@ -24,6 +24,20 @@ pub enum Shape {
         /// Half edge lengths along the box axes, m.
         half: V3,
     },
+    /// The front (or rear) half of a solid cylinder whose axis is the body's y axis: a track's
+    /// idler, round which the belt wraps. Its other half is left to the body's other shapes
+    /// (the plate behind the idler), so that the two do not both push a particle at the
+    /// tangent line where the ground run meets the idler.
+    Idler {
+        /// Point of the axis midway along it, m (body frame).
+        center: V3,
+        /// Radius, m.
+        radius: f64,
+        /// Half length along the axis (half the belt width), m.
+        half_width: f64,
+        /// +1: the half towards +x (a front idler); −1: towards −x (a rear one).
+        facing: f64,
+    },
 }
 
 /// A rigid body with prescribed motion, SI units, world frame.
@@ -100,6 +114,18 @@ impl RigidBody {
                     rot: self.rotation.then(&rot),
                     half,
                 },
+                Shape::Idler {
+                    center,
+                    radius,
+                    half_width,
+                    facing,
+                } => Placed::Idler {
+                    center: self.position + self.rotation.apply(center),
+                    rot: self.rotation,
+                    radius,
+                    half_width,
+                    facing,
+                },
             })
             .collect()
     }
@@ -108,16 +134,98 @@ impl RigidBody {
 /// A shape transformed to world coordinates, computed once per step.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) enum Placed {
-    Plane { point: V3, normal: V3 },
-    Box { center: V3, rot: Rot3, half: V3 },
+    Plane {
+        point: V3,
+        normal: V3,
+    },
+    Box {
+        center: V3,
+        rot: Rot3,
+        half: V3,
+    },
+    Idler {
+        center: V3,
+        rot: Rot3,
+        radius: f64,
+        half_width: f64,
+        facing: f64,
+    },
+}
+
+/// The eight corners of the box `center`, `rot`, `half` (world frame), m.
+fn corners(center: V3, rot: &Rot3, half: V3) -> impl Iterator<Item = V3> + '_ {
+    (0..8).map(move |k| {
+        let sign = |bit: usize| if k & bit == 0 { -1.0 } else { 1.0 };
+        center + rot.apply(V3::new(sign(1) * half.x, sign(2) * half.y, sign(4) * half.z))
+    })
 }
 
 impl Placed {
-    /// World-frame box around the shape grown by `margin` m; `None` for an unbounded plane.
-    pub(crate) fn bounds(&self, margin: f64) -> Option<(V3, V3)> {
+    /// The box that holds the shape (its own for a box, the whole cylinder's for an idler):
+    /// centre, orientation, half edges; `None` for a plane.
+    fn hull(&self) -> Option<(V3, Rot3, V3)> {
         match *self {
             Placed::Plane { .. } => None,
-            Placed::Box { center, rot, half } => {
+            Placed::Box { center, rot, half } => Some((center, rot, half)),
+            Placed::Idler {
+                center,
+                rot,
+                radius,
+                half_width,
+                ..
+            } => Some((center, rot, V3::new(radius, half_width, radius))),
+        }
+    }
+
+    /// How far any point of the shape `then` (the same shape placed earlier) has moved to
+    /// reach this placement, at most, m (∞ when the shapes differ in kind or size). A rigid
+    /// displacement is affine in the point, so its largest norm over a box is at a corner;
+    /// an idler lies inside its hull, whose corners bound it.
+    pub(crate) fn displacement(&self, then: &Placed) -> f64 {
+        match (*self, *then) {
+            (
+                Placed::Plane { point, normal },
+                Placed::Plane {
+                    point: p0,
+                    normal: n0,
+                },
+            ) if normal == n0 => (point - p0).dot(normal).abs(),
+            (Placed::Plane { .. }, _) | (_, Placed::Plane { .. }) => f64::INFINITY,
+            (a, b) => {
+                let same = match (a, b) {
+                    (Placed::Box { half, .. }, Placed::Box { half: h0, .. }) => half == h0,
+                    (
+                        Placed::Idler {
+                            radius,
+                            half_width,
+                            facing,
+                            ..
+                        },
+                        Placed::Idler {
+                            radius: r0,
+                            half_width: w0,
+                            facing: f0,
+                            ..
+                        },
+                    ) => radius == r0 && half_width == w0 && facing == f0,
+                    _ => false,
+                };
+                match (same, a.hull(), b.hull()) {
+                    (true, Some((c, r, h)), Some((c0, r0, h0))) => corners(c, &r, h)
+                        .zip(corners(c0, &r0, h0))
+                        .map(|(p, q)| (p - q).norm())
+                        .fold(0.0, f64::max),
+                    _ => f64::INFINITY,
+                }
+            }
+        }
+    }
+
+    /// World-frame box around the shape grown by `margin` m; `None` for an unbounded plane.
+    pub(crate) fn bounds(&self, margin: f64) -> Option<(V3, V3)> {
+        match self.hull() {
+            None => None,
+            Some((center, rot, half)) => {
                 let e = |row: V3| {
                     row.x.abs() * half.x + row.y.abs() * half.y + row.z.abs() * half.z + margin
                 };
@@ -172,6 +280,53 @@ impl Placed {
                         r + gaps[axis],
                         V3::new(p[0], p[1], p[2]),
                     )
+                };
+                Some(Touch {
+                    normal: rot.apply(n_local),
+                    overlap,
+                    point: center + rot.apply(p_local),
+                })
+            }
+            Placed::Idler {
+                center,
+                rot,
+                radius,
+                half_width,
+                facing,
+            } => {
+                let q = rot.apply_inverse(c - center);
+                if facing * q.x < 0.0 {
+                    return None;
+                }
+                let (rho, y) = (V3::new(q.x, 0.0, q.z), q.y.clamp(-half_width, half_width));
+                let d = rho.norm();
+                let k = if d > radius { radius / d } else { 1.0 };
+                let nearest = V3::new(rho.x * k, y, rho.z * k);
+                let diff = q - nearest;
+                let dist = diff.norm();
+                let (n_local, overlap, p_local) = if dist > 0.0 {
+                    if dist >= r {
+                        return None;
+                    }
+                    (diff * (1.0 / dist), r - dist, nearest)
+                } else {
+                    // Centre inside: out through the round face or the nearer end.
+                    let (radial, end) = (radius - d, half_width - q.y.abs());
+                    if radial <= end {
+                        let n = if d > 0.0 {
+                            rho * (1.0 / d)
+                        } else {
+                            V3::new(facing, 0.0, 0.0)
+                        };
+                        (n, r + radial, V3::new(n.x * radius, q.y, n.z * radius))
+                    } else {
+                        let side = if q.y < 0.0 { -1.0 } else { 1.0 };
+                        (
+                            V3::new(0.0, side, 0.0),
+                            r + end,
+                            V3::new(q.x, side * half_width, q.z),
+                        )
+                    }
                 };
                 Some(Touch {
                     normal: rot.apply(n_local),

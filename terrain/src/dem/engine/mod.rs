@@ -15,6 +15,7 @@ pub mod params;
 pub mod particle;
 pub mod snapshot;
 mod surface;
+pub mod timing;
 pub mod vec3;
 mod verlet;
 pub mod world;

@@ -22,10 +22,12 @@ struct SurfaceHit {
     arm: V3,
 }
 
-/// One body's surface-candidate list and the placed shapes and list build it was made for.
+/// One body's surface-candidate list, the list build and placed shapes it was searched for,
+/// and the shapes' current placement.
 #[derive(Debug, Clone, Default)]
 struct BodyCache {
     build: u64,
+    searched: Vec<Placed>,
     placed: Vec<Placed>,
     keys: Vec<(u32, u32, u32)>,
 }
@@ -99,31 +101,41 @@ impl SurfaceContacts {
 
     /// The candidate (particle, body, shape) keys of this step, sorted: particles that may
     /// touch a shape, from the positions of the last list build (each particle is within
-    /// skin/2 of it). A body whose placed shapes have not changed since its list was made
-    /// against the current build keeps that list; others are searched again (boxes through
-    /// the cell grid, planes by a scan). When the keys change, each surviving key keeps
-    /// its contact history.
+    /// skin/2 of it), searched within a further skin/2 of the shapes so that a moving body
+    /// keeps its list while no point of its shapes has moved farther than that (the
+    /// triangle inequality: a particle touching a shape now was within r + skin of it as
+    /// placed for the search). Bodies with a list against an older build, or moved farther,
+    /// are searched again (boxes and idlers through the cell grid, planes by a scan). Extra
+    /// candidates change nothing: a key apart gets no force and a cleared history. When the
+    /// keys change, each surviving key keeps its contact history.
     fn candidates(&mut self, bodies: &[RigidBody], p: &Particles, nl: &NeighbourList) {
         let half_skin = 0.5 * nl.skin;
+        let reach = 2.0 * half_skin;
         let rmax = p.max_radius();
         let ref_pos = nl.ref_pos();
         self.body_cache
             .resize_with(bodies.len(), BodyCache::default);
         let mut changed = self.keys_build != nl.builds;
         for (b, (body, cache)) in bodies.iter().zip(&mut self.body_cache).enumerate() {
-            let placed = body.placed();
-            if cache.build == nl.builds && cache.placed == placed {
+            cache.placed = body.placed();
+            let moved = cache.placed.len() != cache.searched.len()
+                || cache
+                    .placed
+                    .iter()
+                    .zip(&cache.searched)
+                    .any(|(now, then)| now.displacement(then) > half_skin);
+            if cache.build == nl.builds && !moved {
                 continue;
             }
             changed = true;
             cache.keys.clear();
-            for (s, shape) in placed.iter().enumerate() {
+            for (s, shape) in cache.placed.iter().enumerate() {
                 let key = (b as u32, s as u32);
                 let near = |i: u32| {
                     let iu = i as usize;
-                    shape.within(ref_pos[iu], p.radius[iu] + half_skin)
+                    shape.within(ref_pos[iu], p.radius[iu] + reach)
                 };
-                match shape.bounds(rmax + half_skin) {
+                match shape.bounds(rmax + reach) {
                     Some((lo, hi)) => nl.grid.for_each_in_box(lo, hi, |i| {
                         if near(i) {
                             cache.keys.push((i, key.0, key.1));
@@ -139,7 +151,7 @@ impl SurfaceContacts {
                 }
             }
             cache.build = nl.builds;
-            cache.placed = placed;
+            cache.searched.clone_from(&cache.placed);
         }
         if !changed {
             return;

@@ -169,6 +169,18 @@ impl Rot3 {
         }
     }
 
+    /// Rotation by `angle` rad about the world y axis (right-handed: +x turns towards −z).
+    pub fn about_y(angle: f64) -> Self {
+        let (s, c) = angle.sin_cos();
+        Rot3 {
+            rows: [
+                V3::new(c, 0.0, s),
+                V3::new(0.0, 1.0, 0.0),
+                V3::new(-s, 0.0, c),
+            ],
+        }
+    }
+
     /// `self · v` (local to world).
     pub fn apply(&self, v: V3) -> V3 {
         V3::new(

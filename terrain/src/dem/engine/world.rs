@@ -1,5 +1,7 @@
 //! The DEM world: particles, rigid surfaces, gravity and the time step.
 
+use std::time::Instant;
+
 use rayon::prelude::*;
 
 use super::body::RigidBody;
@@ -11,6 +13,7 @@ use super::pair_kernel::{PairOut, PairState, pack, pair_forces};
 use super::params::{DemParams, Interaction, Material};
 use super::particle::Particles;
 use super::surface::SurfaceContacts;
+use super::timing::{StepTimes, lap};
 use super::vec3::V3;
 use super::verlet::kick_drift;
 use crate::error::{ParamError, check_range};
@@ -39,6 +42,8 @@ pub struct DemWorld {
     forces_valid: bool,
     /// Evaluate touching pairs four at a time on AVX lanes (see [`DemWorld::set_simd`]).
     simd: bool,
+    /// Wall-clock time of each phase of the steps so far.
+    times: StepTimes,
 }
 
 impl DemWorld {
@@ -71,6 +76,7 @@ impl DemWorld {
             surfaces: SurfaceContacts::new(),
             forces_valid: false,
             simd: avx_available(),
+            times: StepTimes::default(),
         })
     }
 
@@ -84,6 +90,16 @@ impl DemWorld {
     /// Whether the pair kernel runs on AVX lanes (see [`Self::set_simd`]).
     pub fn simd(&self) -> bool {
         self.simd
+    }
+
+    /// Wall-clock time of each phase of the steps since the world was made or reset.
+    pub fn step_times(&self) -> &StepTimes {
+        &self.times
+    }
+
+    /// Restarts the step times from zero.
+    pub fn reset_step_times(&mut self) {
+        self.times = StepTimes::default();
     }
 
     /// The parameters.
@@ -173,14 +189,17 @@ impl DemWorld {
             self.compute_forces(None, None);
         }
         let dt = self.dt();
+        let mut t = Instant::now();
         let moved2 = kick_drift(
             &mut self.particles,
             &mut self.state,
             dt,
             self.neighbours.ref_pos(),
         );
+        lap(&mut t, &mut self.times.integrate_s);
         self.compute_forces(Some(moved2), Some(0.5 * dt));
         self.time += dt;
+        self.times.steps += 1;
     }
 
     /// Advances `n` steps.
@@ -200,10 +219,14 @@ impl DemWorld {
             }
             None => self.neighbours.needs_rebuild(&p.pos),
         };
+        let mut t = Instant::now();
         if stale {
             self.neighbours.rebuild(&p.pos, &p.radius);
+            self.times.rebuilds += 1;
+            lap(&mut t, &mut self.times.rebuild_s);
         }
         self.pair_forces();
+        lap(&mut t, &mut self.times.pairs_s);
         self.surfaces.evaluate(
             &mut self.bodies,
             &self.particles,
@@ -211,7 +234,9 @@ impl DemWorld {
             &self.neighbours,
             self.params.time_step_s,
         );
+        lap(&mut t, &mut self.times.surfaces_s);
         self.gather(kick);
+        lap(&mut t, &mut self.times.gather_s);
         self.forces_valid = true;
     }
 

@@ -5,5 +5,6 @@ pub mod bench;
 pub mod bin;
 mod grouser;
 pub mod patch;
+pub mod patch_rig;
 pub mod shoe;
 pub mod shoe_drag;

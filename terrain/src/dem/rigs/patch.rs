@@ -166,6 +166,8 @@ pub struct DemPatch {
     debt_s: f64,
     /// Particles added and removed by recycling.
     recycled: (usize, usize),
+    /// Wall clock spent recycling, s.
+    recycle_s: f64,
 }
 
 impl DemPatch {
@@ -228,6 +230,7 @@ impl DemPatch {
             phase_m: 0.0,
             debt_s: 0.0,
             recycled: (0, 0),
+            recycle_s: 0.0,
         })
     }
 
@@ -244,6 +247,11 @@ impl DemPatch {
     /// Particles added and removed by recycling so far.
     pub fn recycled(&self) -> (usize, usize) {
         self.recycled
+    }
+
+    /// Wall clock spent recycling so far, s.
+    pub fn recycle_s(&self) -> f64 {
+        self.recycle_s
     }
 
     /// Appends slabs in front and drops sand behind while the belt at `front`/`rear` x
@@ -288,7 +296,9 @@ impl DemPatch {
         check_range("DEM patch step", "dt_s", dt_s, 0.0, 1.0, "s")?;
         let ex = state.rotation.apply(V3::new(1.0, 0.0, 0.0));
         let half = ex * (0.5 * self.belt.length_m);
+        let t0 = std::time::Instant::now();
         self.recycle((state.centre + half).x, (state.centre - half).x)?;
+        self.recycle_s += t0.elapsed().as_secs_f64();
         let dt = self.world.dt();
         self.debt_s += dt_s;
         let n = (self.debt_s / dt + 1e-9).floor() as usize;
