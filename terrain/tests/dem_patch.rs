@@ -1,11 +1,12 @@
 //! The moving DEM patch (`terrain::dem::rigs::patch`) under a belt whose motion is prescribed the
-//! way the vehicle model prescribes it: a dead-loaded belt free to sink (mass W/g, the shoe
-//! rig's vertical degree of freedom), moving forward at v with its surface running backward
-//! at u, so the slip is i = 1 − v/u.
+//! way the vehicle model prescribes it: the dead-load rig (`patch_rig`: a belt free to sink,
+//! mass W/g, moving forward at v with its surface running backward at u, so the slip is
+//! i = 1 − v/u).
 
+use terrain::dem::V3;
 use terrain::dem::rigs::belt::BeltSpec;
-use terrain::dem::rigs::patch::{BeltState, DemPatch, PatchSpec};
-use terrain::dem::{Rot3, V3};
+use terrain::dem::rigs::patch::{DemPatch, PatchSpec};
+use terrain::dem::rigs::patch_rig::{DeadLoadRig, RigRun};
 
 const LOAD_N: f64 = 1500.0;
 /// Forward speed, m/s.
@@ -25,57 +26,35 @@ fn belt() -> BeltSpec {
     }
 }
 
-/// Mean tractive force, vertical force and final sinkage over the last `window_s` of
-/// `travel_s` s at slip `slip` after `settle_s` s at rest; also the particle counts.
-struct Run {
-    tractive_n: f64,
-    vertical_n: f64,
-    sinkage_m: f64,
-    particles: (usize, usize),
-    recycled: (usize, usize),
-}
-
-fn run(patch: &DemPatch, slip: f64, settle_s: f64, travel_s: f64, window_s: f64) -> Run {
-    let mut patch = patch.clone();
-    let start = patch.world().particles.len();
-    let mass = LOAD_N / terrain::GRAVITY;
-    let mut state = BeltState {
-        centre: V3::new(0.0, 0.0, 0.0),
-        rotation: Rot3::IDENTITY,
-        velocity: V3::ZERO,
-        angular_velocity: V3::ZERO,
-        belt_speed_m_s: 0.0,
-    };
-    let steps = ((settle_s + travel_s) / DT).round() as usize;
-    let from = ((settle_s + travel_s - window_s) / DT).round() as usize;
-    let (mut fx, mut fz, mut n) = (0.0, 0.0, 0);
-    for k in 0..steps {
-        let moving = k as f64 * DT >= settle_s;
-        state.velocity.x = if moving { V } else { 0.0 };
-        state.belt_speed_m_s = if moving { V / (1.0 - slip) } else { 0.0 };
-        let load = patch.step(&state, DT).unwrap();
-        // The rig: free vertical motion under the dead load (semi-implicit Euler).
-        state.velocity.z += DT * (load.force_n[2] - LOAD_N) / mass;
-        state.centre += state.velocity * DT;
-        if k >= from {
-            fx += load.tractive_n;
-            fz += load.force_n[2];
-            n += 1;
-        }
+/// The rig at slip `slip`, carriage at V: rest `settle_s`, travel `travel_s`, mean over the
+/// last `window_s` s.
+fn run(patch: &DemPatch, slip: f64, settle_s: f64, travel_s: f64, window_s: f64) -> RigRun {
+    DeadLoadRig {
+        load_n: LOAD_N,
+        belt_speed_m_s: V / (1.0 - slip),
+        slip,
+        settle_s,
+        travel_s,
+        window_s,
+        dt_s: DT,
     }
-    Run {
-        tractive_n: fx / n as f64,
-        vertical_n: fz / n as f64,
-        sinkage_m: patch.surface_z() - state.centre.z,
-        particles: (start, patch.world().particles.len()),
-        recycled: patch.recycled(),
-    }
+    .run(&mut patch.clone(), V3::ZERO)
+    .unwrap()
 }
 
 #[test]
 fn patch_carries_the_belt_recycles_and_grips_harder_with_slip() {
     let b = belt();
-    let spec = PatchSpec::for_belt(&b, 5.0).unwrap();
+    // A lane smaller than the default (which is sized for the vehicle's tracks), for speed:
+    // this test is about the coupling, not the converged figures (`dem_patch_study.rs`).
+    let spec = PatchSpec {
+        width_m: b.width_m + 0.2,
+        depth_m: 0.25,
+        trail_m: 0.1,
+        slab_m: 0.15,
+        idler_radius_m: 0.05,
+        ..PatchSpec::for_belt(&b, 5.0).unwrap()
+    };
     let patch = DemPatch::new(&spec, b, V3::new(0.0, 0.0, 0.0)).unwrap();
     let rolling = run(&patch, 0.0, 0.15, 0.6, 0.3);
     let slipping = run(&patch, 0.5, 0.15, 0.6, 0.3);

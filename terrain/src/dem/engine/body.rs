@@ -156,7 +156,12 @@ pub(crate) enum Placed {
 fn corners(center: V3, rot: &Rot3, half: V3) -> impl Iterator<Item = V3> + '_ {
     (0..8).map(move |k| {
         let sign = |bit: usize| if k & bit == 0 { -1.0 } else { 1.0 };
-        center + rot.apply(V3::new(sign(1) * half.x, sign(2) * half.y, sign(4) * half.z))
+        center
+            + rot.apply(V3::new(
+                sign(1) * half.x,
+                sign(2) * half.y,
+                sign(4) * half.z,
+            ))
     })
 }
 

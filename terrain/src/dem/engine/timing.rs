@@ -50,4 +50,3 @@ pub(super) fn lap(t: &mut Instant, acc: &mut f64) {
     *acc += now.duration_since(*t).as_secs_f64();
     *t = now;
 }
-

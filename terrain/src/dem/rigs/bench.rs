@@ -1,10 +1,14 @@
-//! Throughput of the full contact model, particle-steps per second.
+//! Throughput of the full contact model, particle-steps per second, and the DEM patch's
+//! wall clock per simulated second.
 
 use std::time::Instant;
 
 use serde::Serialize;
 
+use super::belt::BeltSpec;
 use super::bin::{BinSpec, FILL_FRICTION, SoilBed, fill};
+use super::patch::{DemPatch, PatchSpec};
+use super::patch_rig::{DeadLoadRig, RigRun};
 use crate::dem::{DemParams, DemWorld, Shape, V3};
 use crate::error::ParamError;
 
@@ -101,4 +105,42 @@ pub fn measure(particles: usize, steps: usize, repeats: usize) -> Result<Through
         seconds,
         particle_steps_per_s: (n * steps) as f64 / seconds,
     })
+}
+
+/// The post vehicle's track as the patch's belt (`assets/vehicles/post.tracks.toml`: 870 ×
+/// 340 mm, 3.864 mm grousers at 113.611 mm, 16.52° V; the calibrated 50 mm grouser base as
+/// their thickness; the 50 mm plate of `sim::track_soil::belt_of`).
+pub fn post_track_belt() -> BeltSpec {
+    BeltSpec {
+        length_m: 0.87,
+        width_m: 0.34,
+        grouser_height_m: 3.864e-3,
+        grouser_spacing_m: 0.113611,
+        grouser_thickness_m: 0.05,
+        v_angle_rad: 16.52f64.to_radians(),
+        plate_thickness_m: 0.05,
+    }
+}
+
+/// Static load of one post-vehicle track, N: a quarter of its 4079 kg URDF mass × g.
+pub const POST_TRACK_LOAD_N: f64 = 10_000.0;
+
+/// The DEM patch's cost: the post vehicle's track ([`post_track_belt`],
+/// [`POST_TRACK_LOAD_N`]) on the default patch of `scale` × 3 mm particles on the dead-load
+/// rig, belts at 1 m/s, slip 0.1, 0.1 s at rest then `travel_s` s; the run's
+/// [`RigRun::wall_s_per_sim_s`] is the bench's `dem_patch_wall_s_per_sim_s` (fill
+/// excluded; `RigRun::step_times` says where it went).
+pub fn patch_cost(scale: f64, travel_s: f64) -> Result<RigRun, ParamError> {
+    let belt = post_track_belt();
+    let mut patch = DemPatch::new(&PatchSpec::for_belt(&belt, scale)?, belt, V3::ZERO)?;
+    DeadLoadRig {
+        load_n: POST_TRACK_LOAD_N,
+        belt_speed_m_s: 1.0,
+        slip: 0.1,
+        settle_s: 0.1,
+        travel_s,
+        window_s: travel_s.min(0.1),
+        dt_s: 0.004,
+    }
+    .run(&mut patch, V3::ZERO)
 }

@@ -1,8 +1,8 @@
 //! A moving DEM soil patch under one track, trading the belt's motion for its load each step.
 //!
 //! A trough of settled sand follows the track forward; the track's ground run is a rigid
-//! belt (plate plus grousers, see `belt`) whose kinematics the vehicle model imposes each
-//! step, and the summed particle force and torque are handed back.
+//! belt between two idlers with grousers going round it (see `belt`) whose kinematics the
+//! vehicle model imposes each step, and the summed particle force and torque are handed back.
 //!
 //! The patch, in world coordinates:
 //! - a lane of width `width_m` centred on the track's start y, along world x (the track
@@ -10,19 +10,20 @@
 //!   the lane), with a floor and two side walls (plane walls, particle–particle coefficients,
 //!   as the soil bin's), no rear wall (the rut behind the belt is free to slump) and a front
 //!   wall that jumps forward as the track advances;
-//! - recycling: when the belt front comes within `lead_m` of the front wall, a pre-settled
-//!   slab (`slab_m` long, filled once in its own walled bin) is appended in front of the
-//!   wall and the wall moves to the slab's front, and particles more than `trail_m` behind
-//!   the belt's rear end are removed. Both faces of the joint were packed against a wall, so
-//!   no two particles overlap across it (each centre is at least its radius from the joint
-//!   plane); the joint is a slightly looser plane every `slab_m`, an artefact of the method;
-//! - the belt: a box plate `length_m` × `width_m` on top of the ground run (one body: the
-//!   module's rigid motion, its surface sliding backward at u along the module's forward
-//!   axis x̂ wherever that is tangent, u = belt speed) and grouser boxes below it (a second
-//!   body moving at the module's velocity − u·x̂), which travel backward along the ground run
-//!   and wrap from its rear end to its front (the idler).
+//! - the sand: one pre-settled slab (`slab_m` long, filled once in its own walled bin)
+//!   repeated along the lane; recycling appends the same slab in front of the front wall when
+//!   the module's front comes within `lead_m` of it (the wall moves to the slab's front) and
+//!   removes the particles more than `trail_m` behind its rear. Both faces of a joint were
+//!   packed against a wall, so no two particles overlap across it (each centre is at least
+//!   its radius from the joint plane); the joint is a slightly looser plane every `slab_m`,
+//!   an artefact of the method, the same in the first patch and in the recycled sand;
+//! - the belt (see `belt::BeltLoop`): a box between the idler axes (one body: the module's
+//!   rigid motion, its surface sliding backward at u along the module's forward axis x̂
+//!   wherever that is tangent, u = belt speed), front and rear half-cylinder idlers of radius
+//!   `idler_radius_m` turning at u/R, and grousers, one body each, that travel round the
+//!   loop at u (translating on the runs, turning with the idlers round them).
 //!
-//! Time stepping: the vehicle step Δt is sub-stepped at the DEM step (about 20 sub-steps of
+//! Time stepping: the vehicle step Δt is sub-stepped at the DEM step (23 sub-steps of
 //! 0.17 ms in a 4 ms vehicle step at 15 mm particles); within it the belt moves at constant
 //! velocity from the pose it was given (the module's rotation is held over the 4 ms), and the
 //! load returned is the mean over the sub-steps: the coupling is explicit, like the analytic
@@ -36,7 +37,8 @@
 
 use serde::Serialize;
 
-use super::belt::BeltSpec;
+use super::belt::{BeltLoop, BeltSpec, Stretch};
+use super::bench::tiled;
 use super::bin::{BinSpec, FILL_FRICTION, SoilBed, fill};
 use crate::dem::{CoarseGraining, DemParams, DemWorld, Interaction, RigidBody, Rot3, Shape, V3};
 use crate::error::{ParamError, check_range};
@@ -48,6 +50,13 @@ const FRONT: usize = 2;
 const REAR: usize = 1;
 /// How far back the rear wall is parked, m (out of reach: no rear wall).
 const PARKED_M: f64 = 1e4;
+/// Idler radius of `PatchSpec::for_belt`, m: the sidecars' sprocket pitch radius (0.2 m in
+/// every `assets/vehicles/*.tracks.toml`), front idler and rear sprocket taken alike.
+pub const IDLER_RADIUS_M: f64 = 0.2;
+/// Verlet skin of the patch in minimum particle radii (the soil bin's is
+/// `params::SKIN_PER_RADIUS` = 0.3): sand dragged by a 1 m/s belt moves 0.15 R per DEM
+/// step, so a 0.3 R skin was rebuilt every ~10 steps; this one lasts about a vehicle step.
+pub const PATCH_SKIN_PER_RADIUS: f64 = 1.0;
 
 /// The sand of a patch, SI units.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -56,57 +65,66 @@ pub struct PatchSpec {
     pub width_m: f64,
     /// Sand depth, m.
     pub depth_m: f64,
-    /// Sand kept ahead of the belt's front end, m.
+    /// Sand kept ahead of the module's front (the front idler), m.
     pub lead_m: f64,
-    /// Sand kept behind the belt's rear end, m.
+    /// Sand kept behind the module's rear (the rear idler), m.
     pub trail_m: f64,
-    /// Length of a recycled slab, m.
+    /// Length of a slab, the unit the sand is laid and recycled in, m.
     pub slab_m: f64,
     /// Particle size: Table 1's 3 mm times the scale.
     pub coarse_graining: CoarseGraining,
-    /// Settling time of each fill, s (see `BinSpec::settle_s`).
+    /// Settling time of the slab's fill, s (see `BinSpec::settle_s`).
     pub settle_s: f64,
     /// Particle–belt coefficients (Table 1 particle–rubber by default).
     pub belt_interaction: Interaction,
     /// Gap between the grouser tips and the sand surface at the start, m (the vehicle is
     /// lowered onto the soil by its settling).
     pub start_gap_m: f64,
-    /// Seed of the fills.
+    /// Radius of the idlers the belt wraps round at both ends of the ground run, m.
+    pub idler_radius_m: f64,
+    /// Verlet skin in minimum particle radii (see [`PATCH_SKIN_PER_RADIUS`]); results do
+    /// not depend on it, only the cost.
+    pub skin_per_radius: f64,
+    /// Seed of the fill.
     pub seed: u64,
 }
 
 impl PatchSpec {
-    /// A patch for `belt` with particles `scale` × 3 mm: lane = belt width plus 3 particle
-    /// diameters (and at least 0.1 m) each side, 0.25 m deep (at least 6 diameters: a track
-    /// on Table 1 sand sinks about 0.1 m), 0.25 m lead, 0.3 m trail, slabs of 4 diameters
-    /// (at least 0.1 m), the sand surface starting 0.25 R below the grouser tips.
+    /// A patch for `belt` with particles `scale` × 3 mm: lane = belt width plus 0.2 m (and
+    /// at least 6 particle diameters) each side, 0.4 m deep (at least 8 diameters), 0.25 m
+    /// lead, 0.15 m trail, slabs of 8 diameters (at least 0.2 m), idlers of
+    /// [`IDLER_RADIUS_M`], the sand surface starting 0.25 R below the grouser tips. The lane
+    /// sizes are those at which a wider or deeper lane no longer changes the belt's sinkage
+    /// and tractive force (`tests/dem_patch_study.rs`, `lane`).
     pub fn for_belt(belt: &BeltSpec, scale: f64) -> Result<Self, ParamError> {
         let cg = CoarseGraining::table1(scale)?;
         let d = 2.0 * cg.radius();
         Ok(Self {
-            width_m: belt.width_m + 2.0 * (3.0 * d).max(0.1),
-            depth_m: (6.0 * d).max(0.25),
+            width_m: belt.width_m + 2.0 * (6.0 * d).max(0.2),
+            depth_m: (8.0 * d).max(0.4),
             lead_m: 0.25,
-            trail_m: 0.3,
-            slab_m: (4.0 * d).max(0.1),
+            trail_m: 0.15,
+            slab_m: (8.0 * d).max(0.2),
             coarse_graining: cg,
             settle_s: 0.2,
             belt_interaction: Interaction::TABLE1_PARTICLE_RUBBER,
             start_gap_m: 0.25 * cg.radius(),
+            idler_radius_m: IDLER_RADIUS_M,
+            skin_per_radius: PATCH_SKIN_PER_RADIUS,
             seed: 11,
         })
     }
 
-    fn bin(&self, length_m: f64, seed: u64) -> BinSpec {
+    fn bin(&self) -> BinSpec {
         BinSpec {
-            length_m,
+            length_m: self.slab_m,
             width_m: self.width_m,
             depth_m: self.depth_m,
             radius_m: self.coarse_graining.radius(),
             radius_spread: 0.1,
             settle_s: self.settle_s,
             fill_friction: FILL_FRICTION,
-            seed,
+            seed: self.seed,
         }
     }
 }
@@ -147,10 +165,12 @@ pub struct BeltLoad {
 #[derive(Debug, Clone)]
 pub struct DemPatch {
     world: DemWorld,
-    belt: BeltSpec,
+    belt: BeltLoop,
     spec: PatchSpec,
-    belt_id: usize,
-    grouser_id: usize,
+    /// Body ids: the plate, the front and rear idlers, then one per grouser.
+    plate_id: usize,
+    idler_ids: [usize; 2],
+    grouser_ids: std::ops::Range<usize>,
     walls_id: usize,
     /// World x of the front wall, m.
     front_x: f64,
@@ -160,7 +180,7 @@ pub struct DemPatch {
     slab: Vec<(V3, f64)>,
     /// Undisturbed sand surface, m (world z).
     surface_z: f64,
-    /// Belt travel along the ground run so far (grouser phase), m.
+    /// Belt travel round the loop so far (grouser phase), m.
     phase_m: f64,
     /// Simulated time not yet stepped, s.
     debt_s: f64,
@@ -172,31 +192,46 @@ pub struct DemPatch {
 
 impl DemPatch {
     /// Fills a patch for `belt` whose ground run starts centred at `centre` (world, m, the
-    /// track along +x) on ground of height `ground_z_m`: the sand surface is placed
-    /// `spec.start_gap_m` below the grouser tips. Fills two bins (the patch and a slab).
+    /// track along +x): the sand surface is placed `spec.start_gap_m` below the grouser
+    /// tips. Fills one slab and lays it along the lane.
     pub fn new(spec: &PatchSpec, belt: BeltSpec, centre: V3) -> Result<Self, ParamError> {
-        belt.validate()?;
+        let belt = BeltLoop::new(belt, spec.idler_radius_m)?;
+        let b = &belt.belt;
         check_range(
             "DEM patch",
             "width_m",
             spec.width_m,
-            belt.width_m,
+            b.width_m,
             10.0,
             "m (at least the belt width)",
         )?;
         check_range("DEM patch", "lead_m", spec.lead_m, 0.0, 10.0, "m")?;
         check_range("DEM patch", "trail_m", spec.trail_m, 0.0, 10.0, "m")?;
+        check_range(
+            "DEM patch",
+            "skin_per_radius",
+            spec.skin_per_radius,
+            0.05,
+            3.0,
+            "minimum radii",
+        )?;
         let r = spec.coarse_graining.radius();
-        let length = spec.trail_m + belt.length_m + spec.lead_m;
-        let main_bin = spec.bin(length, spec.seed);
-        let params = DemParams::table1(main_bin.min_radius())?;
-        let bed = fill(&main_bin, params)?;
-        let slab_bin = spec.bin(spec.slab_m, spec.seed + 1);
+        check_range("DEM patch", "particle radius", r, 1e-4, 0.1, "m")?;
+        let reach = 0.5 * b.length_m + spec.idler_radius_m;
+        let slab_bin = spec.bin();
+        let r_min = slab_bin.min_radius();
+        let params = DemParams {
+            skin_m: spec.skin_per_radius * r_min,
+            ..DemParams::table1(r_min)?
+        };
         let slab_bed = fill(&slab_bin, params)?;
         let slab = slab_particles(&slab_bed);
-        let target_surface = centre.z - belt.grouser_height_m - spec.start_gap_m;
+        let needed = spec.trail_m + 2.0 * reach + spec.lead_m;
+        let slabs = (needed / spec.slab_m).ceil().max(1.0) as usize;
+        let bed = tiled(&slab_bed, slabs, 1)?;
+        let target_surface = centre.z - b.grouser_height_m - spec.start_gap_m;
         let origin = V3::new(
-            centre.x - 0.5 * belt.length_m - spec.trail_m,
+            centre.x - reach - spec.trail_m,
             centre.y - 0.5 * spec.width_m,
             target_surface - bed.surface_z,
         );
@@ -213,17 +248,27 @@ impl DemPatch {
             }
         }
         let law = world.surface_law(Some(&world.params().material), &spec.belt_interaction)?;
-        let belt_id = world.add_body(RigidBody::new(centre, vec![belt.plate()], law));
-        let grouser_id = world.add_body(RigidBody::new(centre, belt.grousers(0.0), law));
-        check_range("DEM patch", "particle radius", r, 1e-4, 0.1, "m")?;
+        let body = |shapes: Vec<Shape>| RigidBody::new(centre, shapes, law);
+        let plate_id = world.add_body(body(vec![belt.plate()]));
+        let [front, rear] = belt.idlers();
+        let idler_ids = [
+            world.add_body(body(vec![front])),
+            world.add_body(body(vec![rear])),
+        ];
+        let first = world.bodies.len();
+        for k in 0..belt.grouser_count() {
+            world.add_body(body(belt.grouser(k, 0.0).0));
+        }
+        let grouser_ids = first..world.bodies.len();
         Ok(Self {
             world,
             belt,
             spec: *spec,
-            belt_id,
-            grouser_id,
+            plate_id,
+            idler_ids,
+            grouser_ids,
             walls_id,
-            front_x: origin.x + length,
+            front_x: origin.x + slabs as f64 * spec.slab_m,
             origin,
             slab,
             surface_z: target_surface,
@@ -237,6 +282,16 @@ impl DemPatch {
     /// The DEM world (particles in world coordinates; `snapshot` for recorders).
     pub fn world(&self) -> &DemWorld {
         &self.world
+    }
+
+    /// The belt on its loop.
+    pub fn belt(&self) -> &BeltLoop {
+        &self.belt
+    }
+
+    /// The patch's sand.
+    pub fn spec(&self) -> &PatchSpec {
+        &self.spec
     }
 
     /// Undisturbed sand surface height, m.
@@ -254,8 +309,8 @@ impl DemPatch {
         self.recycle_s
     }
 
-    /// Appends slabs in front and drops sand behind while the belt at `front`/`rear` x
-    /// (world, m) needs it.
+    /// Appends slabs in front and drops sand behind while the module with its front and
+    /// rear ends at `front`/`rear` x (world, m) needs it.
     fn recycle(&mut self, front: f64, rear: f64) -> Result<(), ParamError> {
         let mut changed = false;
         while front + self.spec.lead_m > self.front_x {
@@ -289,13 +344,49 @@ impl DemPatch {
         Ok(())
     }
 
+    /// Poses every belt body for a DEM step: the module at `centre` with `state`'s rotation
+    /// and velocities, the belt `self.phase_m` round its loop at speed `state.belt_speed_m_s`.
+    fn pose(&mut self, state: &BeltState, centre: V3) {
+        let (rot, v, w) = (state.rotation, state.velocity, state.angular_velocity);
+        let u = state.belt_speed_m_s;
+        let ex = rot.apply(V3::new(1.0, 0.0, 0.0));
+        // Relative to the module, the idlers and the belt on them turn at Ω = u/R about the
+        // module's y axis (the ground run, below the axes, moves backward).
+        let spin = rot.apply(V3::new(0.0, u / self.belt.idler_radius_m, 0.0));
+        // A body turning at Ω about the axis through module point a, referred to the centre:
+        // v_c + Ω × (c − a), ω + Ω.
+        let turning = |a: V3| (v + spin.cross(rot.apply(a) * -1.0), w + spin);
+        let set = |b: &mut RigidBody, (vel, omega): (V3, V3), surface: V3| {
+            b.position = centre;
+            b.rotation = rot;
+            b.velocity = vel;
+            b.angular_velocity = omega;
+            b.surface_velocity = surface;
+        };
+        set(&mut self.world.bodies[self.plate_id], (v, w), ex * -u);
+        for (id, a) in self.idler_ids.into_iter().zip(self.belt.axes()) {
+            set(&mut self.world.bodies[id], turning(a), V3::ZERO);
+        }
+        for (k, id) in self.grouser_ids.clone().enumerate() {
+            let (shapes, at) = self.belt.grouser(k, self.phase_m);
+            let motion = match at.stretch {
+                // On a run the belt translates backward along its local x at u.
+                Stretch::Run => (v - rot.apply(at.rotation.apply(V3::new(u, 0.0, 0.0))), w),
+                Stretch::Idler(a) => turning(a),
+            };
+            let b = &mut self.world.bodies[id];
+            set(b, motion, V3::ZERO);
+            b.shapes = shapes;
+        }
+    }
+
     /// Advances the sand by `dt_s` s of vehicle time with the belt moving as `state` says
     /// and returns the mean load on the belt (zero when `dt_s` is shorter than one DEM step:
     /// the time is carried to the next call).
     pub fn step(&mut self, state: &BeltState, dt_s: f64) -> Result<BeltLoad, ParamError> {
         check_range("DEM patch step", "dt_s", dt_s, 0.0, 1.0, "s")?;
         let ex = state.rotation.apply(V3::new(1.0, 0.0, 0.0));
-        let half = ex * (0.5 * self.belt.length_m);
+        let half = ex * (0.5 * self.belt.belt.length_m + self.belt.idler_radius_m);
         let t0 = std::time::Instant::now();
         self.recycle((state.centre + half).x, (state.centre - half).x)?;
         self.recycle_s += t0.elapsed().as_secs_f64();
@@ -303,28 +394,13 @@ impl DemPatch {
         self.debt_s += dt_s;
         let n = (self.debt_s / dt + 1e-9).floor() as usize;
         self.debt_s -= n as f64 * dt;
-        let u = state.belt_speed_m_s;
         let (mut force, mut torque) = (V3::ZERO, V3::ZERO);
         for j in 0..n {
             let offset = state.velocity * (j as f64 * dt);
-            // The plate: the module's motion, its surface sliding backward at u. The
-            // grousers: carried backward along the module at u (their own rigid motion).
-            for (id, surface, carried) in [
-                (self.belt_id, ex * -u, V3::ZERO),
-                (self.grouser_id, V3::ZERO, ex * -u),
-            ] {
-                let b = &mut self.world.bodies[id];
-                b.position = state.centre + offset;
-                b.rotation = state.rotation;
-                b.velocity = state.velocity + carried;
-                b.angular_velocity = state.angular_velocity;
-                b.surface_velocity = surface;
-            }
-            self.world.bodies[self.grouser_id].shapes = self.belt.grousers(self.phase_m);
+            self.pose(state, state.centre + offset);
             self.world.step();
-            self.phase_m += u * dt;
-            for id in [self.belt_id, self.grouser_id] {
-                let b = &self.world.bodies[id];
+            self.phase_m += state.belt_speed_m_s * dt;
+            for b in &self.world.bodies[self.plate_id..] {
                 force += b.force;
                 // About the step's starting centre: τ = τ_b + (x_b − x_0) × F.
                 torque += b.torque + offset.cross(b.force);

@@ -44,6 +44,8 @@ pub struct RigRun {
     pub vertical_n: f64,
     /// Sinkage of the belt surface below the undisturbed sand surface at the end, m.
     pub sinkage_m: f64,
+    /// The belt's centre at the end, m (world).
+    pub end_m: [f64; 3],
     /// Sinkage rate over the window (end minus start over the window), m/s.
     pub sinkage_rate_m_s: f64,
     /// Particles at the start and at the end.
@@ -135,6 +137,7 @@ impl DeadLoadRig {
             tractive_n: fx / n.max(1) as f64,
             vertical_n: fz / n.max(1) as f64,
             sinkage_m,
+            end_m: state.centre.to_array(),
             sinkage_rate_m_s: (sinkage_m - sink_from) / window.max(dt),
             particles: (begin, patch.world().particles.len()),
             recycled: patch.recycled(),
