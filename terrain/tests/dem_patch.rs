@@ -95,3 +95,66 @@ fn patch_carries_the_belt_recycles_and_grips_harder_with_slip() {
         rolling.tractive_n
     );
 }
+
+#[test]
+fn belt_loop_is_continuous_and_its_normals_point_out() {
+    use terrain::dem::rigs::belt::BeltLoop;
+    let l = BeltLoop::new(belt(), 0.05).unwrap();
+    let total = l.length_m();
+    assert!((total - (2.0 * 0.25 + 2.0 * std::f64::consts::PI * 0.05)).abs() < 1e-12);
+    let n = 2000;
+    let ds = total / n as f64;
+    for k in 0..n {
+        let (a, b) = (l.point(k as f64 * ds), l.point((k + 1) as f64 * ds));
+        // Consecutive points one step apart along the loop (a chord on the idlers).
+        let gap = (b.origin - a.origin).norm();
+        assert!(
+            gap <= ds * (1.0 + 1e-9) && gap > 0.99 * ds,
+            "at {k}: {gap} m"
+        );
+        // The outward normal (local −z) is perpendicular to the travel and points away from
+        // the module's inside (the plate between the axes, z in 0..2R).
+        let normal = a.rotation.apply(V3::new(0.0, 0.0, -1.0));
+        let along = (b.origin - a.origin) * (1.0 / gap);
+        assert!(normal.dot(along).abs() < 0.01, "at {k}");
+        let inside = a.origin - normal * 0.01;
+        assert!(inside.z > -1e-9 && inside.z < 0.1 + 1e-9 && inside.x.abs() < 0.125 + 0.05);
+    }
+    // The last grouser wraps onto the first: the loop closes.
+    assert!((l.point(total).origin - l.point(0.0).origin).norm() < 1e-12);
+}
+
+#[test]
+fn a_grain_rests_on_the_front_idler_and_falls_past_its_back_half() {
+    use terrain::dem::{DemParams, DemWorld, RigidBody, Shape};
+    let r = 5e-3;
+    let params = DemParams::table1(r).unwrap();
+    let mut world = DemWorld::new(params).unwrap();
+    let law = world
+        .surface_law(
+            Some(&params.material),
+            &terrain::dem::Interaction::TABLE1_PARTICLE_RUBBER,
+        )
+        .unwrap();
+    let idler = Shape::Idler {
+        center: V3::ZERO,
+        radius: 0.05,
+        half_width: 0.05,
+        facing: 1.0,
+    };
+    world.add_body(RigidBody::new(V3::ZERO, vec![idler], law));
+    // On the crest of the front half (x = +1 mm), and on the back half (x = −10 mm).
+    world
+        .add_particle(V3::new(1e-3, 0.0, 0.05 + r + 1e-3), V3::ZERO, r)
+        .unwrap();
+    world
+        .add_particle(V3::new(-0.01, 0.0, 0.05 + r + 1e-3), V3::ZERO, r)
+        .unwrap();
+    world.run((0.15 / world.dt()) as usize);
+    let p = &world.particles;
+    // Resting on the round face: its centre R + r from the axis, less a Hertz overlap.
+    let d = (p.pos[0].x.powi(2) + p.pos[0].z.powi(2)).sqrt();
+    assert!(d > 0.05 + 0.99 * r && d < 0.05 + r, "{d} m from the axis");
+    // The back half is the plate's: nothing there holds the grain.
+    assert!(p.pos[1].z < 0.0, "{:?}", p.pos[1]);
+}

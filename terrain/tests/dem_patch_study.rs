@@ -13,7 +13,7 @@ use std::time::Instant;
 
 use terrain::dem::V3;
 use terrain::dem::rigs::belt::BeltSpec;
-use terrain::dem::rigs::bench::{POST_TRACK_LOAD_N, patch_cost, post_track_belt};
+use terrain::dem::rigs::bench::{POST_TRACK_LOAD_N, post_track_belt, post_track_rig};
 use terrain::dem::rigs::patch::{DemPatch, PatchSpec};
 use terrain::dem::rigs::patch_rig::{DeadLoadRig, RigRun};
 
@@ -22,6 +22,15 @@ fn env_f64(name: &str, default: f64) -> f64 {
         .ok()
         .and_then(|v| v.parse().ok())
         .unwrap_or(default)
+}
+
+/// A comma-separated list of reals from the environment variable `name`, else `default`.
+fn env_list(name: &str, default: &str) -> Vec<f64> {
+    std::env::var(name)
+        .unwrap_or_else(|_| default.into())
+        .split(',')
+        .map(|v| v.trim().parse().unwrap())
+        .collect()
 }
 
 fn print_run(label: &str, r: &RigRun) {
@@ -61,10 +70,38 @@ fn print_run(label: &str, r: &RigRun) {
 #[ignore = "profile, minutes; run explicitly"]
 fn profile() {
     let scale = env_f64("DEM_PATCH_SCALE", 5.0);
+    let belt = post_track_belt();
+    let default = PatchSpec::for_belt(&belt, scale).unwrap();
+    // `DEM_PATCH_SKIN` (minimum radii) times other skins: the results do not change.
+    let spec = PatchSpec {
+        skin_per_radius: env_f64("DEM_PATCH_SKIN", default.skin_per_radius),
+        ..default
+    };
     let t0 = Instant::now();
-    let r = patch_cost(scale, env_f64("DEM_PATCH_TRAVEL_S", 0.4)).unwrap();
-    eprintln!("fill: {:.1} s wall", t0.elapsed().as_secs_f64() - r.wall_s);
+    let mut patch = DemPatch::new(&spec, belt, V3::ZERO).unwrap();
+    eprintln!("fill: {:.1} s wall", t0.elapsed().as_secs_f64());
+    let cpu0 = cpu_s();
+    let r = post_track_rig(env_f64("DEM_PATCH_TRAVEL_S", 0.4))
+        .run(&mut patch, V3::ZERO)
+        .unwrap();
+    eprintln!(
+        "CPU (this process, all threads) {:.2} s per sim s",
+        (cpu_s() - cpu0) / r.sim_s
+    );
     print_run(&format!("scale {scale}"), &r);
+}
+
+/// CPU time of this process so far, user + system, s (Linux; 0 elsewhere).
+fn cpu_s() -> f64 {
+    std::fs::read_to_string("/proc/self/stat")
+        .ok()
+        .and_then(|s| {
+            // Fields 14 and 15 (utime, stime, clock ticks), after the parenthesised name.
+            let rest = s.rsplit_once(')')?.1;
+            let f: Vec<&str> = rest.split_whitespace().collect();
+            Some((f.get(11)?.parse::<f64>().ok()? + f.get(12)?.parse::<f64>().ok()?) / 100.0)
+        })
+        .unwrap_or(0.0)
 }
 
 /// The rig of the lane and resolution studies: `load_n` on the belt, belts at 1 m/s, rest
@@ -85,11 +122,20 @@ fn rig(load_n: f64, slip: f64, travel_s: f64) -> DeadLoadRig {
 #[ignore = "lane study, minutes; run explicitly"]
 fn lane() {
     let belt = post_track_belt();
-    let base = PatchSpec::for_belt(&belt, 5.0).unwrap();
+    let scale = env_f64("DEM_PATCH_SCALE", 5.0);
+    let base = PatchSpec::for_belt(&belt, scale).unwrap();
     let travel = env_f64("DEM_PATCH_TRAVEL_S", 0.4);
     let gap = 0.5 * (base.width_m - belt.width_m);
-    let mut cases = vec![(0.25, gap), (base.depth_m, gap), (0.55, gap)];
-    cases.extend([(base.depth_m, 0.1), (base.depth_m, 0.3)]);
+    let mut cases: Vec<(f64, f64)> = env_list("DEM_PATCH_DEPTHS", "0.25,0.4,0.55")
+        .into_iter()
+        .map(|d| (d, gap))
+        .collect();
+    cases.extend(
+        env_list("DEM_PATCH_GAPS", "0.1,0.3")
+            .into_iter()
+            .map(|g| (base.depth_m, g)),
+    );
+    eprintln!("scale {scale}, slip 0.1, {travel} s of travel");
     eprintln!(
         "| depth m | wall gap m | particles | tractive N | vertical N | sinkage mm | sinking mm/s | wall s per sim s |"
     );
@@ -105,7 +151,7 @@ fn lane() {
             .run(&mut patch, V3::ZERO)
             .unwrap();
         eprintln!(
-            "| {depth} | {gap} | {} | {:.0} | {:.0} | {:.1} | {:+.0} | {:.1} |",
+            "| {depth} | {gap:.2} | {} | {:.0} | {:.0} | {:.1} | {:+.0} | {:.1} |",
             r.particles.0,
             r.tractive_n,
             r.vertical_n,
@@ -116,13 +162,14 @@ fn lane() {
     }
 }
 
-/// The resolution study's track: 0.3 × 0.15 m, 24 mm grousers at 0.1 m, 0.06 m idlers,
-/// 1530 N (the post vehicle's 34 kPa), in a lane 0.1 m wider each side and 0.2 m deep.
+/// The resolution study's track: 0.3 × 0.15 m, 36 mm grousers at 0.1 m (2.25 particle
+/// diameters at scale 2.67), 0.06 m idlers, 1530 N (the post vehicle's 34 kPa), in a lane
+/// 0.1 m wider each side and 0.2 m deep, laid in 0.2 m slabs at every scale (the same lane).
 fn study_patch(scale: f64) -> (BeltSpec, PatchSpec) {
     let belt = BeltSpec {
         length_m: 0.3,
         width_m: 0.15,
-        grouser_height_m: 0.024,
+        grouser_height_m: 0.036,
         grouser_spacing_m: 0.1,
         grouser_thickness_m: 0.01,
         v_angle_rad: 0.0,
@@ -133,7 +180,7 @@ fn study_patch(scale: f64) -> (BeltSpec, PatchSpec) {
         depth_m: 0.2,
         lead_m: 0.15,
         trail_m: 0.1,
-        slab_m: 0.1f64.max(16.0 * scale * 3e-3),
+        slab_m: 0.2,
         idler_radius_m: 0.06,
         ..PatchSpec::for_belt(&belt, scale).unwrap()
     };
@@ -143,11 +190,7 @@ fn study_patch(scale: f64) -> (BeltSpec, PatchSpec) {
 #[test]
 #[ignore = "resolution study, tens of minutes; run explicitly"]
 fn resolution() {
-    let scales: Vec<f64> = std::env::var("DEM_PATCH_SCALES")
-        .unwrap_or_else(|_| "4.5,3,2".into())
-        .split(',')
-        .map(|v| v.trim().parse().unwrap())
-        .collect();
+    let scales = env_list("DEM_PATCH_SCALES", "6,4,2.67");
     let travel = env_f64("DEM_PATCH_TRAVEL_S", 0.4);
     let mut rows = Vec::new();
     for &scale in &scales {

@@ -125,14 +125,16 @@ pub fn post_track_belt() -> BeltSpec {
 /// Static load of one post-vehicle track, N: a quarter of its 4079 kg URDF mass × g.
 pub const POST_TRACK_LOAD_N: f64 = 10_000.0;
 
-/// The DEM patch's cost: the post vehicle's track ([`post_track_belt`],
-/// [`POST_TRACK_LOAD_N`]) on the default patch of `scale` × 3 mm particles on the dead-load
-/// rig, belts at 1 m/s, slip 0.1, 0.1 s at rest then `travel_s` s; the run's
-/// [`RigRun::wall_s_per_sim_s`] is the bench's `dem_patch_wall_s_per_sim_s` (fill
-/// excluded; `RigRun::step_times` says where it went).
-pub fn patch_cost(scale: f64, travel_s: f64) -> Result<RigRun, ParamError> {
+/// The default patch of `scale` × 3 mm particles under [`post_track_belt`], its ground run
+/// centred at the origin.
+pub fn post_track_patch(scale: f64) -> Result<DemPatch, ParamError> {
     let belt = post_track_belt();
-    let mut patch = DemPatch::new(&PatchSpec::for_belt(&belt, scale)?, belt, V3::ZERO)?;
+    DemPatch::new(&PatchSpec::for_belt(&belt, scale)?, belt, V3::ZERO)
+}
+
+/// The dead-load rig of the patch bench: [`POST_TRACK_LOAD_N`], belts at 1 m/s, slip 0.1,
+/// 0.1 s at rest then `travel_s` s, the mean over the last 0.1 s (or all the travel).
+pub fn post_track_rig(travel_s: f64) -> DeadLoadRig {
     DeadLoadRig {
         load_n: POST_TRACK_LOAD_N,
         belt_speed_m_s: 1.0,
@@ -142,5 +144,11 @@ pub fn patch_cost(scale: f64, travel_s: f64) -> Result<RigRun, ParamError> {
         window_s: travel_s.min(0.1),
         dt_s: 0.004,
     }
-    .run(&mut patch, V3::ZERO)
+}
+
+/// The DEM patch's cost: [`post_track_rig`] on [`post_track_patch`]; the run's
+/// [`RigRun::wall_s_per_sim_s`] is the bench's `dem_patch_wall_s_per_sim_s` (fill
+/// excluded; `RigRun::step_times` says where it went).
+pub fn patch_cost(scale: f64, travel_s: f64) -> Result<RigRun, ParamError> {
+    post_track_rig(travel_s).run(&mut post_track_patch(scale)?, V3::ZERO)
 }

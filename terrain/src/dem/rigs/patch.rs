@@ -94,8 +94,9 @@ impl PatchSpec {
     /// at least 6 particle diameters) each side, 0.4 m deep (at least 8 diameters), 0.25 m
     /// lead, 0.15 m trail, slabs of 8 diameters (at least 0.2 m), idlers of
     /// [`IDLER_RADIUS_M`], the sand surface starting 0.25 R below the grouser tips. The lane
-    /// sizes are those at which a wider or deeper lane no longer changes the belt's sinkage
-    /// and tractive force (`tests/dem_patch_study.rs`, `lane`).
+    /// is a compromise with cost: under the post vehicle's track a deeper or wider lane
+    /// still sinks it further (`tests/dem_patch_study.rs`, `lane`; README), so its floor and
+    /// walls still carry part of the load.
     pub fn for_belt(belt: &BeltSpec, scale: f64) -> Result<Self, ParamError> {
         let cg = CoarseGraining::table1(scale)?;
         let d = 2.0 * cg.radius();
