@@ -158,3 +158,37 @@ fn a_grain_rests_on_the_front_idler_and_falls_past_its_back_half() {
     // The back half is the plate's: nothing there holds the grain.
     assert!(p.pos[1].z < 0.0, "{:?}", p.pos[1]);
 }
+
+/// The Verlet skin only decides how often the neighbour list is rebuilt: a fill (walls at
+/// rest) comes out the same to the last bit with a 0.3 R and a 1.0 R skin.
+#[test]
+fn skin_does_not_change_a_fill() {
+    use terrain::dem::DemParams;
+    use terrain::dem::rigs::bin::{BinSpec, FILL_FRICTION, fill};
+    let spec = BinSpec {
+        length_m: 0.12,
+        width_m: 0.12,
+        depth_m: 0.06,
+        radius_m: 6e-3,
+        radius_spread: 0.1,
+        settle_s: 0.05,
+        fill_friction: FILL_FRICTION,
+        seed: 3,
+    };
+    let bits = |skin: f64| {
+        let params = DemParams {
+            skin_m: skin * spec.min_radius(),
+            ..DemParams::table1(spec.min_radius()).unwrap()
+        };
+        let bed = fill(&spec, params).unwrap();
+        bed.world
+            .particles
+            .pos
+            .iter()
+            .flat_map(|p| p.to_array())
+            .map(f64::to_bits)
+            .collect::<Vec<u64>>()
+    };
+    let (a, b) = (bits(0.3), bits(1.0));
+    assert!(a == b, "positions differ with the skin");
+}

@@ -72,7 +72,7 @@ fn profile() {
     let scale = env_f64("DEM_PATCH_SCALE", 5.0);
     let belt = post_track_belt();
     let default = PatchSpec::for_belt(&belt, scale).unwrap();
-    // `DEM_PATCH_SKIN` (minimum radii) times other skins: the results do not change.
+    // `DEM_PATCH_SKIN` (minimum radii) times other skins.
     let spec = PatchSpec {
         skin_per_radius: env_f64("DEM_PATCH_SKIN", default.skin_per_radius),
         ..default

@@ -54,8 +54,10 @@ const PARKED_M: f64 = 1e4;
 /// every `assets/vehicles/*.tracks.toml`), front idler and rear sprocket taken alike.
 pub const IDLER_RADIUS_M: f64 = 0.2;
 /// Verlet skin of the patch in minimum particle radii (the soil bin's is
-/// `params::SKIN_PER_RADIUS` = 0.3): sand dragged by a 1 m/s belt moves 0.15 R per DEM
-/// step, so a 0.3 R skin was rebuilt every ~10 steps; this one lasts about a vehicle step.
+/// `params::SKIN_PER_RADIUS` = 0.3): sand dragged by a 1 m/s belt moves 0.013 R per DEM
+/// step at s = 5, so a 0.3 R skin is rebuilt every ~10 steps, this one every ~36 (157
+/// rebuilds per simulated second against 500); the longer pair list it keeps costs about
+/// what the rebuilds save (64–67 CPU-s per simulated second with 0.3, 0.6 and 1.0 R).
 pub const PATCH_SKIN_PER_RADIUS: f64 = 1.0;
 
 /// The sand of a patch, SI units.
@@ -82,8 +84,10 @@ pub struct PatchSpec {
     pub start_gap_m: f64,
     /// Radius of the idlers the belt wraps round at both ends of the ground run, m.
     pub idler_radius_m: f64,
-    /// Verlet skin in minimum particle radii (see [`PATCH_SKIN_PER_RADIUS`]); results do
-    /// not depend on it, only the cost.
+    /// Verlet skin in minimum particle radii (see [`PATCH_SKIN_PER_RADIUS`]). A fill does
+    /// not depend on it (`tests/dem_patch.rs`); a run with a moving belt does, at the last
+    /// bits, which the granular dynamics amplify (README: the spread it gives is a measure
+    /// of the run's noise).
     pub skin_per_radius: f64,
     /// Seed of the fill.
     pub seed: u64,
@@ -283,16 +287,6 @@ impl DemPatch {
     /// The DEM world (particles in world coordinates; `snapshot` for recorders).
     pub fn world(&self) -> &DemWorld {
         &self.world
-    }
-
-    /// The belt on its loop.
-    pub fn belt(&self) -> &BeltLoop {
-        &self.belt
-    }
-
-    /// The patch's sand.
-    pub fn spec(&self) -> &PatchSpec {
-        &self.spec
     }
 
     /// Undisturbed sand surface height, m.
