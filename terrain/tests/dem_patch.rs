@@ -192,3 +192,51 @@ fn skin_does_not_change_a_fill() {
     let (a, b) = (bits(0.3), bits(1.0));
     assert!(a == b, "positions differ with the skin");
 }
+
+/// The same with the belt moving: the skin changes when the list and the belt's contact
+/// candidates are rebuilt, not what any contact does (an idler's candidates once missed
+/// grains crossing its axis plane, and the runs differed with the skin).
+#[test]
+fn skin_does_not_change_a_moving_belt() {
+    let b = belt();
+    let bits = |skin: f64| {
+        let spec = PatchSpec {
+            width_m: b.width_m + 0.2,
+            depth_m: 0.2,
+            trail_m: 0.1,
+            slab_m: 0.2,
+            idler_radius_m: 0.05,
+            skin_per_radius: skin,
+            ..PatchSpec::for_belt(&b, 8.0).unwrap()
+        };
+        let mut patch = DemPatch::new(&spec, b, V3::ZERO).unwrap();
+        let r = DeadLoadRig {
+            load_n: LOAD_N,
+            belt_speed_m_s: 1.0,
+            slip: 0.3,
+            settle_s: 0.05,
+            travel_s: 0.1,
+            window_s: 0.1,
+            dt_s: DT,
+        }
+        .run(&mut patch, V3::ZERO)
+        .unwrap();
+        let bits: Vec<u64> = patch
+            .world()
+            .particles
+            .pos
+            .iter()
+            .flat_map(|p| p.to_array())
+            .map(f64::to_bits)
+            .collect();
+        (bits, r.tractive_n.to_bits(), r.step_times.rebuilds)
+    };
+    let (a, b) = (bits(0.3), bits(1.0));
+    assert!(
+        a.2 > b.2,
+        "rebuilds {} and {}: the skins did matter to the list",
+        a.2,
+        b.2
+    );
+    assert!(a.0 == b.0 && a.1 == b.1, "the run differs with the skin");
+}

@@ -240,9 +240,25 @@ impl Placed {
         }
     }
 
-    /// True when a sphere of radius `reach` at `c` overlaps the shape.
+    /// True when a sphere of radius `reach` at `c` overlaps the shape; for an idler, the
+    /// whole cylinder (a sphere behind its axis plane touches nothing of it, but may move in
+    /// front of the plane: the candidate searches need a test that grows with the reach).
     pub(crate) fn within(&self, c: V3, reach: f64) -> bool {
-        self.touch(c, reach).is_some()
+        match *self {
+            Placed::Idler {
+                center,
+                rot,
+                radius,
+                half_width,
+                ..
+            } => {
+                let q = rot.apply_inverse(c - center);
+                let radial = ((q.x * q.x + q.z * q.z).sqrt() - radius).max(0.0);
+                let end = (q.y.abs() - half_width).max(0.0);
+                radial * radial + end * end < reach * reach
+            }
+            _ => self.touch(c, reach).is_some(),
+        }
     }
 
     /// The contact of a sphere (centre `c`, radius `r`) with the shape, if they overlap.
