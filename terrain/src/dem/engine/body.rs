@@ -1,6 +1,6 @@
 //! Rigid surfaces that particles touch: fixed walls (planes) and rigid bodies built from
-//! boxes, each with a pose and velocity the caller prescribes and the contact force and
-//! torque it receives, read back after every step.
+//! boxes and half-cylinder idlers, each with a pose and velocity the caller prescribes and
+//! the contact force and torque it receives, read back after every step.
 
 use super::contact::{ContactLaw, Geometry};
 use super::vec3::{Rot3, V3};
