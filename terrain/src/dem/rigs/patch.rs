@@ -84,10 +84,9 @@ pub struct PatchSpec {
     pub start_gap_m: f64,
     /// Radius of the idlers the belt wraps round at both ends of the ground run, m.
     pub idler_radius_m: f64,
-    /// Verlet skin in minimum particle radii (see [`PATCH_SKIN_PER_RADIUS`]). A fill does
-    /// not depend on it (`tests/dem_patch.rs`); a run with a moving belt does, at the last
-    /// bits, which the granular dynamics amplify (README: the spread it gives is a measure
-    /// of the run's noise).
+    /// Verlet skin in minimum particle radii (see [`PATCH_SKIN_PER_RADIUS`]): only the cost
+    /// depends on it (`tests/dem_patch.rs`: a fill and a moving-belt run come out the same
+    /// to the bit with 0.3 R and 1.0 R).
     pub skin_per_radius: f64,
     /// Seed of the fill.
     pub seed: u64,
