@@ -1,11 +1,12 @@
 //! The moving DEM patch (`terrain::dem::rigs::patch`) under a belt whose motion is prescribed the
-//! way the vehicle model prescribes it: a dead-loaded belt free to sink (mass W/g, the shoe
-//! rig's vertical degree of freedom), moving forward at v with its surface running backward
-//! at u, so the slip is i = 1 − v/u.
+//! way the vehicle model prescribes it: the dead-load rig (`patch_rig`: a belt free to sink,
+//! mass W/g, moving forward at v with its surface running backward at u, so the slip is
+//! i = 1 − v/u).
 
+use terrain::dem::V3;
 use terrain::dem::rigs::belt::BeltSpec;
-use terrain::dem::rigs::patch::{BeltState, DemPatch, PatchSpec};
-use terrain::dem::{Rot3, V3};
+use terrain::dem::rigs::patch::{DemPatch, PatchSpec};
+use terrain::dem::rigs::patch_rig::{DeadLoadRig, RigRun};
 
 const LOAD_N: f64 = 1500.0;
 /// Forward speed, m/s.
@@ -25,57 +26,35 @@ fn belt() -> BeltSpec {
     }
 }
 
-/// Mean tractive force, vertical force and final sinkage over the last `window_s` of
-/// `travel_s` s at slip `slip` after `settle_s` s at rest; also the particle counts.
-struct Run {
-    tractive_n: f64,
-    vertical_n: f64,
-    sinkage_m: f64,
-    particles: (usize, usize),
-    recycled: (usize, usize),
-}
-
-fn run(patch: &DemPatch, slip: f64, settle_s: f64, travel_s: f64, window_s: f64) -> Run {
-    let mut patch = patch.clone();
-    let start = patch.world().particles.len();
-    let mass = LOAD_N / terrain::GRAVITY;
-    let mut state = BeltState {
-        centre: V3::new(0.0, 0.0, 0.0),
-        rotation: Rot3::IDENTITY,
-        velocity: V3::ZERO,
-        angular_velocity: V3::ZERO,
-        belt_speed_m_s: 0.0,
-    };
-    let steps = ((settle_s + travel_s) / DT).round() as usize;
-    let from = ((settle_s + travel_s - window_s) / DT).round() as usize;
-    let (mut fx, mut fz, mut n) = (0.0, 0.0, 0);
-    for k in 0..steps {
-        let moving = k as f64 * DT >= settle_s;
-        state.velocity.x = if moving { V } else { 0.0 };
-        state.belt_speed_m_s = if moving { V / (1.0 - slip) } else { 0.0 };
-        let load = patch.step(&state, DT).unwrap();
-        // The rig: free vertical motion under the dead load (semi-implicit Euler).
-        state.velocity.z += DT * (load.force_n[2] - LOAD_N) / mass;
-        state.centre += state.velocity * DT;
-        if k >= from {
-            fx += load.tractive_n;
-            fz += load.force_n[2];
-            n += 1;
-        }
+/// The rig at slip `slip`, carriage at V: rest `settle_s`, travel `travel_s`, mean over the
+/// last `window_s` s.
+fn run(patch: &DemPatch, slip: f64, settle_s: f64, travel_s: f64, window_s: f64) -> RigRun {
+    DeadLoadRig {
+        load_n: LOAD_N,
+        belt_speed_m_s: V / (1.0 - slip),
+        slip,
+        settle_s,
+        travel_s,
+        window_s,
+        dt_s: DT,
     }
-    Run {
-        tractive_n: fx / n as f64,
-        vertical_n: fz / n as f64,
-        sinkage_m: patch.surface_z() - state.centre.z,
-        particles: (start, patch.world().particles.len()),
-        recycled: patch.recycled(),
-    }
+    .run(&mut patch.clone(), V3::ZERO)
+    .unwrap()
 }
 
 #[test]
 fn patch_carries_the_belt_recycles_and_grips_harder_with_slip() {
     let b = belt();
-    let spec = PatchSpec::for_belt(&b, 5.0).unwrap();
+    // A lane smaller than the default (which is sized for the vehicle's tracks), for speed:
+    // this test is about the coupling, not the converged figures (`dem_patch_study.rs`).
+    let spec = PatchSpec {
+        width_m: b.width_m + 0.2,
+        depth_m: 0.25,
+        trail_m: 0.1,
+        slab_m: 0.15,
+        idler_radius_m: 0.05,
+        ..PatchSpec::for_belt(&b, 5.0).unwrap()
+    };
     let patch = DemPatch::new(&spec, b, V3::new(0.0, 0.0, 0.0)).unwrap();
     let rolling = run(&patch, 0.0, 0.15, 0.6, 0.3);
     let slipping = run(&patch, 0.5, 0.15, 0.6, 0.3);
@@ -115,4 +94,149 @@ fn patch_carries_the_belt_recycles_and_grips_harder_with_slip() {
         slipping.tractive_n,
         rolling.tractive_n
     );
+}
+
+#[test]
+fn belt_loop_is_continuous_and_its_normals_point_out() {
+    use terrain::dem::rigs::belt::BeltLoop;
+    let l = BeltLoop::new(belt(), 0.05).unwrap();
+    let total = l.length_m();
+    assert!((total - (2.0 * 0.25 + 2.0 * std::f64::consts::PI * 0.05)).abs() < 1e-12);
+    let n = 2000;
+    let ds = total / n as f64;
+    for k in 0..n {
+        let (a, b) = (l.point(k as f64 * ds), l.point((k + 1) as f64 * ds));
+        // Consecutive points one step apart along the loop (a chord on the idlers).
+        let gap = (b.origin - a.origin).norm();
+        assert!(
+            gap <= ds * (1.0 + 1e-9) && gap > 0.99 * ds,
+            "at {k}: {gap} m"
+        );
+        // The outward normal (local −z) is perpendicular to the travel and points away from
+        // the module's inside (the plate between the axes, z in 0..2R).
+        let normal = a.rotation.apply(V3::new(0.0, 0.0, -1.0));
+        let along = (b.origin - a.origin) * (1.0 / gap);
+        assert!(normal.dot(along).abs() < 0.01, "at {k}");
+        let inside = a.origin - normal * 0.01;
+        assert!(inside.z > -1e-9 && inside.z < 0.1 + 1e-9 && inside.x.abs() < 0.125 + 0.05);
+    }
+    // The last grouser wraps onto the first: the loop closes.
+    assert!((l.point(total).origin - l.point(0.0).origin).norm() < 1e-12);
+}
+
+#[test]
+fn a_grain_rests_on_the_front_idler_and_falls_past_its_back_half() {
+    use terrain::dem::{DemParams, DemWorld, RigidBody, Shape};
+    let r = 5e-3;
+    let params = DemParams::table1(r).unwrap();
+    let mut world = DemWorld::new(params).unwrap();
+    let law = world
+        .surface_law(
+            Some(&params.material),
+            &terrain::dem::Interaction::TABLE1_PARTICLE_RUBBER,
+        )
+        .unwrap();
+    let idler = Shape::Idler {
+        center: V3::ZERO,
+        radius: 0.05,
+        half_width: 0.05,
+        facing: 1.0,
+    };
+    world.add_body(RigidBody::new(V3::ZERO, vec![idler], law));
+    // On the crest of the front half (x = +1 mm), and on the back half (x = −10 mm).
+    world
+        .add_particle(V3::new(1e-3, 0.0, 0.05 + r + 1e-3), V3::ZERO, r)
+        .unwrap();
+    world
+        .add_particle(V3::new(-0.01, 0.0, 0.05 + r + 1e-3), V3::ZERO, r)
+        .unwrap();
+    world.run((0.15 / world.dt()) as usize);
+    let p = &world.particles;
+    // Resting on the round face: its centre R + r from the axis, less a Hertz overlap.
+    let d = (p.pos[0].x.powi(2) + p.pos[0].z.powi(2)).sqrt();
+    assert!(d > 0.05 + 0.99 * r && d < 0.05 + r, "{d} m from the axis");
+    // The back half is the plate's: nothing there holds the grain.
+    assert!(p.pos[1].z < 0.0, "{:?}", p.pos[1]);
+}
+
+/// The Verlet skin only decides how often the neighbour list is rebuilt: a fill (walls at
+/// rest) comes out the same to the last bit with a 0.3 R and a 1.0 R skin.
+#[test]
+fn skin_does_not_change_a_fill() {
+    use terrain::dem::DemParams;
+    use terrain::dem::rigs::bin::{BinSpec, FILL_FRICTION, fill};
+    let spec = BinSpec {
+        length_m: 0.12,
+        width_m: 0.12,
+        depth_m: 0.06,
+        radius_m: 6e-3,
+        radius_spread: 0.1,
+        settle_s: 0.05,
+        fill_friction: FILL_FRICTION,
+        seed: 3,
+    };
+    let bits = |skin: f64| {
+        let params = DemParams {
+            skin_m: skin * spec.min_radius(),
+            ..DemParams::table1(spec.min_radius()).unwrap()
+        };
+        let bed = fill(&spec, params).unwrap();
+        bed.world
+            .particles
+            .pos
+            .iter()
+            .flat_map(|p| p.to_array())
+            .map(f64::to_bits)
+            .collect::<Vec<u64>>()
+    };
+    let (a, b) = (bits(0.3), bits(1.0));
+    assert!(a == b, "positions differ with the skin");
+}
+
+/// The same with the belt moving: the skin changes when the list and the belt's contact
+/// candidates are rebuilt, not what any contact does (an idler's candidates once missed
+/// grains crossing its axis plane, and the runs differed with the skin).
+#[test]
+fn skin_does_not_change_a_moving_belt() {
+    let b = belt();
+    let bits = |skin: f64| {
+        let spec = PatchSpec {
+            width_m: b.width_m + 0.2,
+            depth_m: 0.2,
+            trail_m: 0.1,
+            slab_m: 0.2,
+            idler_radius_m: 0.05,
+            skin_per_radius: skin,
+            ..PatchSpec::for_belt(&b, 8.0).unwrap()
+        };
+        let mut patch = DemPatch::new(&spec, b, V3::ZERO).unwrap();
+        let r = DeadLoadRig {
+            load_n: LOAD_N,
+            belt_speed_m_s: 1.0,
+            slip: 0.3,
+            settle_s: 0.05,
+            travel_s: 0.1,
+            window_s: 0.1,
+            dt_s: DT,
+        }
+        .run(&mut patch, V3::ZERO)
+        .unwrap();
+        let bits: Vec<u64> = patch
+            .world()
+            .particles
+            .pos
+            .iter()
+            .flat_map(|p| p.to_array())
+            .map(f64::to_bits)
+            .collect();
+        (bits, r.tractive_n.to_bits(), r.step_times.rebuilds)
+    };
+    let (a, b) = (bits(0.3), bits(1.0));
+    assert!(
+        a.2 > b.2,
+        "rebuilds {} and {}: the skins did matter to the list",
+        a.2,
+        b.2
+    );
+    assert!(a.0 == b.0 && a.1 == b.1, "the run differs with the skin");
 }

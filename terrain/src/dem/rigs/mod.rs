@@ -6,6 +6,7 @@ pub mod bench;
 pub mod bin;
 mod grouser;
 pub mod patch;
+pub mod patch_rig;
 pub mod plate_sinkage;
 pub mod shear_box;
 pub mod shoe;
