@@ -60,5 +60,10 @@ pub fn run(args: &BenchArgs) -> Result<(), Error> {
     for [n, rate] in &b.dem_particle_steps_per_s_by_particles {
         crate::say!("  {n:>8} particles {:>8.2} M particle-steps/s", rate / 1e6);
     }
+    crate::say!(
+        "  post track on a DEM patch of 15 mm particles ({} particles): {:.1} s of wall clock per simulated second",
+        b.dem_patch_particles,
+        b.dem_patch_wall_s_per_sim_s
+    );
     Ok(())
 }

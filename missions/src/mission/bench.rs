@@ -44,7 +44,19 @@ pub struct Bench {
     /// DEM throughput against bed size, [[particles, particle-steps/s], ...] (beds of about
     /// [`DEM_BEDS`] particles; the first is `dem_particle_steps_per_s`).
     pub dem_particle_steps_per_s_by_particles: Vec<[f64; 2]>,
+    /// Wall time per simulated second of the post track on a DEM patch of 15 mm particles
+    /// (`terrain::dem::rigs::bench::patch_cost` at [`PATCH_SCALE`], [`PATCH_TRAVEL_S`] of travel,
+    /// the fill excluded), s/s.
+    pub dem_patch_wall_s_per_sim_s: f64,
+    /// Particles of that patch at the end of the run.
+    pub dem_patch_particles: usize,
 }
+
+/// Particle scale of the patch cost (× Table 1's 3 mm: 15 mm particles).
+pub const PATCH_SCALE: f64 = 5.0;
+
+/// Travel timed in the patch cost, simulated s.
+pub const PATCH_TRAVEL_S: f64 = 0.3;
 
 /// Particles in the headline DEM throughput measurement (its bed fills in a few seconds,
 /// untimed).
@@ -211,6 +223,7 @@ pub fn run(
         .iter()
         .map(|&n| terrain::dem::rigs::bench::measure(n, (DEM_PARTICLE_STEPS / n).max(200), REPEATS))
         .collect::<Result<Vec<_>, _>>()?;
+    let patch = terrain::dem::rigs::bench::patch_cost(PATCH_SCALE, PATCH_TRAVEL_S)?;
     Ok(Bench {
         rtf,
         rtf_recording,
@@ -229,5 +242,7 @@ pub fn run(
             .iter()
             .map(|d| [d.particles as f64, d.particle_steps_per_s])
             .collect(),
+        dem_patch_wall_s_per_sim_s: patch.wall_s_per_sim_s(),
+        dem_patch_particles: patch.particles.1,
     })
 }
