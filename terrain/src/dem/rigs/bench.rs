@@ -109,7 +109,7 @@ pub fn measure(particles: usize, steps: usize, repeats: usize) -> Result<Through
 
 /// The post vehicle's track as the patch's belt (`assets/vehicles/post.tracks.toml`: 870 ×
 /// 340 mm, 3.864 mm grousers at 113.611 mm, 16.52° V; the calibrated 50 mm grouser base as
-/// their thickness; the 50 mm plate of `sim::track_soil::belt_of`).
+/// their thickness; the 50 mm plate of `sim::soil::dem_patch::belt_of`).
 pub fn post_track_belt() -> BeltSpec {
     BeltSpec {
         length_m: 0.87,
