@@ -13,6 +13,11 @@ fn setup() -> Setup {
     fixtures::setup("post")
 }
 
+/// The belt's idler radius: the sidecar's sprocket pitch radius, m.
+fn sprocket(s: &Setup) -> f64 {
+    s.vehicle.sidecar.drivetrain.sprocket_radius_m
+}
+
 fn env(name: &str, default: f64) -> f64 {
     std::env::var(name)
         .ok()
@@ -83,7 +88,13 @@ fn patched_track_against_analytic_experiment() {
 #[test]
 fn patched_vehicle_stays_in_vertical_equilibrium() {
     let s = setup();
-    let soil = DemPatchSoil::new(&s.geometry, 8.0, s.ground_run_start(Track::Fl)).unwrap();
+    let soil = DemPatchSoil::new(
+        &s.geometry,
+        sprocket(&s),
+        8.0,
+        s.ground_run_start(Track::Fl),
+    )
+    .unwrap();
     let shared = SharedSoil::new(soil);
     let soils = TrackSoils::analytic().with(Track::Fl, Box::new(shared.clone()));
     let p = drawbar_point(&s, soils, 0.2, 1.0, 0.25, 0.25, &mut Discard).unwrap();
@@ -119,7 +130,13 @@ fn patched_vehicle_stays_in_vertical_equilibrium() {
 #[test]
 fn a_patch_that_cannot_step_is_an_error_naming_the_track() {
     let s = setup();
-    let soil = DemPatchSoil::new(&s.geometry, 8.0, s.ground_run_start(Track::Fr)).unwrap();
+    let soil = DemPatchSoil::new(
+        &s.geometry,
+        sprocket(&s),
+        8.0,
+        s.ground_run_start(Track::Fr),
+    )
+    .unwrap();
     let config = SimConfig {
         dt_s: 1.5,
         ..s.config
@@ -147,7 +164,13 @@ fn a_patch_that_cannot_step_is_an_error_naming_the_track() {
 #[test]
 fn a_patch_under_tilted_gravity_is_an_error_not_a_climb() {
     let s = setup();
-    let soil = DemPatchSoil::new(&s.geometry, 8.0, s.ground_run_start(Track::Rl)).unwrap();
+    let soil = DemPatchSoil::new(
+        &s.geometry,
+        sprocket(&s),
+        8.0,
+        s.ground_run_start(Track::Rl),
+    )
+    .unwrap();
     let soils = TrackSoils::analytic().with(Track::Rl, Box::new(soil));
     let err = climb_point(&s, soils, 10.0, 1.0, 0.25, 0.25, &mut Discard).unwrap_err();
     eprintln!("{err}");
@@ -168,7 +191,7 @@ fn a_patch_that_cannot_be_set_up_names_the_track() {
         scale: 0.5,
     };
     let err = patch
-        .model(&s.geometry, s.ground_run_start(Track::Rr))
+        .model(&s.geometry, sprocket(&s), s.ground_run_start(Track::Rr))
         .unwrap_err();
     eprintln!("{err}");
     let SimError::Soil {

@@ -68,7 +68,11 @@ pub fn drawbar_point_with(
     };
     let t0 = std::time::Instant::now();
     let track = o.track;
-    let shared = SharedSoil::new(o.model(&setup.geometry, setup.ground_run_start(track))?);
+    let shared = SharedSoil::new(o.model(
+        &setup.geometry,
+        setup.vehicle.sidecar.drivetrain.sprocket_radius_m,
+        setup.ground_run_start(track),
+    )?);
     let soils = TrackSoils::analytic().with(track, Box::new(shared.clone()));
     let point = drawbar_point(
         setup, soils, slip, belt_speed, settle_s, measure_s, observer,

@@ -40,14 +40,19 @@ impl DemPatchSoil {
     const NAME: &'static str = "DEM patch";
 
     /// A patch of `scale` × 3 mm particles (Table 1 sand) under a track of `geometry` whose
+    /// belt wraps idlers of `idler_radius_m`, m (the sidecar's sprocket radius), and whose
     /// ground-run centre starts at `centre_m`, m (world, heading +x).
     pub fn new(
         geometry: &TrackGeometry,
+        idler_radius_m: f64,
         scale: f64,
         centre_m: [f64; 3],
     ) -> Result<Self, ParamError> {
         let belt = belt_of(geometry);
-        let spec = PatchSpec::for_belt(&belt, scale)?;
+        let spec = PatchSpec {
+            idler_radius_m,
+            ..PatchSpec::for_belt(&belt, scale)?
+        };
         Ok(Self {
             patch: DemPatch::new(&spec, belt, v3(centre_m))?,
             substeps: 0,
@@ -148,20 +153,23 @@ pub struct DemPatchOptions {
 }
 
 impl DemPatchOptions {
-    /// The patch these options put under their track, whose belt has `geometry` and whose
-    /// ground-run centre starts at `centre_m`, m (`Setup::ground_run_start` on a rig,
+    /// The patch these options put under their track, whose belt has `geometry` and wraps
+    /// idlers of `idler_radius_m`, m, and whose ground-run centre starts at `centre_m`, m (`Setup::ground_run_start` on a rig,
     /// `Sim::track_state` elsewhere); a patch that cannot be set up is an error naming the
     /// track and the model.
     pub fn model(
         &self,
         geometry: &TrackGeometry,
+        idler_radius_m: f64,
         centre_m: [f64; 3],
     ) -> Result<DemPatchSoil, SimError> {
-        DemPatchSoil::new(geometry, self.scale, centre_m).map_err(|e| SimError::Soil {
-            time_s: 0.0,
-            track: self.track,
-            model: DemPatchSoil::NAME,
-            reason: e.to_string(),
+        DemPatchSoil::new(geometry, idler_radius_m, self.scale, centre_m).map_err(|e| {
+            SimError::Soil {
+                time_s: 0.0,
+                track: self.track,
+                model: DemPatchSoil::NAME,
+                reason: e.to_string(),
+            }
         })
     }
 }
