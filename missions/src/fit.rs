@@ -105,7 +105,7 @@ impl Fit {
 }
 
 /// What the fit minimises over the tolerance-normalised residuals r.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Objective {
     /// Σ r².

@@ -2,13 +2,28 @@
 
 use std::path::PathBuf;
 
-use clap::Args;
+use clap::builder::PossibleValue;
+use clap::{Args, ValueEnum};
 
 use super::print_json;
 use crate::calibration::{CalibrationFile, Targets};
 use crate::error::Error;
 use crate::fit::{self, Objective, PARAMETERS};
 use crate::output::write_file;
+
+impl ValueEnum for Objective {
+    fn value_variants<'a>() -> &'a [Self] {
+        &[Objective::LeastSquares, Objective::Minimax]
+    }
+
+    fn to_possible_value(&self) -> Option<PossibleValue> {
+        Some(match self {
+            Objective::LeastSquares => PossibleValue::new("least-squares").help("Σ r²"),
+            Objective::Minimax => PossibleValue::new("minimax")
+                .help("max |r|, started from the least-squares optimum"),
+        })
+    }
+}
 
 /// Flags of `uatv calibrate`.
 #[derive(Debug, Args)]
