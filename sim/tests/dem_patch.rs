@@ -18,6 +18,11 @@ fn sprocket(s: &Setup) -> f64 {
     s.vehicle.sidecar.drivetrain.sprocket_radius_m
 }
 
+/// A patch of 24 mm particles (scale 8) laid under `track` at its rig start.
+fn patch_under(s: &Setup, track: Track) -> DemPatchSoil {
+    DemPatchSoil::new(&s.geometry, sprocket(s), 8.0, s.ground_run_start(track)).unwrap()
+}
+
 fn env(name: &str, default: f64) -> f64 {
     std::env::var(name)
         .ok()
@@ -88,13 +93,7 @@ fn patched_track_against_analytic_experiment() {
 #[test]
 fn patched_vehicle_stays_in_vertical_equilibrium() {
     let s = setup();
-    let soil = DemPatchSoil::new(
-        &s.geometry,
-        sprocket(&s),
-        8.0,
-        s.ground_run_start(Track::Fl),
-    )
-    .unwrap();
+    let soil = patch_under(&s, Track::Fl);
     let shared = SharedSoil::new(soil);
     let soils = TrackSoils::analytic().with(Track::Fl, Box::new(shared.clone()));
     let p = drawbar_point(&s, soils, 0.2, 1.0, 0.25, 0.25, &mut Discard).unwrap();
@@ -130,13 +129,7 @@ fn patched_vehicle_stays_in_vertical_equilibrium() {
 #[test]
 fn a_patch_that_cannot_step_is_an_error_naming_the_track() {
     let s = setup();
-    let soil = DemPatchSoil::new(
-        &s.geometry,
-        sprocket(&s),
-        8.0,
-        s.ground_run_start(Track::Fr),
-    )
-    .unwrap();
+    let soil = patch_under(&s, Track::Fr);
     let config = SimConfig {
         dt_s: 1.5,
         ..s.config
@@ -164,13 +157,7 @@ fn a_patch_that_cannot_step_is_an_error_naming_the_track() {
 #[test]
 fn a_patch_under_tilted_gravity_is_an_error_not_a_climb() {
     let s = setup();
-    let soil = DemPatchSoil::new(
-        &s.geometry,
-        sprocket(&s),
-        8.0,
-        s.ground_run_start(Track::Rl),
-    )
-    .unwrap();
+    let soil = patch_under(&s, Track::Rl);
     let soils = TrackSoils::analytic().with(Track::Rl, Box::new(soil));
     let err = climb_point(&s, soils, 10.0, 1.0, 0.25, 0.25, &mut Discard).unwrap_err();
     eprintln!("{err}");
