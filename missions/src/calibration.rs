@@ -55,7 +55,18 @@ pub struct Calibration {
     pub fit: Option<FitSummary>,
 }
 
-const DEFAULT_CALIBRATION: &str = include_str!("../../assets/calibration/beach-sand.toml");
+/// The built-in calibrations (`assets/calibration/`), by the name of their soil: the Table 6
+/// fit (the default) and the joint fit to Table 6 and the DEM shoe drags.
+const BUILTIN: [(&str, &str); 2] = [
+    (
+        "beach-sand",
+        include_str!("../../assets/calibration/beach-sand.toml"),
+    ),
+    (
+        "joint-sand",
+        include_str!("../../assets/calibration/joint-sand.toml"),
+    ),
+];
 const DEFAULT_TARGETS: &str = include_str!("../../assets/calibration/table6-targets.toml");
 
 fn parse_toml<T: serde::de::DeserializeOwned>(text: &str, origin: &Path) -> Result<T, Error> {
@@ -110,10 +121,20 @@ impl Calibration {
         })
     }
 
-    /// The built-in calibration (`assets/calibration/beach-sand.toml`).
+    /// The default built-in calibration (`assets/calibration/beach-sand.toml`).
     pub fn builtin() -> Result<Self, Error> {
-        let origin = PathBuf::from("<built-in assets/calibration/beach-sand.toml>");
-        Self::from_file_contents(parse_toml(DEFAULT_CALIBRATION, &origin)?, &origin)
+        Self::resolve("beach-sand")
+    }
+
+    /// A built-in calibration by name (`beach-sand`, `joint-sand`) or a calibration file.
+    pub fn resolve(name_or_path: &str) -> Result<Self, Error> {
+        match BUILTIN.iter().find(|(name, _)| *name == name_or_path) {
+            Some((name, text)) => {
+                let origin = PathBuf::from(format!("<built-in assets/calibration/{name}.toml>"));
+                Self::from_file_contents(parse_toml(text, &origin)?, &origin)
+            }
+            None => Self::load(Path::new(name_or_path)),
+        }
     }
 
     /// A calibration file from disk.
@@ -157,6 +178,15 @@ pub struct Tolerance {
     pub gradability_deg: f64,
     /// Tolerance on the percentage deltas, percentage points.
     pub delta_pct_points: f64,
+    /// Relative tolerance on a DEM shoe drag's thrust in a joint fit (0.15 = 15 %).
+    #[serde(default = "default_shoe_thrust_rel")]
+    pub shoe_thrust_rel: f64,
+}
+
+/// The joint fit's shoe tolerance when a target file gives none: 15 %, the agreement the
+/// one-sand work asks of every Table 2 row.
+fn default_shoe_thrust_rel() -> f64 {
+    0.15
 }
 
 /// The paper's printed deltas, %.
@@ -298,6 +328,7 @@ impl Targets {
             ("tolerance.drawbar_pull_rel", tol.drawbar_pull_rel),
             ("tolerance.gradability_deg", tol.gradability_deg),
             ("tolerance.delta_pct_points", tol.delta_pct_points),
+            ("tolerance.shoe_thrust_rel", tol.shoe_thrust_rel),
         ] {
             if !v.is_finite() || v <= 0.0 {
                 return Err(bad(name, format!("{v} must be a finite number > 0")));

@@ -1,8 +1,12 @@
-//! Bounded least-squares calibration of the unknown soil and track parameters to Table 6.
+//! Bounded least-squares calibration of the unknown soil and track parameters to Table 6,
+//! alone or jointly with DEM shoe drags.
 //!
 //! Eight unknowns x = (c, φ, K, kc, kφ, n, d, i) are fitted to eight residuals: the three
 //! drawbar pulls (relative error / tolerance), the two gradabilities (error in degrees /
-//! tolerance) and the three deltas (error in percentage points / tolerance). Each parameter
+//! tolerance) and the three deltas (error in percentage points / tolerance). The joint fit
+//! ([`Joint`]) adds one residual a DEM shoe drag, (analytic − DEM)/(tolerance · DEM) with the
+//! plate model (`terrain::shoe_plate`) on the same soil and the same d, so one sand and one
+//! grouser base serve both scales. Each parameter
 //! is mapped to an unconstrained u by x = lo + (hi − lo)(1 + sin u)/2 (log-spaced for kφ),
 //! so every trial point is inside its bounds. The sum of squares is minimised by
 //! Nelder–Mead (argmin) from a deterministic Halton set of starting points, the best then
@@ -23,6 +27,7 @@ use terrain::soil::SoilSpec;
 
 use crate::calibration::{Bound, FitSummary, Targets};
 use crate::error::Error;
+use crate::shoe_targets::ShoeTargets;
 use crate::table6::{self, Table6};
 
 /// Names of the fitted quantities, in vector order.
@@ -37,7 +42,7 @@ pub const PARAMETERS: [&str; 8] = [
     "operating_slip",
 ];
 
-/// Names of the residuals, in vector order.
+/// Names of the Table 6 residuals, in vector order (a joint fit's shoe rows follow them).
 pub const RESIDUALS: [&str; 8] = [
     "drawbar_pull_pre",
     "drawbar_pull_mid",
@@ -52,7 +57,7 @@ pub const RESIDUALS: [&str; 8] = [
 /// Result of a calibration.
 #[derive(Debug, Clone, Serialize)]
 pub struct Fit {
-    /// The fitted soil (name `beach-sand`).
+    /// The fitted soil (`beach-sand`, or `joint-sand` from a joint fit).
     pub soil: SoilSpec,
     /// Grouser base length d, m.
     pub grouser_base_m: f64,
@@ -74,6 +79,29 @@ pub struct Fit {
     pub at_bounds: Vec<String>,
     /// Number of Nelder–Mead starts.
     pub starts: usize,
+    /// With a joint fit: each DEM drag against the fitted plate model.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub shoe_rows: Vec<ShoeRow>,
+}
+
+/// A DEM drag beside the fitted plate model, N.
+#[derive(Debug, Clone, Serialize)]
+pub struct ShoeRow {
+    /// The row's name (`shoe_h15_l100_v0_w1000`).
+    pub name: String,
+    /// The DEM's steady thrust, N.
+    pub dem_thrust_n: f64,
+    /// The plate model's thrust on the fitted soil and d, N.
+    pub analytic_thrust_n: f64,
+}
+
+/// What a joint fit adds to Table 6: the DEM drags and their relative tolerance.
+#[derive(Debug, Clone, Copy)]
+pub struct Joint<'a> {
+    /// The drags.
+    pub shoes: &'a ShoeTargets,
+    /// Relative tolerance on each drag's thrust (0.15 = 15 %).
+    pub tolerance_rel: f64,
 }
 
 impl Fit {
@@ -118,12 +146,13 @@ pub enum Objective {
 struct Problem<'a> {
     objective: Objective,
     targets: &'a Targets,
+    joint: Option<Joint<'a>>,
     bounds: [Bound; 8],
     log_scale: [bool; 8],
 }
 
 impl<'a> Problem<'a> {
-    fn new(targets: &'a Targets, objective: Objective) -> Self {
+    fn new(targets: &'a Targets, joint: Option<Joint<'a>>, objective: Objective) -> Self {
         let b = &targets.bounds;
         let bounds = [
             b.cohesion_pa,
@@ -135,10 +164,20 @@ impl<'a> Problem<'a> {
             b.grouser_base_m,
             b.operating_slip,
         ];
+        let mut bounds = bounds;
+        if let Some(j) = joint {
+            // The one d must fit every drag's pitch (eq 27); a geometric limit, not a widening.
+            let [lo, hi] = bounds[6];
+            bounds[6] = [
+                lo.min(j.shoes.largest_grouser_base_m()),
+                hi.min(j.shoes.largest_grouser_base_m()),
+            ];
+        }
         let log_scale = bounds.map(|[lo, hi]| lo > 0.0 && hi / lo >= 100.0);
         Self {
             objective,
             targets,
+            joint,
             bounds,
             log_scale,
         }
@@ -163,11 +202,25 @@ impl<'a> Problem<'a> {
     }
 
     fn soil(&self, x: &[f64; 8]) -> Result<Soil, terrain::ParamError> {
+        let (name, source) = match self.joint {
+            None => (
+                "beach-sand".to_string(),
+                "uatv calibrate: bounded least-squares fit to the paper's Table 6 \
+                 (assets/calibration/table6-targets.toml); bulk density from paper Table 1"
+                    .to_string(),
+            ),
+            Some(j) => (
+                "joint-sand".to_string(),
+                format!(
+                    "uatv calibrate --joint: one sand and one grouser base fitted to the paper's \
+                     Table 6 and the DEM shoe drags of {}; bulk density from paper Table 1",
+                    j.shoes.provenance
+                ),
+            ),
+        };
         Soil::new(SoilSpec {
-            name: "beach-sand".into(),
-            source: "uatv calibrate: bounded least-squares fit to the paper's Table 6 \
-                     (assets/calibration/table6-targets.toml); bulk density from paper Table 1"
-                .into(),
+            name,
+            source,
             cohesion_pa: x[0],
             friction_angle_deg: x[1],
             shear_modulus_k_m: x[2],
@@ -178,13 +231,30 @@ impl<'a> Problem<'a> {
         })
     }
 
-    fn table(&self, x: &[f64; 8]) -> Option<Table6> {
+    /// Table 6 and the joint fit's plate thrusts (N) at `x`; `None` where the model cannot
+    /// evaluate it.
+    fn evaluate(&self, x: &[f64; 8]) -> Option<(Table6, Vec<f64>)> {
         let soil = self.soil(x).ok()?;
-        table6::analytic(&soil, x[6], x[7], self.targets.weight_n).ok()
+        let table = table6::analytic(&soil, x[6], x[7], self.targets.weight_n).ok()?;
+        let shoes = match self.joint {
+            Some(j) => j.shoes.analytic_thrusts(&soil, x[6]).ok()?,
+            None => Vec::new(),
+        };
+        Some((table, shoes))
     }
 
-    /// Raw residuals (N, deg, pct points) and normalised ones.
-    fn residuals(&self, m: &Table6) -> ([f64; 8], [f64; 8]) {
+    /// Names of the residuals, Table 6's then the drags'.
+    fn residual_names(&self) -> Vec<String> {
+        let shoes = self.joint.map(|j| j.shoes.names()).unwrap_or_default();
+        RESIDUALS
+            .iter()
+            .map(|s| s.to_string())
+            .chain(shoes)
+            .collect()
+    }
+
+    /// Raw residuals (N, deg, pct points, and N for the drags) and normalised ones.
+    fn residuals(&self, m: &Table6, shoe_thrusts: &[f64]) -> (Vec<f64>, Vec<f64>) {
         let p = &self.targets.paper;
         let pd = &self.targets.paper_deltas_pct;
         let tol = &self.targets.tolerance;
@@ -209,7 +279,16 @@ impl<'a> Problem<'a> {
             tol.delta_pct_points,
             tol.delta_pct_points,
         ];
-        (raw, std::array::from_fn(|k| raw[k] / scale[k]))
+        let mut raw = raw.to_vec();
+        let mut scale = scale.to_vec();
+        if let Some(j) = self.joint {
+            for (row, t) in j.shoes.rows.iter().zip(shoe_thrusts) {
+                raw.push(t - row.dem_thrust_n);
+                scale.push(j.tolerance_rel * row.dem_thrust_n);
+            }
+        }
+        let norm = raw.iter().zip(&scale).map(|(r, s)| r / s).collect();
+        (raw, norm)
     }
 }
 
@@ -221,9 +300,9 @@ impl CostFunction for Problem<'_> {
     type Output = f64;
     fn cost(&self, u: &Vec<f64>) -> Result<f64, ArgminError> {
         let x = self.params(u);
-        Ok(match self.table(&x) {
-            Some(m) => {
-                let r = self.residuals(&m).1;
+        Ok(match self.evaluate(&x) {
+            Some((m, shoes)) => {
+                let r = self.residuals(&m, &shoes).1;
                 let c = match self.objective {
                     Objective::LeastSquares => r.iter().map(|r| r * r).sum(),
                     Objective::Minimax => r.iter().fold(0.0_f64, |a, r| a.max(r.abs())),
@@ -282,12 +361,18 @@ fn polish(problem: &Problem, best: (Vec<f64>, f64), rounds: usize) -> (Vec<f64>,
     })
 }
 
-/// Fits the eight unknowns to `targets` from `starts` starting points.
-pub fn calibrate(targets: &Targets, starts: usize, objective: Objective) -> Result<Fit, Error> {
+/// Fits the eight unknowns to `targets`, and with `joint` to its DEM drags too, from
+/// `starts` starting points.
+pub fn calibrate(
+    targets: &Targets,
+    joint: Option<Joint>,
+    starts: usize,
+    objective: Objective,
+) -> Result<Fit, Error> {
     if starts == 0 {
         return Err(Error::Usage("--starts must be at least 1".into()));
     }
-    let problem = Problem::new(targets, Objective::LeastSquares);
+    let problem = Problem::new(targets, joint, Objective::LeastSquares);
     // u = asin(2t − 1) puts the start at unit-cube point t.
     let to_u = |t: Vec<f64>| -> Vec<f64> { t.iter().map(|t| (2.0 * t - 1.0).asin()).collect() };
     let runs: Vec<(Vec<f64>, f64)> = (1..=starts)
@@ -299,7 +384,7 @@ pub fn calibrate(targets: &Targets, starts: usize, objective: Objective) -> Resu
         .min_by(|a, b| a.1.total_cmp(&b.1))
         .expect("at least one start");
     let mut best = polish(&problem, best, 3);
-    let problem = Problem::new(targets, objective);
+    let problem = Problem::new(targets, joint, objective);
     if objective == Objective::Minimax {
         let cost = problem.cost(&best.0).unwrap_or(INFEASIBLE_COST);
         best = polish(&problem, (best.0, cost), 8);
@@ -307,16 +392,28 @@ pub fn calibrate(targets: &Targets, starts: usize, objective: Objective) -> Resu
     let u = best.0;
     let x = problem.params(&u);
     let soil = problem.soil(&x)?;
-    let model = problem.table(&x).ok_or_else(|| {
+    let (model, shoe_thrusts) = problem.evaluate(&x).ok_or_else(|| {
         Error::Fit("calibration ended on a parameter set the model cannot evaluate".into())
     })?;
-    let (raw, norm) = problem.residuals(&model);
-    let named = |v: [f64; 8]| -> BTreeMap<String, f64> {
-        RESIDUALS
-            .iter()
-            .zip(v)
-            .map(|(k, v)| (k.to_string(), v))
-            .collect()
+    let (raw, norm) = problem.residuals(&model, &shoe_thrusts);
+    let names = problem.residual_names();
+    let named = |v: &[f64]| -> BTreeMap<String, f64> {
+        names.iter().cloned().zip(v.iter().copied()).collect()
+    };
+    let shoe_rows = match joint {
+        Some(j) => j
+            .shoes
+            .names()
+            .into_iter()
+            .zip(&j.shoes.rows)
+            .zip(&shoe_thrusts)
+            .map(|((name, row), &t)| ShoeRow {
+                name,
+                dem_thrust_n: row.dem_thrust_n,
+                analytic_thrust_n: t,
+            })
+            .collect(),
+        None => Vec::new(),
     };
     let at_bounds = PARAMETERS
         .iter()
@@ -332,13 +429,14 @@ pub fn calibrate(targets: &Targets, starts: usize, objective: Objective) -> Resu
         grouser_base_m: x[6],
         operating_slip: x[7],
         model,
-        residuals: named(raw),
+        residuals: named(&raw),
         cost: norm.iter().map(|r| r * r).sum(),
         max_normalised_residual: norm.iter().fold(0.0_f64, |a, r| a.max(r.abs())),
         objective,
-        normalised_residuals: named(norm),
+        normalised_residuals: named(&norm),
         at_bounds,
         starts,
+        shoe_rows,
     })
 }
 
@@ -357,7 +455,7 @@ mod tests {
     #[test]
     fn unit_map_respects_bounds_and_log_scale() {
         let targets = Targets::builtin().unwrap();
-        let p = Problem::new(&targets, Objective::LeastSquares);
+        let p = Problem::new(&targets, None, Objective::LeastSquares);
         let lo = p.unit_to_params(&[0.0; 8]);
         let hi = p.unit_to_params(&[1.0; 8]);
         let b = &targets.bounds;

@@ -12,6 +12,7 @@ pub mod output;
 pub mod plot;
 pub mod progress;
 pub mod record;
+pub mod shoe_targets;
 pub mod sweep;
 pub mod table2;
 pub mod table6;

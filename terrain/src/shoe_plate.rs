@@ -57,6 +57,11 @@ impl Reading {
     }
 }
 
+/// The reading reports use by default: vertical equilibrium, the one of the two in which the
+/// pressures carry the load the shoe is given (its thrust is the nearer to the DEM's, README
+/// "The shoe as a plate").
+pub const DEFAULT_READING: Reading = Reading::Equilibrium;
+
 /// The thrust of one plate and the pressures behind it, SI units.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct PlateThrust {

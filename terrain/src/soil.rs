@@ -288,7 +288,7 @@ impl From<Soil> for SoilSpec {
 }
 
 /// Names of the built-in presets, in the order `uatv` lists them.
-pub const PRESET_NAMES: [&str; 8] = [
+pub const PRESET_NAMES: [&str; 9] = [
     "beach-sand",
     "dry-sand",
     "lete-sand",
@@ -297,10 +297,11 @@ pub const PRESET_NAMES: [&str; 8] = [
     "saturated-sand",
     "swash-sand",
     "dem-sand",
+    "joint-sand",
 ];
 
 /// The preset files in `assets/soils/`, embedded so the program runs from any folder.
-const PRESETS: [(&str, &str); 8] = [
+const PRESETS: [(&str, &str); 9] = [
     (
         "beach-sand",
         include_str!("../../assets/soils/beach-sand.toml"),
@@ -325,4 +326,10 @@ const PRESETS: [(&str, &str); 8] = [
     ),
     // Measured on the DEM sand by `uatv soil-test --dem` (README, *Virtual soil tests*).
     ("dem-sand", include_str!("../../assets/soils/dem-sand.toml")),
+    // Fitted to Table 6 and the DEM shoe drags at once by `uatv calibrate --joint` (README,
+    // *Three sands*).
+    (
+        "joint-sand",
+        include_str!("../../assets/soils/joint-sand.toml"),
+    ),
 ];

@@ -60,7 +60,7 @@ fn table6_deltas_within_five_points() {
 #[test]
 fn calibration_reproduces_the_committed_preset() {
     let targets = Targets::builtin().unwrap();
-    let fit = fit::calibrate(&targets, 48, Objective::Minimax).unwrap();
+    let fit = fit::calibrate(&targets, None, 48, Objective::Minimax).unwrap();
     let committed = Calibration::builtin().unwrap();
     let s = committed.soil.spec();
     let rel = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b.abs().max(1e-12);
@@ -85,8 +85,8 @@ fn calibration_reproduces_the_committed_preset() {
 #[test]
 fn least_squares_fit_is_deterministic_and_reports_every_residual() {
     let targets = Targets::builtin().unwrap();
-    let a = fit::calibrate(&targets, 8, Objective::LeastSquares).unwrap();
-    let b = fit::calibrate(&targets, 8, Objective::LeastSquares).unwrap();
+    let a = fit::calibrate(&targets, None, 8, Objective::LeastSquares).unwrap();
+    let b = fit::calibrate(&targets, None, 8, Objective::LeastSquares).unwrap();
     assert_eq!(
         serde_json::to_string(&a).unwrap(),
         serde_json::to_string(&b).unwrap()

@@ -10,8 +10,6 @@ macro_rules! say {
     }};
 }
 
-use std::path::PathBuf;
-
 use clap::{Args, Parser, Subcommand};
 use terrain::Soil;
 
@@ -107,21 +105,23 @@ pub fn run(cli: Cli) -> Result<(), Error> {
 #[derive(Debug, Clone, Args)]
 pub struct SoilArgs {
     /// Soil preset (beach-sand, dry-sand, lete-sand, sandy-loam, clay, saturated-sand,
-    /// swash-sand, dem-sand) or a soil TOML file;
-    /// default: the calibrated beach sand.
+    /// swash-sand, dem-sand, joint-sand) or a soil TOML file;
+    /// default: the calibration's soil.
     #[arg(long)]
     pub soil: Option<String>,
-    /// Calibration file (soil, grouser base, operating slip); default: the built-in one.
+    /// Calibration (soil, grouser base, operating slip): built-in `beach-sand` (the Table 6
+    /// fit, the default) or `joint-sand` (Table 6 and the DEM shoe drags), or a file.
     #[arg(long)]
-    pub calibration: Option<PathBuf>,
+    pub calibration: Option<String>,
 }
 
 impl SoilArgs {
     /// The calibration, with the soil replaced when `--soil` is given.
     pub fn resolve(&self) -> Result<Calibration, Error> {
         let mut cal = match &self.calibration {
-            Some(p) => Calibration::load(p)
-                .map_err(|e| Error::flag(format!("--calibration {}", p.display()), e))?,
+            Some(p) => {
+                Calibration::resolve(p).map_err(|e| Error::flag(format!("--calibration {p}"), e))?
+            }
             None => Calibration::builtin()?,
         };
         if let Some(s) = &self.soil {

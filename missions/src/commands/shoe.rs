@@ -3,7 +3,7 @@
 use clap::Args;
 use serde::Serialize;
 use terrain::grouser::{self, ShoeThrust};
-use terrain::shoe_plate::{self, PlateThrust, Reading};
+use terrain::shoe_plate::{self, DEFAULT_READING, PlateThrust, Reading};
 use terrain::{Soil, TrackGeometry};
 
 use super::{SoilArgs, print_json};
@@ -93,10 +93,6 @@ struct PlateReport {
     thrust_n: f64,
     readings: Vec<PlateThrust>,
 }
-
-/// The reading the plate reports by default: vertical equilibrium, the one of the two in which
-/// the pressures carry the load the shoe is given.
-pub const DEFAULT_READING: Reading = Reading::Equilibrium;
 
 fn plate_report(
     soil: &Soil,

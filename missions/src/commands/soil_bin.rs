@@ -220,7 +220,7 @@ pub fn run(args: &SoilBinArgs) -> Result<(), Error> {
             dem_final_sinkage_mm: r.sinkage_m.last().copied().unwrap_or(0.0) * 1e3,
             analytic_thrust_n: plate
                 .iter()
-                .find(|t| t.reading == super::shoe::DEFAULT_READING)
+                .find(|t| t.reading == shoe_plate::DEFAULT_READING)
                 .map_or(*per_pitch, |t| t.thrust_n),
             per_pitch_thrust_n: *per_pitch,
             plate: plate.clone(),
@@ -243,7 +243,7 @@ pub fn run(args: &SoilBinArgs) -> Result<(), Error> {
         timeline: test.timeline,
         model_soil: soil.name().to_string(),
         model_slip: slip,
-        plate_reading: args.plate_mm.map(|_| super::shoe::DEFAULT_READING),
+        plate_reading: args.plate_mm.map(|_| shoe_plate::DEFAULT_READING),
     };
     if args.json {
         return print_json(&report);
