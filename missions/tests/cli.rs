@@ -106,6 +106,47 @@ fn shoe_json_and_table2() {
 }
 
 #[test]
+fn shoe_on_the_joint_calibration_takes_the_papers_v_angles_at_90_mm() {
+    // The joint d (10.5 mm) fits a 60° V at 90 mm spacing, which the Table 6 fit's 50 mm does
+    // not; at 5 kPa the thrust is of the order of the load and rises with the V-angle.
+    let mut ratios = Vec::new();
+    for v in ["0", "30", "45", "60"] {
+        let r = json(&[
+            "shoe",
+            "--calibration",
+            "joint-sand",
+            "--soil",
+            "dem-sand",
+            "--spacing-mm",
+            "90",
+            "--v-angle-deg",
+            v,
+            "--pressure-kpa",
+            "5",
+            "--json",
+        ]);
+        ratios.push(r["thrust_n"].as_f64().unwrap() / r["load_n"].as_f64().unwrap());
+    }
+    assert!(ratios.windows(2).all(|w| w[0] < w[1]), "{ratios:?}");
+    assert!(ratios.iter().all(|r| (0.5..3.0).contains(r)), "{ratios:?}");
+    let (ok, _, err) = uatv(&[
+        "shoe",
+        "--spacing-mm",
+        "90",
+        "--v-angle-deg",
+        "60",
+        "--pressure-kpa",
+        "5",
+    ]);
+    assert!(!ok && err.contains("grouser_base_m"), "{err}");
+    let (ok, _, err) = uatv(&["calibrate", "--shoe-rows", "x.json", "--dry-run"]);
+    assert!(
+        !ok && err.contains("--joint"),
+        "--shoe-rows needs --joint: {err}"
+    );
+}
+
+#[test]
 fn shoe_plate_reports_both_readings_and_the_equilibrium_one_carries_the_load() {
     let v = json(&[
         "shoe",

@@ -288,7 +288,7 @@ impl From<Soil> for SoilSpec {
 }
 
 /// Names of the built-in presets, in the order `uatv` lists them.
-pub const PRESET_NAMES: [&str; 9] = [
+pub const PRESET_NAMES: [&str; 10] = [
     "beach-sand",
     "dry-sand",
     "lete-sand",
@@ -298,10 +298,11 @@ pub const PRESET_NAMES: [&str; 9] = [
     "swash-sand",
     "dem-sand",
     "joint-sand",
+    "joint-dry-sand",
 ];
 
 /// The preset files in `assets/soils/`, embedded so the program runs from any folder.
-const PRESETS: [(&str, &str); 9] = [
+const PRESETS: [(&str, &str); 10] = [
     (
         "beach-sand",
         include_str!("../../assets/soils/beach-sand.toml"),
@@ -331,5 +332,10 @@ const PRESETS: [(&str, &str); 9] = [
     (
         "joint-sand",
         include_str!("../../assets/soils/joint-sand.toml"),
+    ),
+    // joint-sand dried, for the one-sand beach's berm (its comments give the assumptions).
+    (
+        "joint-dry-sand",
+        include_str!("../../assets/soils/joint-dry-sand.toml"),
     ),
 ];

@@ -100,3 +100,82 @@ fn least_squares_fit_is_deterministic_and_reports_every_residual() {
     assert!(a.soil.cohesion_pa >= b.cohesion_pa[0] && a.soil.cohesion_pa <= b.cohesion_pa[1]);
     assert!(a.soil.n >= b.n[0] && a.soil.n <= b.n[1]);
 }
+
+#[test]
+fn joint_fit_reproduces_the_shipped_joint_sand_and_scores_each_drag() {
+    use missions::fit::Joint;
+    use missions::shoe_targets::ShoeTargets;
+    let targets = Targets::builtin().unwrap();
+    let shoes = ShoeTargets::builtin().unwrap();
+    // Table 2's repeated 15 mm / 100 mm / 0° / 1000 N shoe counts once: 12 rows, 10 drags.
+    assert_eq!(shoes.rows.len(), 10);
+    let joint = Joint {
+        shoes: &shoes,
+        tolerance_rel: targets.tolerance.shoe_thrust_rel,
+    };
+    let fit = fit::calibrate(&targets, Some(joint), 48, Objective::Minimax).unwrap();
+    assert_eq!(fit.residuals.len(), fit::RESIDUALS.len() + 10);
+    assert_eq!(fit.shoe_rows.len(), 10);
+    // d fits every drag's pitch: 90 mm at 60° leaves 45 mm.
+    assert!(
+        fit.grouser_base_m <= 0.045 + 1e-12,
+        "{}",
+        fit.grouser_base_m
+    );
+    // Each drag's residual is (analytic − DEM)/(15 % DEM), recomputed independently here.
+    let soil = terrain::Soil::new(fit.soil.clone()).unwrap();
+    let again = shoes.analytic_thrusts(&soil, fit.grouser_base_m).unwrap();
+    for ((row, t), target) in fit.shoe_rows.iter().zip(&again).zip(&shoes.rows) {
+        assert!((row.analytic_thrust_n - t).abs() < 1e-9);
+        let r = (t - target.dem_thrust_n) / (0.15 * target.dem_thrust_n);
+        assert!((fit.normalised_residuals[&row.name] - r).abs() < 1e-12);
+    }
+    // The shipped preset and calibration are this fit (regenerate with `uatv calibrate --joint`).
+    let shipped = Calibration::resolve("joint-sand").unwrap();
+    let s = shipped.soil.spec();
+    for (name, a, b) in [
+        ("c", s.cohesion_pa, fit.soil.cohesion_pa),
+        ("phi", s.friction_angle_deg, fit.soil.friction_angle_deg),
+        ("K", s.shear_modulus_k_m, fit.soil.shear_modulus_k_m),
+        ("kc", s.kc, fit.soil.kc),
+        ("kphi", s.kphi, fit.soil.kphi),
+        ("n", s.n, fit.soil.n),
+        ("d", shipped.grouser_base_m, fit.grouser_base_m),
+    ] {
+        assert!((a / b - 1.0).abs() < 1e-9, "{name}: shipped {a}, fit {b}");
+    }
+}
+
+#[test]
+fn joint_fit_drags_refuse_a_report_without_plates_and_bad_rows() {
+    use missions::shoe_targets::ShoeTargets;
+    let dir = tempfile::tempdir().unwrap();
+    let good: serde_json::Value = serde_json::from_str(include_str!(
+        "../../assets/calibration/dem-shoe-table2.json"
+    ))
+    .unwrap();
+    let write = |name: &str, v: &serde_json::Value| {
+        let p = dir.path().join(name);
+        std::fs::write(&p, v.to_string()).unwrap();
+        p
+    };
+    let mut no_plate = good.clone();
+    no_plate.as_object_mut().unwrap().remove("plate_mm");
+    let e = ShoeTargets::load(&write("a.json", &no_plate))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("a.json") && e.contains("plate_mm"), "{e}");
+    let mut bad_row = good.clone();
+    bad_row["rows"][3]["dem_thrust_n"] = serde_json::json!(-1.0);
+    let e = ShoeTargets::load(&write("b.json", &bad_row))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("rows[3].dem_thrust_n") && e.contains("> 0"),
+        "{e}"
+    );
+    let e = ShoeTargets::load(&dir.path().join("missing.json"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("missing.json"), "{e}");
+}

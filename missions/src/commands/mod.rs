@@ -105,7 +105,7 @@ pub fn run(cli: Cli) -> Result<(), Error> {
 #[derive(Debug, Clone, Args)]
 pub struct SoilArgs {
     /// Soil preset (beach-sand, dry-sand, lete-sand, sandy-loam, clay, saturated-sand,
-    /// swash-sand, dem-sand, joint-sand) or a soil TOML file;
+    /// swash-sand, dem-sand, joint-sand, joint-dry-sand) or a soil TOML file;
     /// default: the calibration's soil.
     #[arg(long)]
     pub soil: Option<String>,
