@@ -82,4 +82,7 @@ pub struct Scene<'a> {
     pub water_level_m: Option<f64>,
     /// Particles of the DEM soil under tracks that run on one (`crate::soil::SoilModel::particles`).
     pub particles: Vec<terrain::dem::ParticleSnapshot>,
+    /// Ground the particles stand for, cut out of drawn terrain: each a quadrilateral's
+    /// corners (x, y), m (`crate::soil::SoilModel::footprint`).
+    pub cutouts: Vec<[[f64; 2]; 4]>,
 }

@@ -34,7 +34,7 @@ use crate::observer::{Observer, Sample, TrackSample};
 use crate::pipeline::Pipeline;
 use crate::scene::{BodyPose, Load, Scene, TrackScene, v32, v64};
 use crate::soil::SoilModel;
-use crate::soil::station::{StationSoil, contact_stiffness_bound};
+use crate::soil::station::contact_stiffness_bound;
 
 /// One track module in the world.
 struct TrackBody {
@@ -156,12 +156,7 @@ impl Sim {
             TrackBody {
                 track,
                 handle,
-                soil: Box::new(StationSoil::new(
-                    geometry,
-                    config.stations,
-                    config.contact,
-                    track_weight_n / terrain::GRAVITY,
-                )),
+                soil: Box::new(soils::station_soil(geometry, &config, track_weight_n)),
                 geometry,
                 motor: Motor::new(vehicle.sidecar.drivetrain),
                 belt_depth: depth,
@@ -317,6 +312,11 @@ impl Sim {
                 .tracks
                 .iter()
                 .filter_map(|t| t.soil.particles())
+                .collect(),
+            cutouts: self
+                .tracks
+                .iter()
+                .filter_map(|t| t.soil.footprint())
                 .collect(),
         }
     }

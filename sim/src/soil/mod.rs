@@ -4,11 +4,15 @@
 //! [`SoilModel`], which owns its soil state and returns the load or an error.
 //!
 //! Two models: the analytic station bed ([`station::StationSoil`], Bekker–Janosi on the shared
-//! deformable bed, the default) and a moving DEM sand patch ([`dem_patch::DemPatchSoil`]).
+//! deformable bed, the default) and a moving DEM sand patch ([`dem_patch::DemPatchSoil`]);
+//! [`patch_stretch::PatchStretch`] puts a track on a patch over a stretch of its route, laid
+//! in a lane along its heading ([`lane::LaneFrame`]).
 //! [`shared::SharedSoil`] lets the owner read a model between steps. A rig or mission picks each
 //! track's model with [`TrackSoils`] (`crate::Sim::with_soils`).
 
 pub mod dem_patch;
+pub mod lane;
+pub mod patch_stretch;
 pub mod shared;
 pub mod station;
 
@@ -152,6 +156,12 @@ pub trait SoilModel {
 
     /// Particle positions (m), radii (m) and speeds (m/s) for recorders, if the model has any.
     fn particles(&self) -> Option<terrain::dem::ParticleSnapshot> {
+        None
+    }
+
+    /// Corners (x, y) of the ground the model's particles stand for, world, m, if it has
+    /// any: recorders cut it out of the terrain mesh so the particles show.
+    fn footprint(&self) -> Option<[[f64; 2]; 4]> {
         None
     }
 }

@@ -50,4 +50,8 @@ impl<S: SoilModel> SoilModel for SharedSoil<S> {
     fn particles(&self) -> Option<terrain::dem::ParticleSnapshot> {
         self.with(|s| s.particles())
     }
+
+    fn footprint(&self) -> Option<[[f64; 2]; 4]> {
+        self.with(|s| s.footprint())
+    }
 }

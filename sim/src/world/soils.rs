@@ -5,7 +5,10 @@ use vehicle_models::Track;
 
 use super::{Sim, TrackBody};
 use crate::scene::v64;
+use crate::SimConfig;
+use crate::soil::station::StationSoil;
 use crate::soil::{SoilModel, TrackSoils, TrackState};
+use terrain::TrackGeometry;
 
 impl TrackBody {
     /// The module's state in `world` for its soil model.
@@ -20,7 +23,28 @@ impl TrackBody {
     }
 }
 
+/// The analytic station model of a track of `geometry` carrying `track_weight_n`, N, under
+/// `config` (what every track starts on).
+pub(super) fn station_soil(
+    geometry: TrackGeometry,
+    config: &SimConfig,
+    track_weight_n: f64,
+) -> StationSoil {
+    StationSoil::new(
+        geometry,
+        config.stations,
+        config.contact,
+        track_weight_n / terrain::GRAVITY,
+    )
+}
+
 impl Sim {
+    /// A fresh analytic station model for `track`, as the world lays it (for a model that
+    /// wraps the analytic soil, such as `crate::soil::patch_stretch::PatchStretch`).
+    pub fn station_soil(&self, track: Track) -> StationSoil {
+        station_soil(self.tracks[track].geometry, &self.config, self.track_weight_n)
+    }
+
     /// Puts `track` on the soil model `model`: each step it gets the module's state and the
     /// shared bed, and its load goes to the module and the belt motor.
     pub fn with_soil_model(mut self, track: Track, model: Box<dyn SoilModel + Send>) -> Self {
