@@ -131,6 +131,10 @@ pub struct BeachTowResults {
     pub stalled_at_x_m: Option<f64>,
     /// The beach zone it stalled in (null unless stalled).
     pub stalled_zone: Option<String>,
+    /// With `[beach_tow.dem_patch]`: each pass of a patched track over its patch, against
+    /// the analytic track just before it, with its wall clock.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub dem_patch: Vec<sim::soil::patch_stretch::PatchVisit>,
 }
 
 /// Any mission's results.

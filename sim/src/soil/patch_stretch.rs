@@ -101,7 +101,8 @@ pub struct PatchVisit {
     pub analytic_before: LoadMeans,
     /// The patch's load after the entry blend until the exit (sinkage below its own surface).
     pub patch: LoadMeans,
-    /// Sinkage below the patch's sand surface at the exit (or the end), m.
+    /// Sinkage below the patch's sand surface as the ground run left the stretch (or at the
+    /// end), m.
     pub final_patch_sinkage_m: f64,
     /// Particles: most at once.
     pub particles_max: usize,
@@ -184,7 +185,9 @@ impl OnPatch {
         self.yaw_sum += yaw * dt;
         v.max_lateral_drift_m = v.max_lateral_drift_m.max(drift);
         v.max_slope_deg = v.max_slope_deg.max(self.lane.slope_deg());
-        v.final_patch_sinkage_m = load.sinkage_m;
+        if self.out_s.is_none() {
+            v.final_patch_sinkage_m = load.sinkage_m;
+        }
         let height = self.lane.centre_lane()[2] + self.lane.entry_height_m();
         let world = TrackLoad {
             force_n: self.lane.vector_to_world(load.force_n),

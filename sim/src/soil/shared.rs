@@ -9,8 +9,15 @@ use super::{SoilError, SoilModel, TrackLoad, TrackState};
 
 /// A soil model shared between the simulation and its owner; cloning shares the same model.
 /// Its contact stations are not drawn (they live behind the lock).
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub struct SharedSoil<S>(Arc<Mutex<S>>);
+
+// By hand: a share of any model is a clone, whether or not the model itself can be cloned.
+impl<S> Clone for SharedSoil<S> {
+    fn clone(&self) -> Self {
+        Self(Arc::clone(&self.0))
+    }
+}
 
 impl<S> SharedSoil<S> {
     /// Shares `soil`.

@@ -3,10 +3,12 @@
 //! while afloat, and tows a pipeline hitched at its rear until it arrives, stalls or runs out
 //! of time.
 //!
-//! [`schema`] is the `[beach_tow]` section and its validation, [`guidance`] the path follower
-//! and skid-steer mixing, [`run`] the run loop, and [`statistics`] the observer that gathers
-//! the results from each step.
+//! [`schema`] is the `[beach_tow]` section and its validation, [`dem_patch`] its
+//! `[beach_tow.dem_patch]` (a track on DEM sand over a stretch), [`guidance`] the path
+//! follower and skid-steer mixing, [`run`] the run loop, and [`statistics`] the observer that
+//! gathers the results from each step.
 
+pub mod dem_patch;
 pub mod guidance;
 pub mod run;
 pub mod schema;

@@ -9,6 +9,7 @@ use sim::water::{BoxHull, Water};
 use sim::{Observer, Recorder, Sim, SimError, Tee};
 use terrain::heightfield::Heightfield;
 
+use super::dem_patch;
 use super::guidance::{PathFollower, SkidSteer};
 use super::schema::{BeachTowSection, PipelineSection};
 use super::statistics::TowStatistics;
@@ -88,9 +89,17 @@ pub fn run(
     if lift > 0.0 {
         sim.lift(lift);
     }
-    let mut sim = sim
+    let sim = sim
         .with_pipeline(pipeline.spec(), PipelineNumerics::default(), b.hitch_m)
         .map_err(|e| Error::field(options.mission_path, "beach_tow.pipeline", e))?;
+    let (mut sim, patches) = match &b.dem_patch {
+        Some(p) => {
+            let stretch = p.stretch(options.mission_path, &beach)?;
+            let idler = vehicle.sidecar.drivetrain.sprocket_radius_m;
+            p.install(sim, stretch, idler)
+        }
+        None => (sim, Vec::new()),
+    };
     sim.command_propulsor(1.0);
     let weight = vehicle.mass_kg() * terrain::GRAVITY;
     let dt = setup.config.dt_s;
@@ -175,6 +184,10 @@ pub fn run(
         ),
     };
     out.event(t, &why);
+    let dem_patch = dem_patch::visits(&patches);
+    for v in &dem_patch {
+        out.event(t, &visit_text(v));
+    }
     let spec = pipeline.spec();
     let stalled_at = stats.stalled_at();
     let results = BeachTowResults {
@@ -193,6 +206,7 @@ pub fn run(
         sinkage_m: stats.sinkage_m(),
         stalled_at_x_m: stalled_at,
         stalled_zone: stalled_at.map(|x| stats.zone_at(x)),
+        dem_patch,
     };
     Ok(Outcome {
         results: Results::BeachTow(results),
@@ -202,4 +216,25 @@ pub fn run(
         }],
         error,
     })
+}
+
+/// A visit to a patch in one line, for the events.
+fn visit_text(v: &sim::soil::patch_stretch::PatchVisit) -> String {
+    let exit = v
+        .exit_x_m
+        .map_or("still on it at the end".to_string(), |x| format!("left at x = {x:.2} m"));
+    format!(
+        "DEM patch under {} (scale {}): entered at x = {:.2} m, {exit}; tractive {:.0} N, \
+         sinkage {:.1} mm on the patch against {:.0} N, {:.1} mm analytic before; {} particles, \
+         {:.1} s wall per simulated second",
+        v.track,
+        v.scale,
+        v.entry_x_m,
+        v.patch.tractive_n,
+        v.patch.sinkage_m * 1e3,
+        v.analytic_before.tractive_n,
+        v.analytic_before.sinkage_m * 1e3,
+        v.particles_max,
+        v.wall_s_per_sim_s
+    )
 }

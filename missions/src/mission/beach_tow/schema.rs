@@ -10,6 +10,7 @@ use sim::water::Propulsor;
 use terrain::beach::Beach;
 use terrain::error::check_range;
 
+use super::dem_patch::BeachPatchSection;
 use crate::error::Error;
 
 /// Clearance kept between the course and the beach strip's along-shore edges, m (the
@@ -125,6 +126,9 @@ pub struct BeachTowSection {
     /// The towing-capacity sweep (optional; `uatv compare` needs it).
     #[serde(default)]
     pub capacity: Option<CapacitySection>,
+    /// A DEM patch under one track (or all four) over a stretch (optional).
+    #[serde(default)]
+    pub dem_patch: Option<BeachPatchSection>,
 }
 
 fn input(path: &Path, message: String) -> Error {
@@ -242,6 +246,9 @@ impl BeachTowSection {
             ))
         };
         inside("start_m", self.start_m)?;
+        if let Some(p) = &self.dem_patch {
+            p.validate(path, &beach)?;
+        }
         if self.waypoints_m.is_empty() {
             return Err(input(
                 path,
