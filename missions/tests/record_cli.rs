@@ -272,3 +272,125 @@ fn a_soil_bin_drag_test_records_its_particles_and_shoe() {
         );
     }
 }
+
+/// `uatv run` of the shipped berm-patch mission (`assets/missions/beach-tow-dem-berm.toml`),
+/// its patch's stretch and scale replaced when given, with both recordings; asserts it
+/// arrives with one pass of the front-left track over its patch, whose particles are in both
+/// files below the undisturbed berm surface (where the terrain mesh is cut out for them), and
+/// returns that pass from `results.json`.
+fn patched_tow(stretch: Option<([f64; 2], f64)>) -> serde_json::Value {
+    let dir = tempfile::tempdir().unwrap();
+    let asset =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/missions/beach-tow-dem-berm.toml");
+    let mut mission: toml::Table = std::fs::read_to_string(asset).unwrap().parse().unwrap();
+    if let Some((x, scale)) = stretch {
+        let patch = mission["beach_tow"]["dem_patch"]
+            .as_table()
+            .cloned()
+            .unwrap();
+        let mut patch = patch;
+        patch.insert("x_m".into(), toml::Value::try_from(x).unwrap());
+        patch.insert("scale".into(), toml::Value::Float(scale));
+        mission["beach_tow"]
+            .as_table_mut()
+            .unwrap()
+            .insert("dem_patch".into(), patch.into());
+    }
+    let file = dir.path().join("mission.toml");
+    std::fs::write(&file, toml::to_string(&mission).unwrap()).unwrap();
+    let (rrd, mcap, out) = (
+        dir.path().join("t.rrd"),
+        dir.path().join("t.mcap"),
+        dir.path().join("out"),
+    );
+    succeed(
+        uatv()
+            .arg("run")
+            .arg(&file)
+            .arg("--out")
+            .arg(&out)
+            .arg("--rrd")
+            .arg(&rrd)
+            .arg("--mcap")
+            .arg(&mcap),
+    );
+    let results: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).unwrap()).unwrap();
+    assert_eq!(results["outcome"], "arrived", "{results}");
+    let visits = results["dem_patch"].as_array().unwrap();
+    assert_eq!(visits.len(), 1, "{visits:?}");
+    let v = visits[0].clone();
+    let [from, to] = [0, 1].map(|k| v["stretch_x_m"][k].as_f64().unwrap());
+    let num = |key: &str| v[key].as_f64().unwrap();
+    assert_eq!(v["track"], "fl");
+    assert!(
+        num("entry_x_m") >= from && num("entry_x_m") < from + 0.05,
+        "{v}"
+    );
+    assert!(num("exit_x_m") >= to && num("exit_x_m") < to + 0.05, "{v}");
+    assert!(v["particles_max"].as_u64().unwrap() > 1000, "{v}");
+    // The hand-over kept the track on the sand: laid a few centimetres down, carrying a
+    // share of the vehicle's weight like the analytic track before it, not drifting sideways.
+    assert!(
+        num("laid_depth_m") > 0.0 && num("laid_depth_m") < 0.1,
+        "{v}"
+    );
+    let (normal, before) = (
+        v["patch"]["normal_n"].as_f64().unwrap(),
+        v["analytic_before"]["normal_n"].as_f64().unwrap(),
+    );
+    assert!(normal > 0.5 * before && normal < 1.5 * before, "{v}");
+    assert!(num("max_lateral_drift_m") < 0.05, "{v}");
+    assert!(num("max_slope_deg") < 0.1, "the berm is level: {v}");
+    if !reference::available() {
+        return v;
+    }
+    let m = reader("read_mcap.py", &mcap);
+    assert_eq!(
+        m["channels"]["/dem/particles"]["schema"], "foxglove.PointCloud",
+        "{m}"
+    );
+    verify_rrd(&rrd);
+    let r = reader("read_rrd.py", &rrd);
+    let frames = r["particle_frames"].as_array().unwrap();
+    // Recorded at 5 Hz over the pass (the blend out included).
+    let pass_s = to - from;
+    assert!(
+        frames.len() as f64 >= 4.0 * pass_s,
+        "{} frames",
+        frames.len()
+    );
+    for fr in frames {
+        let x = fr[3]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect::<Vec<_>>();
+        let z = fr[4]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect::<Vec<_>>();
+        // Round the front-left ground run (x of the hull plus about 1 m), within the lane's
+        // 2 m, on the berm at z = 1.2 m: the sand laid below its undisturbed surface.
+        assert!(x[0] > from - 2.5 && x[1] < to + 2.5, "{fr}");
+        assert!(z[1] < 1.2 && z[1] > 1.05 && z[0] > 0.4, "{fr}");
+    }
+    v
+}
+
+#[test]
+fn a_beach_tow_with_a_patch_on_the_berm_arrives_and_records_its_particles() {
+    // 2 m of the berm at 48 mm particles: about 20 s of wall clock here.
+    let v = patched_tow(Some(([33.0, 35.0], 16.0)));
+    assert_eq!(v["scale"], 16.0);
+}
+
+#[test]
+#[ignore = "the shipped berm-patch mission, about a minute (6 m at 36 mm particles)"]
+fn the_shipped_berm_patch_mission_arrives_and_records_its_particles() {
+    let v = patched_tow(None);
+    eprintln!("{}", serde_json::to_string_pretty(&v).unwrap());
+}

@@ -96,13 +96,17 @@ pub struct Rates {
     pub mcap_scene_hz: f64,
     /// Vehicle and track state messages in the MCAP file.
     pub mcap_series_hz: f64,
+    /// DEM patch particles (and the terrain cut out under them), both files.
+    pub particles_hz: f64,
 }
 
 impl Default for Rates {
     /// Rerun: 25 Hz scenes (smooth playback), 50 Hz series (resolves the ~5 Hz pitch and
     /// tow-line dynamics); 1 Hz ruts (a track advances ~1 m per second). MCAP: 10 Hz scenes
     /// and 25 Hz state, because its JSON messages are bulkier than Rerun's Arrow columns
-    /// (2.1 against 5.3 MB per simulated minute at these rates).
+    /// (2.1 against 5.3 MB per simulated minute at these rates). DEM particles at 5 Hz: a
+    /// patch of 4.5 k particles is about 90 kB a frame in the `.rrd`, 2.2 MB per simulated
+    /// second at the scene rate.
     fn default() -> Self {
         Self {
             scene_hz: 25.0,
@@ -110,6 +114,7 @@ impl Default for Rates {
             terrain_hz: 1.0,
             mcap_scene_hz: 10.0,
             mcap_series_hz: 25.0,
+            particles_hz: 5.0,
         }
     }
 }

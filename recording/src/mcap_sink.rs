@@ -9,7 +9,8 @@
 //!   the water, at the terrain rate;
 //! - `/terrain` (`foxglove.SceneUpdate`): the ground tiles, re-sent where ruts deepen;
 //! - `/vehicle/state` (`uatv.VehicleState`) and `/tracks/<track>` (`uatv.TrackState`);
-//! - `/dem/particles` (`foxglove.PointCloud`): DEM patch particles, if any;
+//! - `/dem/particles` (`foxglove.PointCloud`): DEM patch particles, if any, at
+//!   `Rates::particles_hz` (the terrain tiles under them cut out);
 //! - `/events` (`foxglove.Log`): mission events.
 
 use std::path::{Path, PathBuf};
@@ -180,6 +181,7 @@ pub struct McapSink {
     scene: Every,
     series_every: Every,
     terrain_every: Every,
+    particles_every: Every,
 }
 
 impl McapSink {
@@ -244,6 +246,7 @@ impl McapSink {
             scene: Every::new(rates.mcap_scene_hz),
             series_every: Every::new(rates.mcap_series_hz),
             terrain_every: Every::new(rates.terrain_hz),
+            particles_every: Every::new(rates.particles_hz),
         })
     }
 
@@ -356,6 +359,17 @@ impl McapSink {
             entities,
         };
         self.write(self.channels.scene, t, update);
+    }
+
+    /// The DEM particles, and the terrain tiles re-cut round their footprints.
+    fn log_particles(&mut self, scene: &Scene<'_>) {
+        let t = Time::from_secs(scene.time_s);
+        let cut = self
+            .terrain
+            .as_mut()
+            .map(|tiles| tiles.cut(scene.bed, &scene.cutouts))
+            .unwrap_or_default();
+        self.tiles(t, cut);
         for p in &scene.particles {
             self.write(self.channels.particles, t, particle_cloud(t, p));
         }
@@ -456,6 +470,9 @@ impl McapSink {
                 .unwrap_or_default();
             self.tiles(Time::from_secs(scene.time_s), changed);
         }
+        if self.particles_every.due(scene.time_s) {
+            self.log_particles(scene);
+        }
     }
 
     /// Logs a mission event on `/events`.
@@ -474,7 +491,10 @@ impl McapSink {
 
     /// When the next scene is due, s.
     pub fn scene_due(&self) -> f64 {
-        self.scene.next_s().min(self.terrain_every.next_s())
+        self.scene
+            .next_s()
+            .min(self.terrain_every.next_s())
+            .min(self.particles_every.next_s())
     }
 
     /// Writes the summary and closes the file; reports the first error met while writing.

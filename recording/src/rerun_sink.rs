@@ -11,7 +11,7 @@
 //!   each arrow ending at its station;
 //! - `world/load/pipeline` (cylinders) or `world/load/rig` (the dynamometer hitch);
 //! - `world/dem/patch_<k>`: DEM particles under a track on a DEM patch, blue (still) to red
-//!   (≥ 0.5 m/s);
+//!   (≥ 0.5 m/s), at `Rates::particles_hz`, with the terrain tiles cut out under them;
 //! - `plots/force/{drawbar_pull_n,hitch_tension_n}`, `plots/speed_m_s`,
 //!   `plots/{slip,sinkage_mm,torque_nm,power_w}/<track>`, `plots/water/{buoyancy_n,thrust_n}`;
 //! - `events`: mission events as a text log.
@@ -106,6 +106,7 @@ pub struct RerunSink {
     scene: Every,
     series_every: Every,
     terrain_every: Every,
+    particles_every: Every,
     series: Vec<Rows<f64>>,
     /// The hull's transform, then each track's.
     poses: Vec<Rows<Pose>>,
@@ -254,6 +255,7 @@ impl RerunSink {
             scene: Every::new(rates.scene_hz),
             series_every: Every::new(rates.series_hz),
             terrain_every: Every::new(rates.terrain_hz),
+            particles_every: Every::new(rates.particles_hz),
             series: Vec::new(),
             error: None,
         };
@@ -394,17 +396,28 @@ impl RerunSink {
             }
             _ => {}
         }
+        for r in results {
+            self.keep(r);
+        }
+    }
+
+    /// Logs the DEM particles, and the terrain tiles re-cut round their footprints.
+    fn log_particles(&mut self, scene: &Scene<'_>) {
+        let t = scene.time_s;
+        if let Some(tiles) = &mut self.terrain {
+            let cut = tiles.cut(scene.bed, &scene.cutouts);
+            self.rec.set_duration_secs(TIMELINE, t);
+            self.log_tiles(cut);
+        }
         if !scene.particles.is_empty() {
-            rec.set_duration_secs(TIMELINE, t);
+            self.rec.set_duration_secs(TIMELINE, t);
         }
         for (k, p) in scene.particles.iter().enumerate() {
             let points = rerun::Points3D::new(p.positions_m.iter().copied())
                 .with_radii(p.radii_m.iter().copied())
                 .with_colors(p.speeds_m_s.iter().map(|&v| speed_color(v)));
-            results.push(rec.log(format!("world/dem/patch_{k}"), &points));
-        }
-        for r in results {
-            self.keep(r);
+            let result = self.rec.log(format!("world/dem/patch_{k}"), &points);
+            self.keep(result);
         }
     }
 
@@ -502,7 +515,10 @@ impl RerunSink {
 
     /// When the next scene is due, s.
     pub fn scene_due(&self) -> f64 {
-        self.scene.next_s().min(self.terrain_every.next_s())
+        self.scene
+            .next_s()
+            .min(self.terrain_every.next_s())
+            .min(self.particles_every.next_s())
     }
 
     /// Sends what is buffered and closes the file; reports the first error met while logging.
@@ -539,6 +555,9 @@ impl RerunSink {
         }
         if self.terrain_every.due(scene.time_s) {
             self.log_ruts(scene);
+        }
+        if self.particles_every.due(scene.time_s) {
+            self.log_particles(scene);
         }
     }
 }

@@ -4,7 +4,9 @@
 //! the bed into square tiles of [`TILE_CELLS`] cells, send every tile once at a coarse stride,
 //! and re-send a tile at full resolution only when a pass has deepened a rut inside it by at
 //! least [`RESEND_DEPTH_M`]. Both sinks use the same tiles, so Rerun and Foxglove show the same
-//! ground.
+//! ground. Where a DEM patch's sand stands for the ground, its footprint is cut out of the tiles
+//! ([`TerrainTiles::cut`]: the triangles with a corner in it are left out) so its particles,
+//! laid below the undisturbed surface, show.
 
 use terrain::heightfield::{Grid, Heightfield};
 
@@ -49,6 +51,19 @@ pub fn zone_color(zone: Option<usize>) -> [u8; 3] {
     zone.map_or([200, 185, 140], |k| PALETTE[k % PALETTE.len()])
 }
 
+/// A quadrilateral on the ground, its corners (x, y) in order round it, m.
+pub type Quad = [[f64; 2]; 4];
+
+/// Whether `p` lies inside the convex quadrilateral `q` (on the same side of every edge).
+fn inside(q: &Quad, p: [f64; 2]) -> bool {
+    let side = |k: usize| {
+        let (a, b) = (q[k], q[(k + 1) % 4]);
+        (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0])
+    };
+    let s: [f64; 4] = [0, 1, 2, 3].map(side);
+    s.iter().all(|&v| v >= 0.0) || s.iter().all(|&v| v <= 0.0)
+}
+
 /// The tiles of a bed and which of them have been sent at full resolution.
 #[derive(Debug, Clone)]
 pub struct TerrainTiles {
@@ -56,6 +71,10 @@ pub struct TerrainTiles {
     tiles: (usize, usize),
     /// Each cell's largest sinkage when its tile was last meshed, m (row-major, x fastest).
     sent: Vec<f32>,
+    /// Ground cut out of the mesh (a DEM patch's sand, drawn as particles instead).
+    holes: Vec<Quad>,
+    /// Tiles last sent with a hole in them.
+    holed: Vec<(usize, usize)>,
 }
 
 impl TerrainTiles {
@@ -67,7 +86,68 @@ impl TerrainTiles {
             grid,
             tiles,
             sent: vec![0.0; grid.nx * grid.ny],
+            holes: Vec::new(),
+            holed: Vec::new(),
         }
+    }
+
+    /// Cuts `holes` out of the mesh (and fills the last ones back in): the tiles they and the
+    /// last ones touch, re-meshed at full resolution, or none if no corner moved by a cell.
+    pub fn cut(&mut self, bed: &Heightfield, holes: &[Quad]) -> Vec<TileMesh> {
+        let cell = self.grid.cell_m[0].min(self.grid.cell_m[1]);
+        let moved = holes.len() != self.holes.len()
+            || holes.iter().zip(&self.holes).any(|(a, b)| {
+                a.iter()
+                    .zip(b)
+                    .any(|(p, q)| (p[0] - q[0]).hypot(p[1] - q[1]) >= cell)
+            });
+        if !moved {
+            return Vec::new();
+        }
+        self.holes = holes.to_vec();
+        let mut keys = std::mem::take(&mut self.holed);
+        for q in holes {
+            let lo = [0, 1].map(|a| q.iter().map(|p| p[a]).fold(f64::MAX, f64::min));
+            let hi = [0, 1].map(|a| q.iter().map(|p| p[a]).fold(f64::MIN, f64::max));
+            for key in self.keys_near(
+                &[[0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1])]],
+                [0.5 * (hi[0] - lo[0]), 0.5 * (hi[1] - lo[1])],
+            ) {
+                if !self.holed.contains(&key) {
+                    self.holed.push(key);
+                }
+                if !keys.contains(&key) {
+                    keys.push(key);
+                }
+            }
+        }
+        keys.sort_unstable();
+        keys.into_iter().map(|k| self.mesh(bed, k, 1)).collect()
+    }
+
+    /// Tiles within `half_m` (x, y) of any of `points`, m.
+    fn keys_near(&self, points: &[[f64; 2]], half_m: [f64; 2]) -> Vec<(usize, usize)> {
+        let g = self.grid;
+        let span = [
+            g.cell_m[0] * TILE_CELLS as f64,
+            g.cell_m[1] * TILE_CELLS as f64,
+        ];
+        let mut keys = Vec::new();
+        for p in points {
+            let range = |axis: usize, n: usize| {
+                let lo = ((p[axis] - half_m[axis] - g.origin_m[axis]) / span[axis]).floor();
+                let hi = ((p[axis] + half_m[axis] - g.origin_m[axis]) / span[axis]).floor();
+                (lo.max(0.0) as usize)..=(hi.max(0.0) as usize).min(n - 1)
+            };
+            for j in range(1, self.tiles.1) {
+                for i in range(0, self.tiles.0) {
+                    if !keys.contains(&(i, j)) {
+                        keys.push((i, j));
+                    }
+                }
+            }
+        }
+        keys
     }
 
     /// Every tile at the coarse stride (the first picture of the ground).
@@ -86,26 +166,7 @@ impl TerrainTiles {
         points: &[[f64; 2]],
         radius_m: f64,
     ) -> Vec<TileMesh> {
-        let g = self.grid;
-        let span = [
-            g.cell_m[0] * TILE_CELLS as f64,
-            g.cell_m[1] * TILE_CELLS as f64,
-        ];
-        let mut keys = Vec::new();
-        for p in points {
-            let range = |axis: usize, n: usize| {
-                let lo = ((p[axis] - radius_m - g.origin_m[axis]) / span[axis]).floor();
-                let hi = ((p[axis] + radius_m - g.origin_m[axis]) / span[axis]).floor();
-                (lo.max(0.0) as usize)..=(hi.max(0.0) as usize).min(n - 1)
-            };
-            for j in range(1, self.tiles.1) {
-                for i in range(0, self.tiles.0) {
-                    if !keys.contains(&(i, j)) {
-                        keys.push((i, j));
-                    }
-                }
-            }
-        }
+        let mut keys = self.keys_near(points, [radius_m; 2]);
         keys.sort_unstable();
         let mut out = Vec::new();
         for key in keys {
@@ -176,12 +237,23 @@ impl TerrainTiles {
             }
         }
         let w = xs.len() as u32;
+        // A triangle with a corner in a hole is left out.
+        let cut: Vec<bool> = positions
+            .iter()
+            .map(|p| {
+                let xy = [f64::from(p[0]), f64::from(p[1])];
+                self.holes.iter().any(|q| inside(q, xy))
+            })
+            .collect();
         let mut triangles = Vec::new();
         for r in 0..ys.len().saturating_sub(1) as u32 {
             for c in 0..w.saturating_sub(1) {
                 let a = r * w + c;
-                triangles.push([a, a + 1, a + w + 1]);
-                triangles.push([a, a + w + 1, a + w]);
+                for t in [[a, a + 1, a + w + 1], [a, a + w + 1, a + w]] {
+                    if !t.iter().any(|&v| cut[v as usize]) {
+                        triangles.push(t);
+                    }
+                }
             }
         }
         let normals = vertex_normals(&positions, &triangles);
@@ -254,6 +326,41 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn a_hole_is_cut_where_asked_and_filled_when_it_moves_on() {
+        let bed = bed();
+        let mut tiles = TerrainTiles::new(&bed);
+        // A 1 × 0.6 m hole in the first tile, turned 30° about its centre (1.5, 0).
+        let (c, s) = (30f64.to_radians().cos(), 30f64.to_radians().sin());
+        let corner = |x: f64, y: f64| [1.5 + c * x - s * y, s * x + c * y];
+        let hole = [
+            corner(-0.5, -0.3),
+            corner(0.5, -0.3),
+            corner(0.5, 0.3),
+            corner(-0.5, 0.3),
+        ];
+        let cut = tiles.cut(&bed, &[hole]);
+        assert_eq!(cut.len(), 1);
+        let t = &cut[0];
+        assert_eq!(t.key, (0, 0));
+        let full = 2 * 32 * 19;
+        let gone = full - t.triangles.len();
+        // Cell-centre vertices 0.1 m apart: every triangle with a corner inside is gone, about
+        // (1 + 0.2)·(0.6 + 0.2) m² of the 0.6 m² hole, at 200 triangles per m².
+        assert!((150..250).contains(&gone), "{gone} triangles cut");
+        for tri in &t.triangles {
+            for &v in tri {
+                let p = t.positions[v as usize];
+                assert!(!inside(&hole, [f64::from(p[0]), f64::from(p[1])]));
+            }
+        }
+        // Not moved: nothing to send; moved off: the tile is sent whole again.
+        assert!(tiles.cut(&bed, &[hole]).is_empty());
+        let back = tiles.cut(&bed, &[]);
+        assert_eq!(back.len(), 1);
+        assert_eq!(back[0].triangles.len(), full);
     }
 
     #[test]

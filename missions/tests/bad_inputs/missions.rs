@@ -731,6 +731,62 @@ fn reference_cases() -> Vec<Case> {
             &["mission.toml", "radius", "expected `track` or `scale`"],
         ),
     );
+    // `[beach_tow.dem_patch]`: each case a valid patch (fl, scale 12, x 32–38 m) with one
+    // field made bad.
+    let beach_patch: [(&str, &str, fn(&mut Table), &[&str]); 6] = [
+        (
+            "scale",
+            "scale = 0.5",
+            |t| set(t, "beach_tow.dem_patch.scale", f(0.5)),
+            &["scale", "1 ..= 20"],
+        ),
+        (
+            "track",
+            "track = \"left\"",
+            |t| set(t, "beach_tow.dem_patch.track", s("left")),
+            &["track", "\"all\""],
+        ),
+        (
+            "zone",
+            "zone = \"berm\"",
+            |t| set(t, "beach_tow.dem_patch.zone", s("berm")),
+            &["beach_tow.dem_patch.zone", "dry-sand"],
+        ),
+        (
+            "x_m",
+            "x_m = [38, 32]",
+            |t| set(t, "beach_tow.dem_patch.x_m", floats(&[38.0, 32.0])),
+            &["beach_tow.dem_patch.x_m", "from < to"],
+        ),
+        (
+            "slope",
+            "x_m = [60, 75] (the dune toe)",
+            |t| set(t, "beach_tow.dem_patch.x_m", floats(&[60.0, 75.0])),
+            &["beach_tow.dem_patch", "slope", "5°"],
+        ),
+        (
+            "where",
+            "no zone, no x_m",
+            |t| remove(t, "beach_tow.dem_patch.x_m"),
+            &["beach_tow.dem_patch", "zone", "x_m"],
+        ),
+    ];
+    for (id, input, edit, expect) in beach_patch {
+        cases.push(
+            mission(
+                &format!("dem_patch-{id}"),
+                "beach-tow",
+                &format!("[beach_tow.dem_patch] {input}"),
+                |t| {
+                    set(t, "beach_tow.dem_patch.track", s("fl"));
+                    set(t, "beach_tow.dem_patch.scale", f(12.0));
+                    set(t, "beach_tow.dem_patch.x_m", floats(&[32.0, 38.0]));
+                    edit(t);
+                },
+            )
+            .expect(2, &[&["mission.toml"], expect].concat()),
+        );
+    }
     // Names become folders under out/: nothing may be written outside it.
     for (lbl, name, escapes) in [
         ("dotdot", "../escaped", "escaped"),

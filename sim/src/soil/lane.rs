@@ -183,7 +183,7 @@ mod tests {
         }
     }
 
-    fn bed(slope: f64) -> Heightfield {
+    fn sloped(slope: f64) -> Heightfield {
         let soil = Soil::resolve("dry-sand").unwrap();
         Heightfield::new([-5.0, -5.0], [0.1, 0.1], 100, 100, 0.0, soil)
             .with_surface(move |x, _| slope * x)
@@ -191,8 +191,8 @@ mod tests {
 
     #[test]
     fn a_turned_track_on_level_ground_runs_along_the_lane() {
-        let bed = bed(0.0);
-        let yaw = 0.6;
+        let bed = sloped(0.0);
+        let yaw: f64 = 0.6;
         let (c, s) = (yaw.cos(), yaw.sin());
         let s0 = state([0.0, 0.0, 0.45], yaw, [c, s, 0.0]);
         let mut lane = LaneFrame::at_entry(&s0, &bed);
@@ -213,14 +213,17 @@ mod tests {
         let w = lane.vector_to_world([100.0, 0.0, 0.0]);
         assert!((w[0] - 100.0 * c).abs() < 1e-6 && (w[1] - 100.0 * s).abs() < 1e-6);
         let p = lane.point_to_world(centre);
-        assert!((p[0] - 0.3 * c).abs() < 1e-6 && (p[2] + 0.06).abs() < 1e-6, "{p:?}");
+        assert!(
+            (p[0] - 0.3 * c).abs() < 1e-6 && (p[2] + 0.06).abs() < 1e-6,
+            "{p:?}"
+        );
     }
 
     #[test]
     fn the_lane_follows_a_slope_and_refuses_a_steep_one() {
         // A 3° slope: the height above the terrain along its normal is what the lane keeps.
         let k = 3f64.to_radians().tan();
-        let bed = bed(k);
+        let bed = sloped(k);
         let s0 = state([0.0, 0.0, 0.45], 0.0, [1.0, 0.0, k]);
         let mut lane = LaneFrame::at_entry(&s0, &bed);
         let s1 = state([1.0, 0.0, 0.45 + k], 0.0, [1.0, 0.0, k]);
@@ -229,7 +232,7 @@ mod tests {
         assert!(c[2].abs() < 1e-6, "height kept: {c:?}");
         assert!((c[0] - 1.0 / 3f64.to_radians().cos()).abs() < 1e-6, "{c:?}");
         assert!((lane.slope_deg() - 3.0).abs() < 0.05);
-        let steep = bed(6f64.to_radians().tan());
+        let steep = sloped(6f64.to_radians().tan());
         let err = LaneFrame::at_entry(&s0, &steep)
             .to_lane(&s0, &steep)
             .unwrap_err();

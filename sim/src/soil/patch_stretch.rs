@@ -89,8 +89,6 @@ pub struct PatchVisit {
     pub scale: f64,
     /// Particle radius, m.
     pub particle_radius_m: f64,
-    /// Simulated time at entry, s.
-    pub entry_time_s: f64,
     /// Ground-run centre x at entry, m.
     pub entry_x_m: f64,
     /// Ground-run centre x where the patch was dropped (`None`: still on it at the end), m.
@@ -216,7 +214,6 @@ pub struct PatchStretch {
     /// The analytic loads of the last [`BEFORE_S`] off the patch, with their steps.
     before: VecDeque<(TrackLoad, f64)>,
     visits: Vec<PatchVisit>,
-    time_s: f64,
 }
 
 impl PatchStretch {
@@ -228,7 +225,6 @@ impl PatchStretch {
             on: None,
             before: VecDeque::new(),
             visits: Vec::new(),
-            time_s: 0.0,
         }
     }
 
@@ -261,7 +257,6 @@ impl PatchStretch {
             stretch_x_m: self.spec.x_m,
             scale: self.spec.scale,
             particle_radius_m: terrain::dem::CoarseGraining::table1(self.spec.scale)?.radius(),
-            entry_time_s: self.time_s,
             entry_x_m: state.ground_run_centre()[0],
             exit_x_m: None,
             laid_depth_m: -(lane.entry_height_m() + soil.patch.surface_z()),
@@ -369,7 +364,6 @@ impl SoilModel for PatchStretch {
                 load
             }
         };
-        self.time_s += dt_s;
         Ok(load)
     }
 

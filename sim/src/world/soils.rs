@@ -4,8 +4,8 @@ use rapier3d::prelude::PhysicsWorld;
 use vehicle_models::Track;
 
 use super::{Sim, TrackBody};
-use crate::scene::v64;
 use crate::SimConfig;
+use crate::scene::v64;
 use crate::soil::station::StationSoil;
 use crate::soil::{SoilModel, TrackSoils, TrackState};
 use terrain::TrackGeometry;
@@ -42,7 +42,11 @@ impl Sim {
     /// A fresh analytic station model for `track`, as the world lays it (for a model that
     /// wraps the analytic soil, such as `crate::soil::patch_stretch::PatchStretch`).
     pub fn station_soil(&self, track: Track) -> StationSoil {
-        station_soil(self.tracks[track].geometry, &self.config, self.track_weight_n)
+        station_soil(
+            self.tracks[track].geometry,
+            &self.config,
+            self.track_weight_n,
+        )
     }
 
     /// Puts `track` on the soil model `model`: each step it gets the module's state and the

@@ -171,10 +171,7 @@ impl BeachPatchSection {
                 scale: self.scale,
                 idler_radius_m,
             };
-            let model = SharedSoil::new(PatchStretch::new(
-                Box::new(sim.station_soil(track)),
-                spec,
-            ));
+            let model = SharedSoil::new(PatchStretch::new(Box::new(sim.station_soil(track)), spec));
             sim = sim.with_soil_model(track, Box::new(model.clone()));
             models.push(model);
         }

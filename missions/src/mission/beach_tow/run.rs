@@ -222,7 +222,9 @@ pub fn run(
 fn visit_text(v: &sim::soil::patch_stretch::PatchVisit) -> String {
     let exit = v
         .exit_x_m
-        .map_or("still on it at the end".to_string(), |x| format!("left at x = {x:.2} m"));
+        .map_or("still on it at the end".to_string(), |x| {
+            format!("left at x = {x:.2} m")
+        });
     format!(
         "DEM patch under {} (scale {}): entered at x = {:.2} m, {exit}; tractive {:.0} N, \
          sinkage {:.1} mm on the patch against {:.0} N, {:.1} mm analytic before; {} particles, \
