@@ -347,9 +347,10 @@ mod tests {
         assert_eq!(t.key, (0, 0));
         let full = 2 * 32 * 19;
         let gone = full - t.triangles.len();
-        // Cell-centre vertices 0.1 m apart: every triangle with a corner inside is gone, about
-        // (1 + 0.2)·(0.6 + 0.2) m² of the 0.6 m² hole, at 200 triangles per m².
-        assert!((150..250).contains(&gone), "{gone} triangles cut");
+        // Cell-centre vertices 0.1 m apart, 200 triangles per m²: every triangle with a corner
+        // inside is gone, more than the 0.6 m² hole's 120 and fewer than the 192 of the hole
+        // grown by a cell all round, (1 + 0.2)·(0.6 + 0.2) m².
+        assert!((120..192).contains(&gone), "{gone} triangles cut");
         for tri in &t.triangles {
             for &v in tri {
                 let p = t.positions[v as usize];
