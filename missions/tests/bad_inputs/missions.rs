@@ -31,6 +31,14 @@ fn mission(id: &str, kind: &str, input: &str, edit: impl FnOnce(&mut Table)) -> 
     .args(&["run", "mission.toml"])
 }
 
+/// A `[beach_tow.dem_patch]` case: (id, input as described, the edit, what the error names).
+type PatchCase = (
+    &'static str,
+    &'static str,
+    fn(&mut Table),
+    &'static [&'static str],
+);
+
 /// A numeric field: (kind, dotted path, name in messages, allowed range as printed, bad values).
 type Field = (
     &'static str,
@@ -733,7 +741,7 @@ fn reference_cases() -> Vec<Case> {
     );
     // `[beach_tow.dem_patch]`: each case a valid patch (fl, scale 12, x 32–38 m) with one
     // field made bad.
-    let beach_patch: [(&str, &str, fn(&mut Table), &[&str]); 6] = [
+    let beach_patch: [PatchCase; 6] = [
         (
             "scale",
             "scale = 0.5",

@@ -132,7 +132,7 @@ impl BeachPatchSection {
             let slope = beach.slope(x).abs().to_degrees();
             if slope > LEVEL_LANE_SLOPE_LIMIT_DEG {
                 return Err(input(format!(
-                    "{o}: the stretch x {a} ..= {b} m reaches a {slope:.1}° slope at x = \
+                    "{o}: the stretch x {a} ..= {b} m reaches a {slope:.2}° slope at x = \
                      {x:.2} m; a patch is a level lane: allowed slopes <= \
                      {LEVEL_LANE_SLOPE_LIMIT_DEG}° (narrow it with x_m)"
                 )));
