@@ -13,9 +13,10 @@
 //! - the lane turns with the track (the track's yaw relative to the lane stays zero): the
 //!   track's yaw rate and sideways velocity are imposed on the belt in the lane, so the belt
 //!   sweeps the sand as it would, but the sand laid earlier stays on a straight lane instead
-//!   of an arc. The lane's rotation adds fictitious accelerations of ω·v and ω²·r to the sand,
-//!   which the DEM leaves out: at the tow's yaw rates on the berm (|ω| under 0.05 rad/s) they
-//!   are under 0.05 m/s² against g;
+//!   of an arc. The lane's rotation adds fictitious accelerations of 2ω·v and ω²·r to the
+//!   sand, which the DEM leaves out: at the tow's yaw rates on the berm (|ω| 0.006 rad/s mean,
+//!   0.052 at most) and the sand's speeds under the belt (≤ 1 m/s) they are at most 0.1 m/s²,
+//!   1 % of g, and 0.012 m/s² on the mean;
 //! - the lane is level: the DEM's gravity stays along the lane's −z, the terrain slope's
 //!   along-slope share g·sin θ on the sand is left out. The lane refuses slopes steeper than
 //!   [`LEVEL_LANE_SLOPE_LIMIT_DEG`] (sin 5° = 0.087); the berm is level.

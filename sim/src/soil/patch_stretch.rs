@@ -14,6 +14,7 @@
 //! undisturbed terrain), continuous at both hand-overs.
 
 use std::collections::VecDeque;
+use std::sync::{Arc, Mutex, PoisonError};
 use std::time::Instant;
 
 use serde::Serialize;
@@ -58,22 +59,49 @@ pub struct LoadMeans {
     pub seconds: f64,
 }
 
-impl LoadMeans {
-    fn mean<'a>(loads: impl IntoIterator<Item = &'a (TrackLoad, f64)>) -> Self {
-        let mut m = Self::default();
-        for (l, dt) in loads {
-            m.tractive_n += l.tractive_n * dt;
-            m.normal_n += l.normal_n * dt;
-            m.sinkage_m += l.sinkage_m * dt;
-            m.seconds += dt;
+/// Time integrals of a track's load, for [`LoadMeans`].
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct LoadSums(LoadMeans);
+
+impl LoadSums {
+    fn add(&mut self, l: &TrackLoad, dt: f64) {
+        let m = &mut self.0;
+        m.tractive_n += l.tractive_n * dt;
+        m.normal_n += l.normal_n * dt;
+        m.sinkage_m += l.sinkage_m * dt;
+        m.seconds += dt;
+    }
+
+    fn means(&self) -> LoadMeans {
+        let m = self.0;
+        let k = if m.seconds > 0.0 {
+            1.0 / m.seconds
+        } else {
+            0.0
+        };
+        LoadMeans {
+            tractive_n: m.tractive_n * k,
+            normal_n: m.normal_n * k,
+            sinkage_m: m.sinkage_m * k,
+            seconds: m.seconds,
         }
-        if m.seconds > 0.0 {
-            let k = 1.0 / m.seconds;
-            m.tractive_n *= k;
-            m.normal_n *= k;
-            m.sinkage_m *= k;
-        }
-        m
+    }
+}
+
+/// The visits of a [`PatchStretch`], shared with whoever reads them during or after the run
+/// (the one under way as measured so far); cloning shares the same log.
+#[derive(Debug, Clone, Default)]
+pub struct VisitLog(Arc<Mutex<Vec<PatchVisit>>>);
+
+impl VisitLog {
+    /// Every visit so far.
+    pub fn visits(&self) -> Vec<PatchVisit> {
+        self.with(|v| v.clone())
+    }
+
+    // A poisoned lock is recovered: a log has no invariant a panic elsewhere could break.
+    fn with<R>(&self, f: impl FnOnce(&mut Vec<PatchVisit>) -> R) -> R {
+        f(&mut self.0.lock().unwrap_or_else(PoisonError::into_inner))
     }
 }
 
@@ -138,7 +166,7 @@ struct OnPatch {
     /// Time since the ground run left the stretch, s.
     out_s: Option<f64>,
     /// Loads with the patch carrying all (after the entry blend, before the exit).
-    loads: Vec<(TrackLoad, f64)>,
+    loads: LoadSums,
     /// Sum of |yaw rate|·dt, rad.
     yaw_sum: f64,
     visit: PatchVisit,
@@ -199,7 +227,7 @@ impl OnPatch {
     /// The visit as measured so far.
     fn report(&self) -> PatchVisit {
         let mut v = self.visit.clone();
-        v.patch = LoadMeans::mean(&self.loads);
+        v.patch = self.loads.means();
         v.mean_abs_yaw_rate_rad_s = self.yaw_sum / v.sim_s.max(f64::MIN_POSITIVE);
         v.wall_s_per_sim_s = v.step_wall_s / v.sim_s.max(f64::MIN_POSITIVE);
         v
@@ -213,7 +241,7 @@ pub struct PatchStretch {
     on: Option<OnPatch>,
     /// The analytic loads of the last [`BEFORE_S`] off the patch, with their steps.
     before: VecDeque<(TrackLoad, f64)>,
-    visits: Vec<PatchVisit>,
+    log: VisitLog,
 }
 
 impl PatchStretch {
@@ -224,15 +252,14 @@ impl PatchStretch {
             spec,
             on: None,
             before: VecDeque::new(),
-            visits: Vec::new(),
+            log: VisitLog::default(),
         }
     }
 
-    /// Every pass over the patch so far (the one under way as measured so far).
-    pub fn visits(&self) -> Vec<PatchVisit> {
-        let mut v = self.visits.clone();
-        v.extend(self.on.as_ref().map(OnPatch::report));
-        v
+    /// The log of its passes over the patch (shared: read it after the model has gone into
+    /// the simulation).
+    pub fn log(&self) -> VisitLog {
+        self.log.clone()
     }
 
     fn inside(&self, state: &TrackState) -> bool {
@@ -260,7 +287,14 @@ impl PatchStretch {
             entry_x_m: state.ground_run_centre()[0],
             exit_x_m: None,
             laid_depth_m: -(lane.entry_height_m() + soil.patch.surface_z()),
-            analytic_before: LoadMeans::mean(&self.before),
+            analytic_before: self
+                .before
+                .iter()
+                .fold(LoadSums::default(), |mut m, (l, dt)| {
+                    m.add(l, *dt);
+                    m
+                })
+                .means(),
             patch: LoadMeans::default(),
             final_patch_sinkage_m: 0.0,
             particles_max: soil.patch.world().particles.len(),
@@ -281,7 +315,7 @@ impl PatchStretch {
             drift_limit_m: 0.25 * (width - geometry.width_m),
             on_s: 0.0,
             out_s: None,
-            loads: Vec::new(),
+            loads: LoadSums::default(),
             yaw_sum: 0.0,
             visit,
         })
@@ -322,7 +356,11 @@ impl SoilModel for PatchStretch {
     ) -> Result<TrackLoad, SoilError> {
         let inside = self.inside(state);
         match &mut self.on {
-            None if inside => self.on = Some(self.enter(state, bed)?),
+            None if inside => {
+                let on = self.enter(state, bed)?;
+                self.log.with(|v| v.push(on.report()));
+                self.on = Some(on);
+            }
             Some(o) if !inside && o.out_s.is_none() => {
                 o.out_s = Some(0.0);
                 o.visit.exit_x_m = Some(state.ground_run_centre()[0]);
@@ -349,14 +387,15 @@ impl SoilModel for PatchStretch {
                         sinkage_m: own_sinkage,
                         ..p
                     };
-                    o.loads.push((own, dt_s));
+                    o.loads.add(&own, dt_s);
                     p
                 };
                 o.on_s += dt_s;
+                let report = o.report();
+                self.log.with(|v| v.last_mut().map(|last| *last = report));
                 if let Some(out) = &mut o.out_s {
                     *out += dt_s;
                     if *out >= HANDOVER_S {
-                        self.visits.push(o.report());
                         self.on = None;
                         self.before.clear();
                     }

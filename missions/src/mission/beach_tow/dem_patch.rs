@@ -6,8 +6,7 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 use sim::Sim;
 use sim::soil::lane::LEVEL_LANE_SLOPE_LIMIT_DEG;
-use sim::soil::patch_stretch::{PatchStretch, PatchVisit, StretchSpec};
-use sim::soil::shared::SharedSoil;
+use sim::soil::patch_stretch::{PatchStretch, PatchVisit, StretchSpec, VisitLog};
 use terrain::beach::Beach;
 use terrain::error::check_range;
 use vehicle_models::Track;
@@ -155,15 +154,15 @@ impl BeachPatchSection {
         self.stretch(path, beach).map(|_| ())
     }
 
-    /// Puts the patched tracks of `sim` on their patches over `stretch`, returning the shared
-    /// models to read their visits from after the run.
+    /// Puts the patched tracks of `sim` on their patches over `stretch`, returning the logs
+    /// to read their visits from after the run.
     pub fn install(
         &self,
         mut sim: Sim,
         stretch: [f64; 2],
         idler_radius_m: f64,
-    ) -> (Sim, Vec<SharedSoil<PatchStretch>>) {
-        let mut models = Vec::new();
+    ) -> (Sim, Vec<VisitLog>) {
+        let mut logs = Vec::new();
         for track in self.track.tracks() {
             let spec = StretchSpec {
                 track,
@@ -171,15 +170,15 @@ impl BeachPatchSection {
                 scale: self.scale,
                 idler_radius_m,
             };
-            let model = SharedSoil::new(PatchStretch::new(Box::new(sim.station_soil(track)), spec));
-            sim = sim.with_soil_model(track, Box::new(model.clone()));
-            models.push(model);
+            let model = PatchStretch::new(Box::new(sim.station_soil(track)), spec);
+            logs.push(model.log());
+            sim = sim.with_soil_model(track, Box::new(model));
         }
-        (sim, models)
+        (sim, logs)
     }
 }
 
-/// Every visit of the models' tracks to their patches, in track order.
-pub fn visits(models: &[SharedSoil<PatchStretch>]) -> Vec<PatchVisit> {
-    models.iter().flat_map(|m| m.with(|s| s.visits())).collect()
+/// Every visit of the logs' tracks to their patches, in track order.
+pub fn visits(logs: &[VisitLog]) -> Vec<PatchVisit> {
+    logs.iter().flat_map(VisitLog::visits).collect()
 }
