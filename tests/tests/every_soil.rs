@@ -47,19 +47,23 @@ const SLIPS: [f64; 10] = [0.0, 0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.9];
 /// (README, *Virtual soil tests*), sinks the pre vehicle 0.27 m at 56.7 kPa.
 const IMMOBILISED: [(&str, &str); 1] = [("dem-sand", "pre")];
 
-/// Preset and vehicle pairs whose soil is too stiff for the shipped 4 ms step: the runner warns
-/// ("too stiff for dt_s"), its contact stiffness is bounded, the track sinks more than Bekker's
-/// and bulldozes and compacts more, so the sim's drawbar pull is below the model's (with pre and
-/// the default calibration's d = 50 mm: joint-sand 99 N below at every slip, within 0.4 % of
-/// the model at dt_s = 0.8 ms; joint-dry-sand 79–96 N below). For these the test asserts the
-/// warning and that the sim's pull is not above the model's. A known gap, not a tolerance: the
-/// smaller step the warning advises makes stiff clays chatter (README, *Three sands*).
-const STIFFER_THAN_THE_STEP: [(&str, &str); 2] = [("joint-sand", "pre"), ("joint-dry-sand", "pre")];
-
 /// The mission `name` on `soil` with `vehicle`, as `uatv run` would start it.
 fn start(name: &str, soil: &str, vehicle: &str) -> Result<runner::Outcome, missions::Error> {
+    start_at(name, soil, vehicle, None)
+}
+
+/// [`start`] with the mission's step replaced by `dt_s`, s.
+fn start_at(
+    name: &str,
+    soil: &str,
+    vehicle: &str,
+    dt_s: Option<f64>,
+) -> Result<runner::Outcome, missions::Error> {
     let mut m = MissionFile::load(&assets_dir().join(name)).unwrap();
     m.soil = Some(soil.to_string());
+    if let Some(dt) = dt_s {
+        m.sim.dt_s = dt;
+    }
     if let Mission::DrawbarPull(d) = &mut m.mission {
         d.slips = SLIPS.to_vec();
     }
@@ -69,7 +73,11 @@ fn start(name: &str, soil: &str, vehicle: &str) -> Result<runner::Outcome, missi
 }
 
 fn outcome(name: &str, soil: &str, vehicle: &str) -> Results {
-    let out = start(name, soil, vehicle).unwrap();
+    outcome_at(name, soil, vehicle, None)
+}
+
+fn outcome_at(name: &str, soil: &str, vehicle: &str, dt_s: Option<f64>) -> Results {
+    let out = start_at(name, soil, vehicle, dt_s).unwrap();
     assert!(
         out.error.is_none(),
         "{name} {soil} {vehicle}: {:?}",
@@ -105,71 +113,91 @@ fn drawbar_pull_is_steady_and_the_models_on_every_soil() {
     let failures: Vec<String> = cases()
         .par_iter()
         .flat_map(|(soil, vehicle)| {
-            let Results::DrawbarPull(r) = outcome("drawbar-pull.toml", soil, vehicle) else {
-                panic!("not a drawbar result")
+            let drawbar = |dt_s| {
+                let Results::DrawbarPull(r) = outcome_at("drawbar-pull.toml", soil, vehicle, dt_s)
+                else {
+                    panic!("not a drawbar result")
+                };
+                r
             };
-            let mut bad = Vec::new();
-            assert_eq!(r.normal_load_cv.len(), r.dp_slip_curve.len());
-            let soil_model = terrain::Soil::resolve(soil).unwrap();
-            let cal = Calibration::builtin().unwrap();
-            let geometry = vehicle_models::TrackDesign::by_name(vehicle)
-                .unwrap()
-                .geometry(cal.grouser_base_m)
-                .unwrap();
-            // Where the motors cannot hold the imposed slip (their torque or power limit, as on
-            // the hard clays: the rig warns), the belts slow through the window and the slip is
-            // not steady: the model's assumption does not hold, and only steadiness is checked.
-            for ((s, i), cv) in r
-                .dp_slip_curve
-                .iter()
-                .zip(&r.measured_slip)
-                .zip(&r.normal_load_cv)
-            {
-                if *cv > CV_LIMIT {
-                    bad.push(format!("{soil} {vehicle} i {}: cv {cv:.4}", s[0]));
-                }
-                if (i - s[0]).abs() > 0.01 {
-                    assert!(r.warnings.iter().any(|w| w.contains("drivetrain")));
-                    continue;
-                }
-                // At zero slip the model counts the grouser and flank thrust (F2 + F3) in full;
-                // the sim mobilises it with the shear displacement, so there is none without
-                // slip: the model's assumption does not hold, and only steadiness is checked.
-                if s[0] == 0.0 {
-                    continue;
-                }
-                let op = terrain::performance::Operating::new(10_000.0, *i, 0.0).unwrap();
-                let model = terrain::performance::evaluate(&soil_model, &geometry, &op);
-                let allowed =
-                    (DP_TOLERANCE * model.drawbar_pull_n.abs()).max(DP_THRUST_FLOOR * model.h_n);
-                let bounded = STIFFER_THAN_THE_STEP.contains(&(soil.as_str(), *vehicle));
-                if bounded {
-                    if !r.warnings.iter().any(|w| w.contains("too stiff for dt_s")) {
-                        bad.push(format!(
-                            "{soil} {vehicle}: no step warning: {:?}",
-                            r.warnings
-                        ));
-                    }
-                    if s[1] > model.drawbar_pull_n + allowed {
-                        bad.push(format!(
-                            "{soil} {vehicle} i {}: sim {:.1} N above the model's {:.1} N",
-                            s[0], s[1], model.drawbar_pull_n
-                        ));
-                    }
-                } else if (s[1] - model.drawbar_pull_n).abs() > allowed {
-                    bad.push(format!(
-                        "{soil} {vehicle} i {}: sim {:.1} N, model {:.1} N",
-                        s[0], s[1], model.drawbar_pull_n
-                    ));
-                }
+            let shipped = drawbar(None);
+            let bad = drawbar_misses(soil, vehicle, &shipped);
+            // A soil too stiff for the shipped step is warned of, with the step that keeps
+            // Bekker's sinkage (the runner's `toe_warning`). Where the shipped step misses the
+            // model, that advice is what the test holds the sim to: at the advised step the
+            // model must be met (joint-sand with pre: 99 N below it at 4 ms, within 0.4 % at
+            // 0.9 ms). The shipped step's misses are kept when there is no such advice.
+            match advised_step(&shipped.warnings) {
+                Some(dt) if !bad.is_empty() => drawbar_misses(soil, vehicle, &drawbar(Some(dt)))
+                    .into_iter()
+                    .map(|m| format!("{m} (at the advised dt_s = {dt:.2e} s)"))
+                    .collect(),
+                _ => bad,
             }
-            if r.warnings.iter().any(|w| w.contains("not a steady result")) {
-                bad.push(format!("{soil} {vehicle}: {:?}", r.warnings));
-            }
-            bad
         })
         .collect();
     assert!(failures.is_empty(), "{failures:#?}");
+}
+
+/// The step the runner's warning gives for a soil too stiff for the mission's step, s
+/// ("… dt_s ≤ 8.98e-4 s keeps Bekker's sinkage"), if it warned.
+fn advised_step(warnings: &[String]) -> Option<f64> {
+    warnings.iter().find_map(|w| {
+        let rest = w.split("dt_s ≤ ").nth(1)?;
+        rest.split(' ').next()?.parse().ok()
+    })
+}
+
+/// Where a drawbar-pull sweep on `soil` with `vehicle` is unsteady or misses the model.
+fn drawbar_misses(
+    soil: &str,
+    vehicle: &str,
+    r: &missions::mission::results::DrawbarResults,
+) -> Vec<String> {
+    let mut bad = Vec::new();
+    assert_eq!(r.normal_load_cv.len(), r.dp_slip_curve.len());
+    let soil_model = terrain::Soil::resolve(soil).unwrap();
+    let cal = Calibration::builtin().unwrap();
+    let geometry = vehicle_models::TrackDesign::by_name(vehicle)
+        .unwrap()
+        .geometry(cal.grouser_base_m)
+        .unwrap();
+    // Where the motors cannot hold the imposed slip (their torque or power limit, as on
+    // the hard clays: the rig warns), the belts slow through the window and the slip is
+    // not steady: the model's assumption does not hold, and only steadiness is checked.
+    for ((s, i), cv) in r
+        .dp_slip_curve
+        .iter()
+        .zip(&r.measured_slip)
+        .zip(&r.normal_load_cv)
+    {
+        if *cv > CV_LIMIT {
+            bad.push(format!("{soil} {vehicle} i {}: cv {cv:.4}", s[0]));
+        }
+        if (i - s[0]).abs() > 0.01 {
+            assert!(r.warnings.iter().any(|w| w.contains("drivetrain")));
+            continue;
+        }
+        // At zero slip the model counts the grouser and flank thrust (F2 + F3) in full;
+        // the sim mobilises it with the shear displacement, so there is none without
+        // slip: the model's assumption does not hold, and only steadiness is checked.
+        if s[0] == 0.0 {
+            continue;
+        }
+        let op = terrain::performance::Operating::new(10_000.0, *i, 0.0).unwrap();
+        let model = terrain::performance::evaluate(&soil_model, &geometry, &op);
+        let allowed = (DP_TOLERANCE * model.drawbar_pull_n.abs()).max(DP_THRUST_FLOOR * model.h_n);
+        if (s[1] - model.drawbar_pull_n).abs() > allowed {
+            bad.push(format!(
+                "{soil} {vehicle} i {}: sim {:.1} N, model {:.1} N",
+                s[0], s[1], model.drawbar_pull_n
+            ));
+        }
+    }
+    if r.warnings.iter().any(|w| w.contains("not a steady result")) {
+        bad.push(format!("{soil} {vehicle}: {:?}", r.warnings));
+    }
+    bad
 }
 
 #[test]
