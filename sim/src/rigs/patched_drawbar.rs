@@ -22,6 +22,8 @@ pub struct PatchedDrawbarPoint {
     pub slip: f64,
     /// The track on the patch.
     pub track: Track,
+    /// Coarse-graining scale of the patch: particle radius over Table 1's 3 mm.
+    pub scale: f64,
     /// Mean tractive force of the patched track, N.
     pub patch_tractive_n: f64,
     /// The analytic track compared: its side partner ([`Track::side_partner`]).
@@ -34,6 +36,8 @@ pub struct PatchedDrawbarPoint {
     pub analytic_normal_n: f64,
     /// Mean sinkage of the patched track, m.
     pub patch_sinkage_m: f64,
+    /// Mean sinkage of the compared analytic track, m.
+    pub analytic_sinkage_m: f64,
     /// Particles in the patch at the end.
     pub particles: usize,
     /// DEM sub-steps per vehicle step.
@@ -84,12 +88,14 @@ pub fn drawbar_point_with(
         point,
         slip,
         track,
+        scale: o.scale,
         patch_tractive_n: p.tractive_n,
         analytic_track: analytic,
         analytic_tractive_n: a.tractive_n,
         patch_normal_n: p.normal_n,
         analytic_normal_n: a.normal_n,
         patch_sinkage_m: p.sinkage_m,
+        analytic_sinkage_m: a.sinkage_m,
         particles,
         substeps,
     };

@@ -8,10 +8,11 @@ use crate::scene::v32;
 /// Speed above which the state is taken as runaway, m/s (the vehicle tops out near 2 m/s).
 const RUNAWAY_SPEED_M_S: f32 = 50.0;
 /// Speed of a track in soil contact along the surface normal under it, beyond the free-fall
-/// speed √(2·g·z) over its sinkage z, taken as a numerical bounce, m/s.
+/// speed √(2·g·z) over the deepest sinkage z of the four tracks, taken as a numerical bounce, m/s.
 ///
 /// A track that sinks legitimately into softer soil (a step from wet to dry sand, 0.5 → 31 mm)
-/// can at most fall through its sinkage, the soil only slowing it, so it moves along the
+/// can at most fall through the sinkage (its own, or a partner's that carries the hull down),
+/// the soil only slowing it, so it moves along the
 /// normal slower than √(2·g·z); the margin covers the geometric part (a track running at
 /// 1 m/s over a 14° crest moves 0.24 m/s off the surface plane under its centre while it
 /// pitches over). An unstable step pumps energy into the stiff contact and throws the track
@@ -64,21 +65,32 @@ impl Sim {
                 )));
             }
         }
+        // The tracks hang from one hull, which a partner sinking into soft soil carries down with
+        // it: a track can fall through the deepest sinkage of the four (a track on a DEM patch,
+        // whose own sinkage from the patch surface is still ≤ 0, rides down with the hull as the
+        // analytic tracks settle 0.1 m into dem-sand at 0.2 m/s).
+        let deepest = self
+            .tracks
+            .iter()
+            .filter(|t| t.sample.normal_n > 0.0)
+            .map(|t| t.sample.sinkage_m)
+            .fold(0.0_f64, f64::max);
         for t in &self.tracks {
             if t.sample.normal_n <= 0.0 {
                 continue;
             }
             let up = v32(t.soil.surface_normal());
             let v_normal = f64::from(self.world.bodies[t.handle].linvel().dot(up));
-            let fall = (2.0 * terrain::GRAVITY * t.sample.sinkage_m.max(0.0)).sqrt();
+            let fall = (2.0 * terrain::GRAVITY * deepest).sqrt();
             if v_normal.abs() > BOUNCE_SPEED_M_S + fall {
                 return Err(SimError::Diverged {
                     time_s: self.time_s,
                     what: format!(
                         "track {} runs away: it bounces at {v_normal:.2} m/s along the surface \
                          normal, beyond {BOUNCE_SPEED_M_S} m/s + the free-fall speed {fall:.2} m/s \
-                         over its {:.1} mm sinkage",
+                         over the deepest track sinkage, {:.1} mm (its own {:.1} mm)",
                         t.track,
+                        deepest * 1e3,
                         t.sample.sinkage_m * 1e3
                     ),
                 });
