@@ -165,7 +165,11 @@ impl StationSoil {
             sinkage_sum += z;
             touching += 1;
         }
-        press_footprint(bed, &pose, &geometry, belt_depth, up);
+        // The belt covers its footprint while any station bears, so the whole footprint stays
+        // in its pass (below); a belt off the soil (afloat, airborne) covers nothing.
+        if touching > 0 {
+            press_footprint(bed, &pose, &geometry, belt_depth, up);
+        }
 
         // Motion resistances oppose the track's ground velocity, regularised as tanh(v/v₀).
         let params = &self.params;
@@ -239,13 +243,20 @@ impl SoilModel for StationSoil {
     }
 }
 
-/// Marks every bed cell under the belt's ground run with the rigid plate's sinkage there.
+/// Marks every bed cell under the belt's ground run with the rigid plate's sinkage there (zero
+/// where the run hangs above the surface), keeping it in its pass.
 ///
 /// A ground point under the belt is loaded for the whole time the belt covers it, so the rut it
 /// keeps is the deepest the plate reached over that time. Marking only the cells under the
 /// station centres (one cell in four to nine) made each station re-load the rut its neighbour
 /// had left one station transit earlier (Δs/v ≈ 0.1 s): a delayed stiffness feedback that pumps
 /// energy into the heave mode (regenerative chatter), on every soft soil and at any step.
+/// Marking only the points the run sinks into ended the pass of a cell whose sample point
+/// hung above the surface while a station beside it still bore on it: a flat run bridging a
+/// concave slope change (a dune toe) bears on its two end stations only, the sinkage there
+/// crossing zero within a cell. That station then met its own cell as a finished rut, on the
+/// unloading line of stiffness k_u = 5·p_u/z_u, five times the explicit step's bound (ω·dt
+/// ≈ 2.2): its load dropped to zero and back each step, and the track chattered.
 fn press_footprint(
     bed: &mut Heightfield,
     pose: &Pose,
@@ -264,8 +275,6 @@ fn press_footprint(
     for k in 0..points {
         let p = front.as_dvec3() + d * (k as f64 / (points - 1) as f64);
         let z = (bed.surface(p.x, p.y).0 - p.z) * f64::from(up.z);
-        if z > 0.0 {
-            bed.press(p.x, p.y, geometry.width_m, z);
-        }
+        bed.press(p.x, p.y, geometry.width_m, z.max(0.0));
     }
 }

@@ -1,0 +1,58 @@
+//! A very stiff soil at a concave slope change: the post vehicle on the one-sand beach's
+//! joint sand (Bekker sinkage micrometres, on the contact's linear toe at the shipped step)
+//! crossing the rounded dune toe (x = 67–70 m, joint-dry-sand → joint-sand) without the
+//! divergence detector stopping it, at the shipped 4 ms and at 2 ms. There each flat belt
+//! bridges the bend on its two end stations only; before the belt kept its whole footprint in
+//! its pass, an end station met its own cell as a finished rut and its load chattered.
+
+use std::path::Path;
+
+use missions::calibration::Calibration;
+use missions::mission::results::Results;
+use missions::mission::runner;
+use missions::mission::spec::{MissionFile, assets_dir};
+use missions::progress::Silent;
+
+/// The one-sand beach tow from the level berm (x = 58 m) over the dune toe at step `dt_s`, s:
+/// how far it got, m, or the error that stopped it.
+fn over_the_dune_toe(dt_s: f64) -> Result<f64, String> {
+    let path = assets_dir().join("beach-tow-one-sand.toml");
+    let beach = assets_dir().join("../terrain/beach-one-sand.toml");
+    let text = std::fs::read_to_string(&path)
+        .unwrap()
+        .replace("dt_s = 0.004", &format!("dt_s = {dt_s}"))
+        .replace(
+            "beach = \"../terrain/beach-one-sand.toml\"",
+            &format!("beach = {:?}", beach.to_str().unwrap()),
+        )
+        .replace("start_m = [-20.0, 0.0]", "start_m = [58.0, 2.5]")
+        .replace("[[10.0, 2.5], [92.0, 2.5]]", "[[92.0, 2.5]]")
+        .replace("time_limit_s = 240.0", "time_limit_s = 20.0")
+        .replace("segments = 20", "segments = 4");
+    let m = MissionFile::parse(&text, Path::new("dune-toe.toml")).unwrap();
+    let cal = Calibration::resolve("joint-sand").unwrap();
+    let v = missions::mission::vehicle("post").unwrap();
+    let out = runner::run_observed(&m, v, &cal, &Silent, &mut sim::Discard).unwrap();
+    if let Some(e) = out.error {
+        return Err(e.to_string());
+    }
+    match out.results {
+        Results::BeachTow(r) => {
+            println!("dt {dt_s} s: {} at x = {:.2} m", r.outcome, r.final_x_m);
+            Ok(r.final_x_m)
+        }
+        _ => panic!("not a beach-tow result"),
+    }
+}
+
+#[test]
+fn joint_sand_crosses_the_dune_toe_at_4_ms_without_chatter() {
+    let x = over_the_dune_toe(0.004).unwrap();
+    assert!(x > 70.0, "{x}");
+}
+
+#[test]
+fn joint_sand_crosses_the_dune_toe_at_2_ms_without_chatter() {
+    let x = over_the_dune_toe(0.002).unwrap();
+    assert!(x > 70.0, "{x}");
+}
