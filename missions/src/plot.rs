@@ -13,7 +13,8 @@ use crate::error::Error;
 pub struct Series {
     /// Legend label.
     pub name: String,
-    /// (x, y) points in drawing order.
+    /// (x, y) points in drawing order; a non-finite y (a quantity without meaning there, such
+    /// as slip afloat) breaks the line.
     pub points: Vec<(f64, f64)>,
 }
 
@@ -95,13 +96,25 @@ where
         .map_err(e)?;
     for (k, s) in chart.series.iter().enumerate() {
         let color = Palette99::pick(k).to_rgba();
+        let mut pieces = s
+            .points
+            .split(|(x, y)| !(x.is_finite() && y.is_finite()))
+            .filter(|p| !p.is_empty());
+        let first = pieces.next().unwrap_or_default();
         ctx.draw_series(LineSeries::new(
-            s.points.iter().copied(),
+            first.iter().copied(),
             color.stroke_width(3),
         ))
         .map_err(e)?
         .label(&s.name)
         .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(3)));
+        for piece in pieces {
+            ctx.draw_series(LineSeries::new(
+                piece.iter().copied(),
+                color.stroke_width(3),
+            ))
+            .map_err(e)?;
+        }
     }
     ctx.configure_series_labels()
         .background_style(WHITE.mix(0.85))

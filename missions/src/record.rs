@@ -4,18 +4,25 @@
 use std::path::{Path, PathBuf};
 
 use recording::dem_sink::DemRecorders;
-use recording::{Rates, Recorders};
+use recording::{LiveLog, Rates, Recorders, RerunLive, Targets};
 use vehicle_models::Vehicle;
 
 use crate::error::Error;
 
-/// Which recordings to write (the `--rrd` and `--mcap` flags).
-#[derive(Debug, Clone, Default, PartialEq, Eq)]
+/// Which recordings to write and stream (the `--rrd`, `--mcap`, `--spawn`, `--connect` and
+/// `--foxglove` flags).
+#[derive(Debug, Clone, Default)]
 pub struct Recordings {
     /// The Rerun recording.
     pub rrd: Option<PathBuf>,
     /// The Foxglove MCAP recording.
     pub mcap: Option<PathBuf>,
+    /// The live Rerun viewer.
+    pub rerun_live: Option<RerunLive>,
+    /// The live Foxglove WebSocket server's `HOST:PORT`.
+    pub foxglove: Option<String>,
+    /// What each live stream delivered, as its run's recording closed.
+    pub live_log: LiveLog,
 }
 
 /// `tow.rrd` with run `pre` → `tow.pre.rrd` (commands that simulate several runs write one
@@ -45,20 +52,16 @@ impl Recordings {
         vehicle: &Vehicle,
         title: &str,
     ) -> Result<Recorders, Error> {
-        let (rrd, mcap) = self.paths(run)?;
-        Recorders::open(
-            rrd.as_deref(),
-            mcap.as_deref(),
-            vehicle,
-            title,
-            Rates::default(),
-        )
-        // Opening is before anything runs: a file that cannot be created is a bad output path.
-        .map_err(Error::RecordingPath)
+        let targets = self.targets(run)?;
+        Recorders::open(&targets, vehicle, title, Rates::default())
+            // Opening is before anything runs: a file that cannot be created (or a server
+            // port taken) is bad output.
+            .map_err(Error::RecordingPath)
     }
 
-    /// The files of run `run` (see [`run_path`]), their folders created; also arms Ctrl-C.
-    fn paths(&self, run: Option<&str>) -> Result<(Option<PathBuf>, Option<PathBuf>), Error> {
+    /// The files of run `run` (see [`run_path`]), their folders created, and the live streams;
+    /// also arms Ctrl-C.
+    fn targets(&self, run: Option<&str>) -> Result<Targets, Error> {
         recording::interrupt::install();
         self.check()?;
         let rrd = self.rrd.as_deref().map(|p| run_path(p, run));
@@ -75,7 +78,13 @@ impl Recordings {
                 crate::output::prepare_dir(flag, dir)?;
             }
         }
-        Ok((rrd, mcap))
+        Ok(Targets {
+            rrd,
+            mcap,
+            rerun_live: self.rerun_live.clone(),
+            foxglove: self.foxglove.clone(),
+            log: self.live_log.clone(),
+        })
     }
 
     /// Refuses recordings that cannot be files before anything runs: a folder, or both flags
@@ -95,9 +104,12 @@ impl Recordings {
         Ok(())
     }
 
-    /// Whether any file is asked for.
+    /// Whether any file or live stream is asked for.
     pub fn any(&self) -> bool {
-        self.rrd.is_some() || self.mcap.is_some()
+        self.rrd.is_some()
+            || self.mcap.is_some()
+            || self.rerun_live.is_some()
+            || self.foxglove.is_some()
     }
 
     /// Opens the requested files for one soil-bin drag test called `title` (`run` as in
@@ -109,17 +121,10 @@ impl Recordings {
         bin_m: [f64; 3],
         shoe: &[terrain::dem::Shape],
     ) -> Result<DemRecorders, Error> {
-        let (rrd, mcap) = self.paths(run)?;
-        DemRecorders::open(
-            rrd.as_deref(),
-            mcap.as_deref(),
-            title,
-            bin_m,
-            shoe,
-            Rates::default(),
-        )
-        // Opening is before anything runs: a file that cannot be created is a bad output path.
-        .map_err(Error::RecordingPath)
+        let targets = self.targets(run)?;
+        DemRecorders::open(&targets, title, bin_m, shoe, Rates::default())
+            // Opening is before anything runs: a file that cannot be created is a bad output path.
+            .map_err(Error::RecordingPath)
     }
 }
 

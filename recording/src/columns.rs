@@ -2,8 +2,12 @@
 //!
 //! Logging row by row costs a serialised Arrow batch and a trip through the SDK's batcher
 //! per row and entity; at the beach tow's 50–70× real time that cost more than the physics.
-//! Buffered rows are sent [`FLUSH_ROWS`] at a time as one chunk, and whatever is left when
-//! the recording is finished (also after an error or Ctrl-C).
+//! Buffered rows are sent [`FLUSH_ROWS`] at a time as one chunk, or once the oldest has waited
+//! [`FLUSH_AGE`] of wall-clock time (so a live viewer is never more than that behind, however
+//! slowly the simulation runs), and whatever is left when the recording is finished (also
+//! after an error or Ctrl-C).
+
+use std::time::{Duration, Instant};
 
 use rerun::{
     RecordingStream, RecordingStreamError, SerializationResult, SerializedComponentColumn,
@@ -12,6 +16,8 @@ use rerun::{
 
 /// Rows buffered per entity before they are sent as one chunk.
 pub const FLUSH_ROWS: usize = 500;
+/// Wall-clock time after which buffered rows are sent however few (a live viewer's lag).
+pub const FLUSH_AGE: Duration = Duration::from_millis(250);
 
 /// Turns the flattened items of the buffered rows, and each row's item count, into component
 /// columns.
@@ -25,6 +31,8 @@ pub struct Rows<T> {
     times: Vec<f64>,
     lengths: Vec<usize>,
     items: Vec<T>,
+    /// When the oldest buffered row came.
+    since: Option<Instant>,
 }
 
 impl<T> Rows<T> {
@@ -37,10 +45,12 @@ impl<T> Rows<T> {
             times: Vec::with_capacity(FLUSH_ROWS),
             lengths: Vec::with_capacity(FLUSH_ROWS),
             items: Vec::new(),
+            since: None,
         }
     }
 
-    /// Adds one row of `items` at `time_s`, s; sends the buffer once it holds [`FLUSH_ROWS`].
+    /// Adds one row of `items` at `time_s`, s; sends the buffer once it holds [`FLUSH_ROWS`]
+    /// or its oldest row is [`FLUSH_AGE`] old.
     pub fn push(
         &mut self,
         rec: &RecordingStream,
@@ -51,7 +61,8 @@ impl<T> Rows<T> {
         self.items.extend(items);
         self.lengths.push(self.items.len() - before);
         self.times.push(time_s);
-        if self.times.len() >= FLUSH_ROWS {
+        let since = *self.since.get_or_insert_with(Instant::now);
+        if self.times.len() >= FLUSH_ROWS || since.elapsed() >= FLUSH_AGE {
             self.send(rec)
         } else {
             Ok(())
@@ -60,6 +71,7 @@ impl<T> Rows<T> {
 
     /// Sends the buffered rows as one chunk and empties the buffer.
     pub fn send(&mut self, rec: &RecordingStream) -> Result<(), RecordingStreamError> {
+        self.since = None;
         if self.times.is_empty() {
             return Ok(());
         }

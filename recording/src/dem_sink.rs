@@ -9,11 +9,11 @@
 //! `/dem/particles` (`foxglove.PointCloud` with fields x, y, z, speed: colour by `speed` in
 //! Foxglove's 3D panel), `/shoe/state` (`uatv.ShoeState`).
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use glam::{DMat3, DQuat, Quat};
+use rerun::RecordingStream;
 use rerun::blueprint::{Blueprint, Horizontal, Spatial3DView, TimeSeriesView, Vertical};
-use rerun::{RecordingStream, RecordingStreamBuilder};
 use serde::Serialize;
 use serde_json::json;
 use terrain::dem::{DemWorld, ParticleSnapshot, Rot3, Shape, V3};
@@ -24,10 +24,11 @@ use crate::foxglove::{
 };
 use crate::mcap_sink::particle_cloud;
 use crate::mcap_thread::{McapSetup, McapThread};
+use crate::rerun_live::open_stream;
 use crate::rerun_sink::{
     Pose, TIMELINE, close, encode_scalars, encode_transforms, keep_first, quat, speed_color,
 };
-use crate::{Every, Rates, RecordingError};
+use crate::{Every, Rates, RecordingError, Targets};
 
 /// One sample of a drag test.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -80,7 +81,10 @@ fn shoe_boxes(shapes: &[Shape]) -> Vec<ShoeBox> {
 /// Writes the `.rrd` of a drag test.
 struct DemRerun {
     rec: RecordingStream,
+    /// The file, or the viewer's address (errors name it).
     path: PathBuf,
+    /// Whether a file is written.
+    to_file: bool,
     shoe: Rows<Pose>,
     series: [Rows<f64>; 3],
     particles: Every,
@@ -106,18 +110,20 @@ fn blueprint() -> Blueprint {
 
 impl DemRerun {
     fn create(
-        path: &Path,
+        targets: &Targets,
         title: &str,
         bin_m: [f64; 3],
         boxes: &[ShoeBox],
         rates: Rates,
     ) -> Result<Self, RecordingError> {
-        let rec = RecordingStreamBuilder::new("uatv")
-            .recording_name(title)
-            .with_blueprint(blueprint())
-            .save(path)
-            .map_err(|e| RecordingError::open(path, e))?;
-        let wrap = |e| RecordingError::write(path, e);
+        let (rec, path) = open_stream(
+            targets.rrd.as_deref(),
+            targets.rerun_live.as_ref(),
+            &targets.log,
+            title,
+            blueprint(),
+        )?;
+        let wrap = |e| RecordingError::write(&path, e);
         rec.log_static("world", &rerun::ViewCoordinates::RIGHT_HAND_Z_UP())
             .map_err(wrap)?;
         let f = |v: [f64; 3]| v.map(|c| c as f32);
@@ -149,7 +155,8 @@ impl DemRerun {
         }
         Ok(Self {
             rec,
-            path: path.to_path_buf(),
+            path,
+            to_file: targets.rrd.is_some(),
             shoe: Rows::new("world/shoe", TIMELINE, encode_transforms),
             series: paths.map(|p| Rows::new(p, TIMELINE, encode_scalars)),
             particles: Every::new(rates.scene_hz),
@@ -185,14 +192,14 @@ impl DemRerun {
         }
     }
 
-    fn finish(mut self) -> Result<PathBuf, RecordingError> {
+    fn finish(mut self) -> Result<Option<PathBuf>, RecordingError> {
         let rec = &self.rec;
         let mut results = vec![self.shoe.send(rec)];
         results.extend(self.series.iter_mut().map(|r| r.send(rec)));
         for r in results {
             keep_first(&mut self.error, &self.path, r);
         }
-        close(&self.rec, self.path, self.error)
+        close(&self.rec, self.path, self.to_file, self.error)
     }
 }
 
@@ -228,12 +235,16 @@ struct DemMcap {
 
 impl DemMcap {
     fn create(
-        path: &Path,
+        targets: &Targets,
         bin_m: [f64; 3],
         boxes: &[ShoeBox],
         rates: Rates,
     ) -> Result<Self, RecordingError> {
-        let mut file = McapSetup::create(path)?;
+        let mut file = McapSetup::create(
+            targets.mcap.as_deref(),
+            targets.foxglove.as_deref(),
+            &targets.log,
+        )?;
         let tf = file.channel(
             "foxglove.FrameTransforms",
             &fg::frame_transforms_schema(),
@@ -326,8 +337,7 @@ impl DemRecorders {
     /// Opens the requested files for a drag test called `title` in a bin of `bin_m` (length,
     /// width, depth, m, from the origin) with the shoe built from `shoe`'s boxes.
     pub fn open(
-        rrd: Option<&Path>,
-        mcap: Option<&Path>,
+        targets: &Targets,
         title: &str,
         bin_m: [f64; 3],
         shoe: &[Shape],
@@ -335,11 +345,13 @@ impl DemRecorders {
     ) -> Result<Self, RecordingError> {
         let boxes = shoe_boxes(shoe);
         Ok(Self {
-            rerun: rrd
-                .map(|p| DemRerun::create(p, title, bin_m, &boxes, rates))
+            rerun: targets
+                .rerun()
+                .then(|| DemRerun::create(targets, title, bin_m, &boxes, rates))
                 .transpose()?,
-            mcap: mcap
-                .map(|p| DemMcap::create(p, bin_m, &boxes, rates))
+            mcap: targets
+                .foxglove_any()
+                .then(|| DemMcap::create(targets, bin_m, &boxes, rates))
                 .transpose()?,
         })
     }
@@ -359,10 +371,10 @@ impl DemRecorders {
     pub fn finish(self) -> Result<Vec<PathBuf>, RecordingError> {
         let mut written = Vec::new();
         if let Some(r) = self.rerun {
-            written.push(r.finish()?);
+            written.extend(r.finish()?);
         }
         if let Some(m) = self.mcap {
-            written.push(m.writer.finish()?);
+            written.extend(m.writer.finish()?);
         }
         Ok(written)
     }

@@ -9,10 +9,13 @@
 pub mod columns;
 pub mod dem_sink;
 pub mod foxglove;
+pub mod foxglove_client;
+pub mod foxglove_live;
 pub mod interrupt;
 pub mod mcap_sink;
 pub mod mcap_thread;
 pub mod recover;
+pub mod rerun_live;
 pub mod rerun_sink;
 pub mod terrain_mesh;
 
@@ -23,7 +26,35 @@ use sim::scene::Scene;
 use vehicle_models::Vehicle;
 
 pub use mcap_sink::McapSink;
+pub use rerun_live::{LiveLog, LiveReport, RerunLive};
 pub use rerun_sink::RerunSink;
+
+/// Where a run's recordings go: files, live viewers, any of them or none.
+#[derive(Debug, Clone, Default)]
+pub struct Targets {
+    /// The Rerun `.rrd` file.
+    pub rrd: Option<PathBuf>,
+    /// The live Rerun viewer.
+    pub rerun_live: Option<RerunLive>,
+    /// The Foxglove `.mcap` file.
+    pub mcap: Option<PathBuf>,
+    /// The live Foxglove WebSocket server's `HOST:PORT`.
+    pub foxglove: Option<String>,
+    /// Where the live streams report when they close.
+    pub log: LiveLog,
+}
+
+impl Targets {
+    /// Whether anything Rerun is asked for (a file or a viewer).
+    pub fn rerun(&self) -> bool {
+        self.rrd.is_some() || self.rerun_live.is_some()
+    }
+
+    /// Whether anything Foxglove is asked for (a file or a server).
+    pub fn foxglove_any(&self) -> bool {
+        self.mcap.is_some() || self.foxglove.is_some()
+    }
+}
 
 /// Gives a temporary file (created owner-only) the usual rw-r--r-- of an output file, before
 /// it is renamed into place.
@@ -156,22 +187,31 @@ pub struct Recorders {
 }
 
 impl Recorders {
-    /// Opens the requested files for a recording of `vehicle` called `title`.
+    /// Opens the requested recordings of `vehicle` called `title`.
     pub fn open(
-        rrd: Option<&Path>,
-        mcap: Option<&Path>,
+        targets: &Targets,
         vehicle: &Vehicle,
         title: &str,
         rates: Rates,
     ) -> Result<Self, RecordingError> {
-        Ok(Self {
-            rerun: rrd
-                .map(|p| RerunSink::create(p, vehicle, title, rates))
-                .transpose()?,
-            mcap: mcap
-                .map(|p| McapSink::create(p, vehicle, rates))
-                .transpose()?,
-        })
+        let rerun = targets
+            .rerun()
+            .then(|| {
+                RerunSink::create(
+                    targets.rrd.as_deref(),
+                    targets.rerun_live.as_ref(),
+                    &targets.log,
+                    vehicle,
+                    title,
+                    rates,
+                )
+            })
+            .transpose()?;
+        let mcap = targets
+            .foxglove_any()
+            .then(|| McapSink::create(targets, vehicle, rates))
+            .transpose()?;
+        Ok(Self { rerun, mcap })
     }
 
     /// True when no file is being recorded.
@@ -179,14 +219,17 @@ impl Recorders {
         self.rerun.is_none() && self.mcap.is_none()
     }
 
-    /// Closes every file (flushing what is buffered), returning the paths written; every file
-    /// is closed even when one fails, and the first failure is returned.
+    /// Closes every file and stream (flushing what is buffered), returning the paths written
+    /// (live streams report to the [`Targets`]' log); every one is closed even when one fails,
+    /// and the first failure is returned.
     pub fn finish(self) -> Result<Vec<PathBuf>, RecordingError> {
         let results = [
             self.rerun.map(RerunSink::finish),
             self.mcap.map(McapSink::finish),
         ];
-        results.into_iter().flatten().collect()
+        let closed: Vec<Option<PathBuf>> =
+            results.into_iter().flatten().collect::<Result<_, _>>()?;
+        Ok(closed.into_iter().flatten().collect())
     }
 }
 

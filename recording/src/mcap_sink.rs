@@ -12,7 +12,7 @@
 //! - `/dem/particles` (`foxglove.PointCloud`): DEM patch particles, if any;
 //! - `/events` (`foxglove.Log`): mission events.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use glam::{DQuat, DVec3};
 use serde::Serialize;
@@ -30,7 +30,7 @@ use crate::foxglove::{
 use crate::mcap_thread::{McapSetup, McapThread};
 use crate::rerun_sink::ARROW_N_PER_M;
 use crate::terrain_mesh::{TerrainTiles, TileMesh};
-use crate::{Every, Rates, RecordingError};
+use crate::{Every, Rates, RecordingError, Targets};
 
 /// Radius around each track within which rutted tiles are re-sent, m.
 const RUT_RADIUS_M: f64 = 2.0;
@@ -71,8 +71,8 @@ pub struct TrackState {
     pub sinkage_m: f64,
     /// Belt speed, m/s.
     pub belt_speed_m_s: f64,
-    /// Slip (paper eq 5), dimensionless.
-    pub slip: f64,
+    /// Slip (paper eq 5), dimensionless; `null` afloat or off the soil, where it has no meaning.
+    pub slip: Option<f64>,
     /// Motor torque, N·m.
     pub torque_nm: f64,
     /// Electrical power, W.
@@ -104,7 +104,7 @@ fn track_state_schema() -> serde_json::Value {
         "tractive_n": number("net tractive force along the track, N"),
         "sinkage_m": number("mean sinkage, m"),
         "belt_speed_m_s": number("belt speed, m/s"),
-        "slip": number("slip (paper eq 5)"),
+        "slip": {"type": ["number", "null"], "description": "slip (paper eq 5); null afloat or off the soil"},
         "torque_nm": number("motor torque, N·m"),
         "power_w": number("electrical power, W")}})
 }
@@ -159,6 +159,29 @@ fn cubes(visuals: &[VisualBox], rgb: [u8; 3]) -> Vec<Cube> {
         .collect()
 }
 
+/// The ground tiles as one scene update in `world`.
+fn tiles_update(t: Time, tiles: Vec<TileMesh>) -> SceneUpdate {
+    let entities = tiles
+        .into_iter()
+        .map(|m| {
+            let mut e =
+                SceneEntity::new(t, "world", &format!("tile_{:03}_{:02}", m.key.0, m.key.1));
+            e.triangles.push(Triangles {
+                pose: Pose::default(),
+                points: m.positions.iter().map(|p| vec3(p.map(f64::from))).collect(),
+                color: Color::rgba8([200, 185, 140, 255]),
+                colors: m.colors.into_iter().map(Color::rgba8).collect(),
+                indices: m.triangles.into_iter().flatten().collect(),
+            });
+            e
+        })
+        .collect();
+    SceneUpdate {
+        deletions: Vec::new(),
+        entities,
+    }
+}
+
 struct Channels {
     tf: u16,
     scene: u16,
@@ -183,9 +206,18 @@ pub struct McapSink {
 }
 
 impl McapSink {
-    /// Creates `path` for a recording of `vehicle`.
-    pub fn create(path: &Path, vehicle: &Vehicle, rates: Rates) -> Result<Self, RecordingError> {
-        let mut file = McapSetup::create(path)?;
+    /// Creates the MCAP file and/or starts the live Foxglove server of `targets` for a
+    /// recording of `vehicle`.
+    pub fn create(
+        targets: &Targets,
+        vehicle: &Vehicle,
+        rates: Rates,
+    ) -> Result<Self, RecordingError> {
+        let mut file = McapSetup::create(
+            targets.mcap.as_deref(),
+            targets.foxglove.as_deref(),
+            &targets.log,
+        )?;
         let mut channel =
             |schema: &str, body: serde_json::Value, topic: &str| file.channel(schema, &body, topic);
         let tf = channel(
@@ -255,26 +287,7 @@ impl McapSink {
         if tiles.is_empty() {
             return;
         }
-        let entities = tiles
-            .into_iter()
-            .map(|m| {
-                let mut e =
-                    SceneEntity::new(t, "world", &format!("tile_{:03}_{:02}", m.key.0, m.key.1));
-                e.triangles.push(Triangles {
-                    pose: Pose::default(),
-                    points: m.positions.iter().map(|p| vec3(p.map(f64::from))).collect(),
-                    color: Color::rgba8([200, 185, 140, 255]),
-                    colors: m.colors.into_iter().map(Color::rgba8).collect(),
-                    indices: m.triangles.into_iter().flatten().collect(),
-                });
-                e
-            })
-            .collect();
-        let update = SceneUpdate {
-            deletions: Vec::new(),
-            entities,
-        };
-        self.write(self.channels.terrain, t, update);
+        self.write(self.channels.terrain, t, tiles_update(t, tiles));
     }
 
     fn log_scene(&mut self, scene: &Scene<'_>) {
@@ -414,7 +427,7 @@ impl McapSink {
             thrust_n: s.thrust_n,
         };
         self.write(self.channels.vehicle, t, state);
-        let slips = s.slips();
+        let slips = s.slips_aground();
         for track in Track::ALL {
             let tr = &s.tracks[track];
             let state = TrackState {
@@ -438,6 +451,14 @@ impl McapSink {
             let all = tiles.all(scene.bed);
             self.tiles(Time::default(), all);
             self.terrain = Some(tiles);
+        }
+        if self.writer.take_terrain_wanted()
+            && let Some(tiles) = &self.terrain
+        {
+            // A client joined after the ground went out: it alone gets the ground again.
+            let t = Time::from_secs(scene.time_s);
+            let update = tiles_update(t, tiles.all(scene.bed));
+            self.writer.write_live(self.channels.terrain, t, update);
         }
         if self.scene.due(scene.time_s) {
             self.log_scene(scene);
@@ -477,8 +498,9 @@ impl McapSink {
         self.scene.next_s().min(self.terrain_every.next_s())
     }
 
-    /// Writes the summary and closes the file; reports the first error met while writing.
-    pub fn finish(self) -> Result<PathBuf, RecordingError> {
+    /// Writes the summary and closes the file (`None` with only a live server); reports the
+    /// first error met while writing.
+    pub fn finish(self) -> Result<Option<PathBuf>, RecordingError> {
         self.writer.finish()
     }
 }

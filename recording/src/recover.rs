@@ -90,7 +90,7 @@ mod tests {
     fn a_cut_file_is_recovered_to_its_last_whole_chunk() {
         let dir = tempfile::tempdir().unwrap();
         let whole = dir.path().join("whole.mcap");
-        let mut setup = McapSetup::create(&whole).unwrap();
+        let mut setup = McapSetup::create(Some(&whole), None, &crate::LiveLog::default()).unwrap();
         let schema = serde_json::json!({"type": "object"});
         let channel = setup.channel("test.Value", &schema, "/value").unwrap();
         let mut file = setup.start();

@@ -6,7 +6,8 @@
 //! - `world/terrain/tile_III_JJ`: ground meshes ([`crate::terrain_mesh`]); `world/water`: the
 //!   still-water plane;
 //! - `world/vehicle/hull`, `world/vehicle/<track>`: transforms, each with a `shape` child of
-//!   boxes from the URDF's visual geometry;
+//!   boxes from the URDF's visual geometry; `world/chase`: the hull's position and heading,
+//!   the chase view's frame; `world/ground_near`: the ground around the vehicle;
 //! - `world/contact/<track>`: the soil force at each belt station, 1 m per [`ARROW_N_PER_M`] N,
 //!   each arrow ending at its station;
 //! - `world/load/pipeline` (cylinders) or `world/load/rig` (the dynamometer hitch);
@@ -26,15 +27,14 @@ use glam::{EulerRot, Quat};
 use rerun::blueprint::{
     Blueprint, Horizontal, Spatial3DView, Tabs, TextLogView, TimeSeriesView, Vertical,
 };
-use rerun::{
-    RecordingStream, RecordingStreamBuilder, SerializationResult, SerializedComponentColumn,
-};
+use rerun::{RecordingStream, SerializationResult, SerializedComponentColumn};
 use sim::observer::Sample;
 use sim::scene::{BodyPose, Load, Scene};
 use vehicle_models::urdf::VisualBox;
 use vehicle_models::{TRACKS, Track, Vehicle};
 
 use crate::columns::Rows;
+use crate::rerun_live::{LiveLog, RerunLive, open_stream};
 use crate::terrain_mesh::{TerrainTiles, TileMesh};
 use crate::{Every, Rates, RecordingError};
 
@@ -44,6 +44,16 @@ pub const ARROW_N_PER_M: f32 = 5_000.0;
 pub const TIMELINE: &str = "sim_time";
 /// Radius around each track within which rutted tiles are re-sent, m.
 const RUT_RADIUS_M: f64 = 2.0;
+/// The chase frame: the hull's position and heading.
+pub const CHASE: &str = "world/chase";
+/// The ground around the vehicle drawn in the chase view, one mesh.
+pub const GROUND_NEAR: &str = "world/ground_near";
+/// Radius of ground drawn around the vehicle in the chase view, m (the hull is ~3 m long).
+const GROUND_NEAR_RADIUS_M: f64 = 6.0;
+/// Vertex spacing of that ground, in bed cells (0.4 m at the beach's 0.1 m cells).
+const GROUND_NEAR_STRIDE: usize = 4;
+/// Travel after which the ground around the vehicle is drawn again, m.
+const GROUND_NEAR_RESEND_M: f64 = 2.0;
 
 /// A body's position, m, and orientation.
 pub(crate) type Pose = ([f32; 3], Quat);
@@ -52,9 +62,10 @@ type Arrow = ([f32; 3], [f32; 3]);
 /// Component columns of buffered rows.
 pub(crate) type Columns = SerializationResult<Vec<SerializedComponentColumn>>;
 
-pub(crate) fn encode_scalars(values: Vec<f64>, _: &[usize]) -> Columns {
+/// Scalars, one per row, or none: an empty row breaks the plotted line (slip afloat).
+pub(crate) fn encode_scalars(values: Vec<f64>, lengths: &[usize]) -> Columns {
     Ok(rerun::Scalars::new(values)
-        .columns_of_unit_batches()?
+        .columns(lengths.iter().copied())?
         .collect())
 }
 
@@ -98,20 +109,26 @@ enum LoadRows {
 /// Colour of the load (pipeline or hitch).
 const LOAD_COLOR: [u8; 3] = [230, 120, 20];
 
-/// Writes a `.rrd` file.
+/// Writes a `.rrd` file, streams to a live viewer, or both.
 pub struct RerunSink {
     rec: RecordingStream,
+    /// The file, or the viewer's address (errors name it).
     path: PathBuf,
+    /// Whether a file is written.
+    to_file: bool,
     terrain: Option<TerrainTiles>,
     scene: Every,
     series_every: Every,
     terrain_every: Every,
-    series: Vec<Rows<f64>>,
+    /// Each time series, and whether its last row had a value.
+    series: Vec<(Rows<f64>, bool)>,
     /// The hull's transform, then each track's.
     poses: Vec<Rows<Pose>>,
     /// Each track's contact arrows.
     arrows: [Rows<Arrow>; TRACKS],
     load: Option<LoadRows>,
+    /// Where the ground around the vehicle was last drawn (x, y), m.
+    ground_near_at: Option<[f64; 2]>,
     error: Option<RecordingError>,
 }
 
@@ -127,13 +144,15 @@ pub(crate) fn keep_first(
     }
 }
 
-/// Flushes and disconnects `rec`, the recording at `path`; returns the path, or `error` (the
-/// first met while logging) or the flush's.
+/// Flushes and disconnects `rec`, the recording named `path` (its file, or the viewer's
+/// address); returns the file written (`None` for a live stream alone), or `error` (the first
+/// met while logging) or the flush's.
 pub(crate) fn close(
     rec: &RecordingStream,
     path: PathBuf,
+    to_file: bool,
     error: Option<RecordingError>,
-) -> Result<PathBuf, RecordingError> {
+) -> Result<Option<PathBuf>, RecordingError> {
     let flushed = rec.flush_blocking();
     rec.disconnect();
     match (error, flushed) {
@@ -142,7 +161,7 @@ pub(crate) fn close(
             path,
             message: e.to_string(),
         }),
-        (None, Ok(())) => Ok(path),
+        (None, Ok(())) => Ok(Some(path).filter(|_| to_file)),
     }
 }
 
@@ -157,6 +176,24 @@ fn pose_quat(p: &BodyPose) -> Quat {
 
 pub(crate) fn v32(v: [f64; 3]) -> [f32; 3] {
     v.map(|c| c as f32)
+}
+
+fn mesh(t: TileMesh) -> rerun::Mesh3D {
+    rerun::Mesh3D::new(t.positions)
+        .with_vertex_normals(t.normals)
+        .with_vertex_colors(
+            t.colors
+                .into_iter()
+                .map(|[r, g, b, a]| rerun::Color::from_unmultiplied_rgba(r, g, b, a)),
+        )
+        .with_triangle_indices(t.triangles)
+}
+
+/// The chase frame of a hull at `hull`: its position, and its heading without pitch and roll
+/// (a chase camera that rolled with the hull would tilt the horizon).
+fn chase_pose(hull: &BodyPose) -> Pose {
+    let (yaw, _, _) = pose_quat(hull).to_euler(EulerRot::ZYX);
+    (v32(hull.translation_m), Quat::from_rotation_z(yaw))
 }
 
 fn boxes(visuals: &[VisualBox], color: [u8; 3]) -> rerun::Boxes3D {
@@ -188,14 +225,21 @@ fn blueprint() -> Blueprint {
     };
     Blueprint::new(Horizontal::new([
         Vertical::new([
-            Spatial3DView::new("Vehicle on the terrain")
-                .with_origin("/world")
+            // The chase view: in the frame that follows the hull's position and heading (not
+            // its pitch and roll), so the eye rides behind the vehicle at the distance that
+            // frames it and the ground around it; the beach's other tiles and the pipeline
+            // would zoom it out to the whole beach.
+            Spatial3DView::new("Chase: vehicle, soil force at each belt station, ground")
+                .with_origin(format!("/{CHASE}"))
+                .with_contents([
+                    "/world/vehicle/**".to_string(),
+                    "/world/contact/**".to_string(),
+                    format!("/{GROUND_NEAR}"),
+                ])
                 .into(),
-            // In the hull's frame, so the camera rides with the vehicle; without the terrain
-            // and the pipeline, whose extent would zoom the camera out to the whole beach.
-            Spatial3DView::new("Vehicle close-up: soil force at each belt station")
-                .with_origin("/world/vehicle/hull")
-                .with_contents(["/world/vehicle/**", "/world/contact/**"])
+            Spatial3DView::new("Overview: the beach, the vehicle and the pipeline")
+                .with_origin("/world")
+                .with_contents(["/world/**", &format!("- /{GROUND_NEAR}")])
                 .into(),
             TextLogView::new("Mission events")
                 .with_origin("/events")
@@ -226,31 +270,32 @@ fn blueprint() -> Blueprint {
 }
 
 impl RerunSink {
-    /// Opens `path` for a recording of `vehicle`, named `title` in the viewer.
+    /// Opens the recording of `vehicle`, named `title` in the viewer, to `file`, `live` or both.
     pub fn create(
-        path: &Path,
+        file: Option<&Path>,
+        live: Option<&RerunLive>,
+        log: &LiveLog,
         vehicle: &Vehicle,
         title: &str,
         rates: Rates,
     ) -> Result<Self, RecordingError> {
-        let rec = RecordingStreamBuilder::new("uatv")
-            .recording_name(title)
-            .with_blueprint(blueprint())
-            .save(path)
-            .map_err(|e| RecordingError::open(path, e))?;
+        let (rec, path) = open_stream(file, live, log, title, blueprint())?;
         let poses = std::iter::once("world/vehicle/hull".to_string())
             .chain(Track::ALL.map(|t| format!("world/vehicle/{t}")))
+            .chain([CHASE.to_string()])
             .map(|p| Rows::new(p, TIMELINE, encode_transforms))
             .collect();
         let arrows =
             Track::ALL.map(|t| Rows::new(format!("world/contact/{t}"), TIMELINE, encode_arrows));
         let mut sink = Self {
             rec,
-            path: path.to_path_buf(),
+            path,
+            to_file: file.is_some(),
             poses,
             arrows,
             load: None,
             terrain: None,
+            ground_near_at: None,
             scene: Every::new(rates.scene_hz),
             series_every: Every::new(rates.series_hz),
             terrain_every: Every::new(rates.terrain_hz),
@@ -304,29 +349,27 @@ impl RerunSink {
         keep_first(&mut self.error, &self.path, result);
     }
 
-    fn push(&mut self, k: usize, path: impl FnOnce() -> String, t: f64, value: f64) {
+    /// Adds `value` at `t` to the `k`-th series of `record_series`' order; `None` leaves the
+    /// series out there, with one empty row where it stops so the line breaks.
+    fn push(&mut self, k: usize, path: impl FnOnce() -> String, t: f64, value: Option<f64>) {
         if k == self.series.len() {
             self.series
-                .push(Rows::new(path(), TIMELINE, encode_scalars));
+                .push((Rows::new(path(), TIMELINE, encode_scalars), true));
         }
-        let result = self.series[k].push(&self.rec, t, [value]);
+        let (rows, shown) = &mut self.series[k];
+        let result = match value {
+            Some(v) => rows.push(&self.rec, t, [v]),
+            None if *shown => rows.push(&self.rec, t, []),
+            None => Ok(()),
+        };
+        *shown = value.is_some();
         self.keep(result);
     }
 
     fn log_tiles(&mut self, tiles: Vec<TileMesh>) {
         for t in tiles {
-            let mesh = rerun::Mesh3D::new(t.positions)
-                .with_vertex_normals(t.normals)
-                .with_vertex_colors(
-                    t.colors
-                        .into_iter()
-                        .map(|[r, g, b, a]| rerun::Color::from_unmultiplied_rgba(r, g, b, a)),
-                )
-                .with_triangle_indices(t.triangles);
-            let result = self.rec.log(
-                format!("world/terrain/tile_{:03}_{:02}", t.key.0, t.key.1),
-                &mesh,
-            );
+            let path = format!("world/terrain/tile_{:03}_{:02}", t.key.0, t.key.1);
+            let result = self.rec.log(path, &mesh(t));
             self.keep(result);
         }
     }
@@ -370,8 +413,9 @@ impl RerunSink {
         let pose = |p: &BodyPose| (v32(p.translation_m), pose_quat(p));
         let bodies = std::iter::once(&scene.hull).chain(scene.tracks.iter().map(|t| &t.pose));
         let mut results = Vec::new();
-        for (rows, p) in self.poses.iter_mut().zip(bodies) {
-            results.push(rows.push(rec, t, [pose(p)]));
+        let chase = chase_pose(&scene.hull);
+        for (rows, p) in self.poses.iter_mut().zip(bodies.map(pose).chain([chase])) {
+            results.push(rows.push(rec, t, [p]));
         }
         for (rows, track) in self.arrows.iter_mut().zip(&scene.tracks) {
             // Each arrow ends at its station, so it shows the soil pushing on the belt from
@@ -449,6 +493,22 @@ impl RerunSink {
         Some(rows)
     }
 
+    /// Draws the ground around the hull again once it has moved [`GROUND_NEAR_RESEND_M`].
+    fn log_ground_near(&mut self, scene: &Scene<'_>) {
+        let [x, y, _] = scene.hull.translation_m;
+        let moved = self
+            .ground_near_at
+            .is_none_or(|[x0, y0]| (x - x0).hypot(y - y0) >= GROUND_NEAR_RESEND_M);
+        let Some(tiles) = self.terrain.as_ref().filter(|_| moved) else {
+            return;
+        };
+        let m = tiles.near(scene.bed, [x, y], GROUND_NEAR_RADIUS_M, GROUND_NEAR_STRIDE);
+        self.ground_near_at = Some([x, y]);
+        self.rec.set_duration_secs(TIMELINE, scene.time_s);
+        let result = self.rec.log(GROUND_NEAR, &mesh(m));
+        self.keep(result);
+    }
+
     fn log_ruts(&mut self, scene: &Scene<'_>) {
         let points: Vec<[f64; 2]> = scene
             .tracks
@@ -473,17 +533,19 @@ impl RerunSink {
         ];
         let mut k = 0;
         for (path, v) in fixed {
-            self.push(k, || path.to_string(), t, v);
+            self.push(k, || path.to_string(), t, Some(v));
             k += 1;
         }
-        let slips = s.slips();
+        // Slip has no meaning afloat and sinkage none off the soil: both are left out there.
+        let slips = s.slips_aground();
         for track in Track::ALL {
             let tr = &s.tracks[track];
+            let on_soil = tr.normal_n > 0.0;
             let quantities = [
                 ("slip", slips[track]),
-                ("sinkage_mm", tr.sinkage_m * 1e3),
-                ("torque_nm", tr.torque_nm),
-                ("power_w", tr.power_w),
+                ("sinkage_mm", on_soil.then_some(tr.sinkage_m * 1e3)),
+                ("torque_nm", Some(tr.torque_nm)),
+                ("power_w", Some(tr.power_w)),
             ];
             for (q, v) in quantities {
                 let path = format!("plots/{q}/{track}");
@@ -505,10 +567,11 @@ impl RerunSink {
         self.scene.next_s().min(self.terrain_every.next_s())
     }
 
-    /// Sends what is buffered and closes the file; reports the first error met while logging.
-    pub fn finish(mut self) -> Result<PathBuf, RecordingError> {
+    /// Sends what is buffered and closes the file and stream (the file, `None` for a live
+    /// stream alone); reports the first error met while logging.
+    pub fn finish(mut self) -> Result<Option<PathBuf>, RecordingError> {
         let rec = &self.rec;
-        let mut results: Vec<_> = self.series.iter_mut().map(|r| r.send(rec)).collect();
+        let mut results: Vec<_> = self.series.iter_mut().map(|r| r.0.send(rec)).collect();
         results.extend(self.poses.iter_mut().map(|r| r.send(rec)));
         results.extend(self.arrows.iter_mut().map(|r| r.send(rec)));
         results.extend(match &mut self.load {
@@ -519,7 +582,7 @@ impl RerunSink {
         for r in results {
             self.keep(r);
         }
-        close(&self.rec, self.path, self.error)
+        close(&self.rec, self.path, self.to_file, self.error)
     }
 
     /// Takes a sample (time series at the series rate).
@@ -539,6 +602,7 @@ impl RerunSink {
         }
         if self.terrain_every.due(scene.time_s) {
             self.log_ruts(scene);
+            self.log_ground_near(scene);
         }
     }
 }

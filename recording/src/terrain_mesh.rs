@@ -86,6 +86,46 @@ impl TerrainTiles {
         points: &[[f64; 2]],
         radius_m: f64,
     ) -> Vec<TileMesh> {
+        let mut out = Vec::new();
+        for key in self.keys_near(points, radius_m) {
+            if self.deepened(bed, key) {
+                out.push(self.mesh(bed, key, 1));
+            }
+        }
+        out
+    }
+
+    /// The tiles within `radius_m` of `point` (x, y), m, meshed at `stride` cells, as one mesh:
+    /// the ground under and around a vehicle.
+    pub fn near(
+        &self,
+        bed: &Heightfield,
+        point: [f64; 2],
+        radius_m: f64,
+        stride: usize,
+    ) -> TileMesh {
+        let mut patch = TileMesh {
+            key: (0, 0),
+            positions: Vec::new(),
+            normals: Vec::new(),
+            colors: Vec::new(),
+            triangles: Vec::new(),
+        };
+        for key in self.keys_near(&[point], radius_m) {
+            let m = self.mesh(bed, key, stride);
+            let base = patch.positions.len() as u32;
+            patch.positions.extend(m.positions);
+            patch.normals.extend(m.normals);
+            patch.colors.extend(m.colors);
+            patch
+                .triangles
+                .extend(m.triangles.iter().map(|t| t.map(|v| v + base)));
+        }
+        patch
+    }
+
+    /// The keys of the tiles within `radius_m` of any of `points`, sorted.
+    fn keys_near(&self, points: &[[f64; 2]], radius_m: f64) -> Vec<(usize, usize)> {
         let g = self.grid;
         let span = [
             g.cell_m[0] * TILE_CELLS as f64,
@@ -107,13 +147,7 @@ impl TerrainTiles {
             }
         }
         keys.sort_unstable();
-        let mut out = Vec::new();
-        for key in keys {
-            if self.deepened(bed, key) {
-                out.push(self.mesh(bed, key, 1));
-            }
-        }
-        out
+        keys
     }
 
     fn cell_range(&self, key: (usize, usize)) -> ([usize; 2], [usize; 2]) {

@@ -64,6 +64,22 @@ impl Sample {
         (0..3).map(|k| fwd[k] * self.velocity_m_s[k]).sum()
     }
 
+    /// Whether the soil, rather than the water, carries the vehicle: the tracks' soil normal
+    /// loads add up to more than the buoyancy (with buoyancy + soil ≈ weight, the beach tow's
+    /// `afloat_share = 0.5` rule without needing the weight).
+    pub fn aground(&self) -> bool {
+        self.tracks.iter().map(|t| t.normal_n).sum::<f64>() > self.buoyancy_n
+    }
+
+    /// Each track's slip where it means something: `None` while the vehicle is afloat
+    /// ([`Self::aground`]) or for a track carrying no soil load, whose belt turns against
+    /// water (eq 5 then compares the belt with a hull pushed by the propulsor).
+    pub fn slips_aground(&self) -> [Option<f64>; TRACKS] {
+        let aground = self.aground();
+        let slips = self.slips();
+        std::array::from_fn(|k| (aground && self.tracks[k].normal_n > 0.0).then_some(slips[k]))
+    }
+
     /// Each track's longitudinal slip i = (u_t − v)/u_t (paper eq 5, with v the hull's
     /// forward speed and u_t the belt speed); 0 while |u_t| < 0.05 m/s.
     pub fn slips(&self) -> [f64; TRACKS] {
@@ -172,4 +188,30 @@ pub struct Discard;
 
 impl Observer for Discard {
     fn record(&mut self, _sample: &Sample) {}
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Afloat (buoyancy above the soil's share) no track has a slip; aground, only the tracks
+    /// that carry soil load have one.
+    #[test]
+    fn slip_is_left_out_afloat_and_off_the_soil() {
+        let mut s = Sample {
+            velocity_m_s: [0.5, 0.0, 0.0],
+            buoyancy_n: 30_000.0,
+            ..Sample::default()
+        };
+        for t in &mut s.tracks {
+            t.belt_speed_m_s = 1.0;
+            t.normal_n = 1_000.0;
+        }
+        assert!(!s.aground());
+        assert_eq!(s.slips_aground(), [None; TRACKS]);
+        s.buoyancy_n = 3_000.0;
+        s.tracks[1].normal_n = 0.0;
+        assert!(s.aground());
+        assert_eq!(s.slips_aground(), [Some(0.5), None, Some(0.5), Some(0.5)]);
+    }
 }

@@ -1,6 +1,12 @@
-//! `uatv bench [--json]`: real-time factor of the simulated missions on this machine.
+//! `uatv bench [--json]`: real-time factor of the simulated missions on this machine, also
+//! with the beach tow streamed live (to a `rerun --serve-grpc` the bench starts, when `rerun`
+//! is on the PATH, and to the Foxglove server with the bench's own client).
+
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
 
 use clap::Args;
+use recording::RerunLive;
 
 use super::{SoilArgs, print_json};
 use crate::error::Error;
@@ -16,12 +22,70 @@ pub struct BenchArgs {
     json: bool,
 }
 
+/// A `rerun --serve-grpc` process, stopped when dropped.
+struct RerunServer(Child);
+
+impl Drop for RerunServer {
+    fn drop(&mut self) {
+        // Ours to end: started by this command, by its handle.
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
+/// Starts `rerun --serve-grpc` on a free port and waits until it listens; `None` (with a note)
+/// when `rerun` is not on the PATH or does not start.
+fn rerun_server() -> Option<(RerunServer, u16)> {
+    let port = std::net::TcpListener::bind("127.0.0.1:0")
+        .and_then(|l| l.local_addr())
+        .ok()?
+        .port();
+    let child = Command::new("rerun")
+        .args([
+            "--serve-grpc",
+            "--bind",
+            "127.0.0.1",
+            "--port",
+            &port.to_string(),
+        ])
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn();
+    let Ok(child) = child else {
+        eprintln!(
+            "bench: no `rerun` on the PATH, so no live Rerun figure (pip install rerun-sdk==0.36.3)"
+        );
+        return None;
+    };
+    let server = RerunServer(child);
+    let start = Instant::now();
+    while std::net::TcpStream::connect(("127.0.0.1", port)).is_err() {
+        if start.elapsed() > Duration::from_secs(20) {
+            eprintln!(
+                "bench: `rerun --serve-grpc` did not listen within 20 s; no live Rerun figure"
+            );
+            return None;
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    Some((server, port))
+}
+
 /// Runs `uatv bench`.
 pub fn run(args: &BenchArgs) -> Result<(), Error> {
     let cal = args.soil.resolve()?;
     let (drawbar, grade) = table6::shipped()?;
     let beach = crate::mission::spec::default_beach_tow()?;
-    let b = bench::run(&drawbar, &grade, &beach, &cal)?;
+    let server = rerun_server();
+    let mut live = Vec::new();
+    if let Some((_, port)) = &server {
+        let url = RerunLive::connect(&port.to_string()).map_err(Error::Usage)?;
+        live.push(("rerun-grpc", bench::LiveSink::Rerun(url)));
+    }
+    live.push(("foxglove-ws", bench::LiveSink::Foxglove));
+    let b = bench::run(&drawbar, &grade, &beach, &cal, &live)?;
+    drop(server);
     if args.json {
         return print_json(&b);
     }
@@ -46,6 +110,20 @@ pub fn run(args: &BenchArgs) -> Result<(), Error> {
         crate::say!(
             "  beach-tow      {v:>8.0}× with only .{k} on ({:.0} % of headless)",
             100.0 * v / beach
+        );
+    }
+    for (k, v) in &b.rtf_beach_tow_live {
+        let m = b.live_messages.get(k).copied().unwrap_or_default();
+        crate::say!(
+            "  beach-tow      {v:>8.0}× streamed live to {k}, headless otherwise ({:.0} % of headless; {} messages sent, {} dropped{})",
+            100.0 * v / beach,
+            m.sent,
+            m.dropped,
+            if m.received > 0 {
+                format!(", {} received by the client", m.received)
+            } else {
+                String::new()
+            }
         );
     }
     for (k, v) in &b.recording_bytes_per_sim_minute {

@@ -71,16 +71,18 @@ pub fn run(args: &CompareArgs) -> Result<(), Error> {
         ProgressStyle::with_template("{bar:30} {pos}/{len} runs {msg} [{elapsed}]")
             .expect("the template is valid"),
     );
+    let record = args.record.recordings();
     let (c, traces, recordings) = compare::compare(
         &mission,
         &args.vehicles,
         &cal,
         !args.no_capacity,
         &progress,
-        &args.record.recordings(),
+        &record,
     )?;
     progress.finish_and_clear();
     super::record_args::print_written(&recordings)?;
+    super::record_args::print_live(&record)?;
     compare::write(&out, &c, &traces)?;
     if args.json {
         print_json(&c)?;

@@ -106,6 +106,7 @@ pub fn run(args: &OptimizeArgs) -> Result<(), Error> {
             optimum: verify(&problem, "optimum", &optimum, &record)?,
             table5: verify(&problem, "table5", &TABLE5, &record)?,
         });
+        super::record_args::print_live(&record)?;
     }
     create_dir(&args.out)?;
     let text =

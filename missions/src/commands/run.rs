@@ -9,7 +9,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use sim::rigs::STEADY_CV_LIMIT;
 
 use super::SoilArgs;
-use super::record_args::{RecordArgs, print_written};
+use super::record_args::{RecordArgs, print_live, print_written};
 use crate::error::Error;
 use crate::mission::results::Results;
 use crate::mission::spec::{self, MissionFile};
@@ -88,6 +88,7 @@ pub fn run(args: &RunArgs) -> Result<(), Error> {
         &mut sim::Tee(&mut checkpoint, &mut sink),
     );
     print_written(&crate::record::finish(sink)?)?;
+    print_live(&record)?;
     match (outcome, checkpoint.into_error()) {
         (Ok(()), Some(e)) => Err(e),
         (outcome, _) => outcome,

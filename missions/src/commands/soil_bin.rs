@@ -14,7 +14,7 @@ use terrain::shoe_plate::{self, PlateThrust, Reading};
 use terrain::{Soil, TrackGeometry, grouser};
 
 use super::print_json;
-use super::record_args::{RecordArgs, print_written};
+use super::record_args::{RecordArgs, print_live, print_written};
 use crate::error::Error;
 use crate::output::{create_dir, write_file};
 use crate::plot::{self, Chart, Series};
@@ -298,7 +298,8 @@ fn recorded_campaign(
 ) -> Result<DragCampaign, Error> {
     let record = record.recordings();
     let close = |r: DemRecorders| -> Result<(), Error> {
-        print_written(&r.finish().map_err(Error::Recording)?)
+        print_written(&r.finish().map_err(Error::Recording)?)?;
+        print_live(&record)
     };
     let bin_m = [test.bin.length_m, test.bin.width_m, test.bin.depth_m];
     let mut current: Option<(usize, DemRecorders)> = None;

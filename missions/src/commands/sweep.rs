@@ -138,6 +138,13 @@ pub fn run(args: &SweepArgs) -> Result<(), Error> {
     let plan = Plan::load(path)?;
     let record = args.record.recordings();
     record.check()?;
+    if record.foxglove.is_some() {
+        return Err(Error::Usage(
+            "uatv sweep: --foxglove serves one run, and a sweep runs its cases in parallel \
+             (record them with --mcap, or stream them to one viewer with --connect)"
+                .into(),
+        ));
+    }
     if record.any() && plan.mode == sweep::Mode::Analytic {
         return Err(Error::Usage(format!(
             "uatv sweep: --rrd/--mcap record simulated runs, and {} is an analytic plan              (mode = \"vehicle\" simulates each case)",
@@ -154,6 +161,7 @@ pub fn run(args: &SweepArgs) -> Result<(), Error> {
     let output = sweep::run(&plan, shard, &record, || bar.inc(1))?;
     bar.finish_and_clear();
     super::record_args::print_written(&output.recordings)?;
+    super::record_args::print_live(&record)?;
     let stem = if shard.n == 1 {
         "sweep".to_string()
     } else {

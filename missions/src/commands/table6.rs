@@ -34,8 +34,10 @@ struct Table6Report {
 /// Runs `uatv table6`.
 pub fn run(args: &Table6Args) -> Result<(), Error> {
     let cal = args.soil.resolve()?;
-    let sim = crate::mission::table6::simulated(&cal, &args.record.recordings())?;
+    let record = args.record.recordings();
+    let sim = crate::mission::table6::simulated(&cal, &record)?;
     super::record_args::print_written(&sim.recordings)?;
+    super::record_args::print_live(&record)?;
     let report = Table6Report {
         paper: Targets::builtin()?.paper,
         model: table6::model(&cal)?,

@@ -1,6 +1,7 @@
 //! Real-time factor of the missions, headless on one core.
 
 use std::collections::BTreeMap;
+use std::path::Path;
 use std::time::Instant;
 
 use serde::Serialize;
@@ -25,6 +26,13 @@ pub struct Bench {
     pub rtf_recording: BTreeMap<String, f64>,
     /// The beach tow with one recording on (`rrd` or `mcap`).
     pub rtf_beach_tow_one_recording: BTreeMap<String, f64>,
+    /// The beach tow streamed live and headless otherwise, with a real client at the other
+    /// end: `rerun-grpc` (to a `rerun --serve-grpc` process), `foxglove-ws` (the WebSocket
+    /// server with a `foxglove.websocket.v1` client subscribed to every channel).
+    pub rtf_beach_tow_live: BTreeMap<String, f64>,
+    /// What each live stream of the fastest run delivered: messages sent, dropped, and for
+    /// Foxglove those its client received.
+    pub live_messages: BTreeMap<String, LiveCounts>,
     /// Recording file sizes per simulated minute of the beach tow, bytes (`rrd`, `mcap`).
     pub recording_bytes_per_sim_minute: BTreeMap<String, f64>,
     /// Drawbar-pull real-time factor against contact stations per track, [[stations, rtf], ...].
@@ -50,6 +58,26 @@ pub struct Bench {
     pub dem_patch_wall_s_per_sim_s: f64,
     /// Particles of that patch at the end of the run.
     pub dem_patch_particles: usize,
+}
+
+/// Messages of a live stream in one bench run.
+#[derive(Debug, Clone, Copy, Default, Serialize)]
+pub struct LiveCounts {
+    /// Handed to the client library.
+    pub sent: u64,
+    /// Dropped on the way (queue full, client gone).
+    pub dropped: u64,
+    /// Received by the bench's own client (Foxglove only; 0 for Rerun).
+    pub received: u64,
+}
+
+/// A live sink the bench streams the beach tow to.
+#[derive(Debug, Clone)]
+pub enum LiveSink {
+    /// A running Rerun viewer or `rerun --serve-grpc`.
+    Rerun(recording::RerunLive),
+    /// The Foxglove server, with the bench's client connected.
+    Foxglove,
 }
 
 /// Particle scale of the patch cost (× Table 1's 3 mm: 15 mm particles).
@@ -95,33 +123,88 @@ pub fn beach_tow_rtf(
     cal: &Calibration,
     repeats: usize,
 ) -> Result<f64, Error> {
-    Ok(beach_tow_timed(mission, vehicle, cal, repeats, [false; 2])?.0)
+    Ok(beach_tow_timed(mission, vehicle, cal, repeats, [false; 2], None)?.0)
 }
 
+/// A free local port (the OS's pick; free again when this returns).
+fn free_port() -> Result<u16, Error> {
+    let l = std::net::TcpListener::bind("127.0.0.1:0")
+        .map_err(|e| Error::io(Path::new("127.0.0.1:0"), e))?;
+    l.local_addr()
+        .map(|a| a.port())
+        .map_err(|e| Error::io(Path::new("127.0.0.1:0"), e))
+}
+
+/// The bench's Foxglove client on `address`: connects as soon as the server is up, subscribes
+/// to everything and counts the messages until the server closes.
+fn foxglove_client(address: String) -> std::thread::JoinHandle<Result<u64, String>> {
+    std::thread::spawn(move || {
+        let url = format!("ws://{address}");
+        let mut c = recording::foxglove_client::FoxgloveClient::connect(
+            &url,
+            std::time::Duration::from_secs(30),
+        )?;
+        c.subscribe_all()?;
+        let mut n = 0;
+        while c.next()?.is_some() {
+            n += 1;
+        }
+        Ok(n)
+    })
+}
+
+/// The result of timed beach tows: the best real-time factor, the file sizes per simulated
+/// minute, bytes (.rrd, .mcap; 0 for a file not written), and the live stream's messages in the
+/// fastest run.
+type Timed = (f64, [f64; 2], LiveCounts);
+
 /// [`beach_tow_rtf`], with the `.rrd` and the `.mcap` recording on as `record` says (to
-/// temporary files, deleted after); also returns the file sizes per simulated minute, bytes
-/// (.rrd, .mcap; 0 for a file not written).
+/// temporary files, deleted after) and streaming to `live`.
 fn beach_tow_timed(
     mission: &MissionFile,
     vehicle: &str,
     cal: &Calibration,
     repeats: usize,
     record: [bool; 2],
-) -> Result<(f64, [f64; 2]), Error> {
+    live: Option<&LiveSink>,
+) -> Result<Timed, Error> {
     let mut best: f64 = 0.0;
     let mut sizes = [0.0; 2];
+    let mut counts = LiveCounts::default();
     let dir = std::env::temp_dir().join(format!("uatv-bench-{}", std::process::id()));
-    let args = crate::record::Recordings {
+    let mut args = crate::record::Recordings {
         rrd: record[0].then(|| dir.join("bench.rrd")),
         mcap: record[1].then(|| dir.join("bench.mcap")),
+        rerun_live: match live {
+            Some(LiveSink::Rerun(r)) => Some(r.clone()),
+            _ => None,
+        },
+        ..Default::default()
     };
     for _ in 0..repeats.max(1) {
+        let client = match live {
+            Some(LiveSink::Foxglove) => {
+                let address = format!("127.0.0.1:{}", free_port()?);
+                args.foxglove = Some(address.clone());
+                Some(foxglove_client(address))
+            }
+            _ => None,
+        };
         let v = super::vehicle(vehicle)?;
         let mut sink = args.open(None, &v, "bench")?;
         let t = Instant::now();
         let out = super::runner::run_observed(mission, v, cal, &crate::progress::Silent, &mut sink);
         sink.finish().map_err(Error::Recording)?;
         let wall = t.elapsed().as_secs_f64();
+        let received = match client.map(|c| c.join()) {
+            Some(Ok(Ok(n))) => n,
+            Some(Ok(Err(why))) => {
+                return Err(Error::NoFigure(format!("bench Foxglove client: {why}")));
+            }
+            Some(Err(_)) => return Err(Error::NoFigure("bench Foxglove client panicked".into())),
+            None => 0,
+        };
+        let report = args.live_log.take().pop();
         let out = out?;
         if let Some(source) = out.error {
             return Err(Error::Run {
@@ -130,6 +213,13 @@ fn beach_tow_timed(
             });
         }
         let simulated = out.traces[0].samples.last().map_or(0.0, |s| s.time_s);
+        if simulated / wall > best {
+            counts = report.map_or(LiveCounts::default(), |r| LiveCounts {
+                sent: r.sent,
+                dropped: r.dropped,
+                received,
+            });
+        }
         best = best.max(simulated / wall);
         for (size, path) in sizes.iter_mut().zip([&args.rrd, &args.mcap]) {
             if let Some(p) = path {
@@ -142,16 +232,18 @@ fn beach_tow_timed(
         // Best effort: a leftover temporary file is harmless.
         let _ = std::fs::remove_dir_all(&dir);
     }
-    Ok((best, sizes))
+    Ok((best, sizes, counts))
 }
 
 /// Times the shipped missions' runs (post vehicle) for [`RUN_S`] of simulated time each, and
 /// the whole shipped beach tow.
+/// Also streams the beach tow to each of `live`, named.
 pub fn run(
     drawbar: &MissionFile,
     grade: &MissionFile,
     beach: &MissionFile,
     cal: &Calibration,
+    live: &[(&str, LiveSink)],
 ) -> Result<Bench, Error> {
     let vehicle = super::vehicle("post")?;
     let setup = |m: &MissionFile, stations: usize| {
@@ -212,12 +304,20 @@ pub fn run(
         "beach-tow".to_string(),
         beach_tow_rtf(beach, "post", cal, REPEATS)?,
     );
-    let (recorded, sizes) = beach_tow_timed(beach, "post", cal, REPEATS, [true; 2])?;
+    let (recorded, sizes, _) = beach_tow_timed(beach, "post", cal, REPEATS, [true; 2], None)?;
     let rtf_recording = BTreeMap::from([("beach-tow".to_string(), recorded)]);
     let mut rtf_beach_tow_one_recording = BTreeMap::new();
     for (name, record) in [("rrd", [true, false]), ("mcap", [false, true])] {
-        let rtf = beach_tow_timed(beach, "post", cal, REPEATS, record)?.0;
+        let rtf = beach_tow_timed(beach, "post", cal, REPEATS, record, None)?.0;
         rtf_beach_tow_one_recording.insert(name.to_string(), rtf);
+    }
+    let mut rtf_beach_tow_live = BTreeMap::new();
+    let mut live_messages = BTreeMap::new();
+    for (name, sink) in live {
+        let (rtf, _, counts) =
+            beach_tow_timed(beach, "post", cal, REPEATS, [false; 2], Some(sink))?;
+        rtf_beach_tow_live.insert(name.to_string(), rtf);
+        live_messages.insert(name.to_string(), counts);
     }
     let dem = DEM_BEDS
         .iter()
@@ -228,6 +328,8 @@ pub fn run(
         rtf,
         rtf_recording,
         rtf_beach_tow_one_recording,
+        rtf_beach_tow_live,
+        live_messages,
         recording_bytes_per_sim_minute: BTreeMap::from([
             ("rrd".to_string(), sizes[0]),
             ("mcap".to_string(), sizes[1]),

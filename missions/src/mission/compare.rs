@@ -339,13 +339,7 @@ pub fn write(dir: &Path, c: &Comparison, traces: &[RunTrace]) -> Result<(), Erro
     )?;
     plot::write(
         &dir.join("slip-x.png"),
-        &along("Mean slip aground", "slip", &|s| {
-            if s.buoyancy_n > 0.0 && s.tracks.iter().all(|t| t.normal_n == 0.0) {
-                0.0
-            } else {
-                beach_tow::mean_slip(s)
-            }
-        }),
+        &along("Mean slip aground", "slip", &beach_tow::mean_slip_aground),
     )?;
     plot::write(
         &dir.join("speed-x.png"),

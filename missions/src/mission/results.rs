@@ -355,7 +355,11 @@ fn beach_tow_charts(r: &BeachTowResults, traces: &[RunTrace]) -> Vec<(&'static s
         ),
         (
             "slip-x.png",
-            along("Mean slip", "slip", &super::beach_tow::mean_slip),
+            along(
+                "Mean slip aground",
+                "slip",
+                &super::beach_tow::mean_slip_aground,
+            ),
         ),
     ]
 }

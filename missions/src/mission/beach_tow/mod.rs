@@ -14,4 +14,4 @@ pub mod statistics;
 
 pub use run::{End, RunOptions, run};
 pub use schema::BeachTowSection;
-pub use statistics::{ground_speed, mean_slip};
+pub use statistics::{ground_speed, mean_slip, mean_slip_aground};

@@ -13,6 +13,17 @@ pub fn mean_slip(sample: &Sample) -> f64 {
     sample.slips().iter().sum::<f64>() / TRACKS as f64
 }
 
+/// Mean slip of the tracks on the soil ([`Sample::slips_aground`]); NaN while afloat or with
+/// no track on the soil, so a plot leaves a gap there instead of a meaningless value.
+pub fn mean_slip_aground(sample: &Sample) -> f64 {
+    let on_soil: Vec<f64> = sample.slips_aground().into_iter().flatten().collect();
+    if on_soil.is_empty() {
+        f64::NAN
+    } else {
+        on_soil.iter().sum::<f64>() / on_soil.len() as f64
+    }
+}
+
 /// Hull speed over the ground (horizontal), m/s.
 pub fn ground_speed(sample: &Sample) -> f64 {
     sample.velocity_m_s[0].hypot(sample.velocity_m_s[1])
