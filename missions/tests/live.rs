@@ -13,7 +13,7 @@ use serde_json::Value;
 
 #[path = "../../recording/tests/readers/reference.rs"]
 mod reference;
-use reference::reader;
+use reference::{reader, verify_rrd};
 
 fn uatv() -> Command {
     Command::new(env!("CARGO_BIN_EXE_uatv"))
@@ -99,6 +99,8 @@ fn a_run_streams_to_a_real_rerun_server_what_its_file_holds() {
     );
     let _ = server.0.wait();
 
+    // The file written beside the stream is whole.
+    verify_rrd(&rrd);
     let live = reader("read_rrd.py", &received);
     let file = reader("read_rrd.py", &rrd);
     assert_eq!(
@@ -226,7 +228,7 @@ fn a_foxglove_client_receives_the_mcap_topics_live() {
     let mut counts: BTreeMap<String, usize> = BTreeMap::new();
     let mut slips = Vec::new();
     let mut last_ns = 0;
-    while let Some(m) = client.next().unwrap() {
+    while let Some(m) = client.receive().unwrap() {
         let value: Value = serde_json::from_slice(&m.payload).unwrap();
         let (_, schema) = &advertised[&m.topic];
         check(schema, &value, &m.topic).unwrap();

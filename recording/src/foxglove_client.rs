@@ -158,7 +158,7 @@ impl FoxgloveClient {
     }
 
     /// The next message on a subscribed channel; `None` once the server closes the connection.
-    pub fn next(&mut self) -> Result<Option<Received>, String> {
+    pub fn receive(&mut self) -> Result<Option<Received>, String> {
         loop {
             let frame = match self.ws.read() {
                 Ok(f) => f,

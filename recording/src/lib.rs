@@ -45,6 +45,15 @@ pub struct Targets {
 }
 
 impl Targets {
+    /// Files only: `rrd` and `mcap` as given, no live stream.
+    pub fn files(rrd: Option<&Path>, mcap: Option<&Path>) -> Self {
+        Self {
+            rrd: rrd.map(Path::to_path_buf),
+            mcap: mcap.map(Path::to_path_buf),
+            ..Self::default()
+        }
+    }
+
     /// Whether anything Rerun is asked for (a file or a viewer).
     pub fn rerun(&self) -> bool {
         self.rrd.is_some() || self.rerun_live.is_some()

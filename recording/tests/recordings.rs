@@ -6,7 +6,7 @@ use std::path::Path;
 #[path = "readers/reference.rs"]
 mod reference;
 
-use recording::{Rates, Recorders};
+use recording::{Rates, Recorders, Targets};
 use reference::{reader, verify_rrd};
 use sim::rigs::Setup;
 use sim::{Observer, Recorder, SimConfig, TrackCommand};
@@ -46,8 +46,7 @@ fn both_files_open_in_the_reference_readers_with_the_recorded_data() {
     let (rrd, mcap) = (dir.path().join("rig.rrd"), dir.path().join("rig.mcap"));
     let s = setup();
     let mut rec = Recorders::open(
-        Some(&rrd),
-        Some(&mcap),
+        &Targets::files(Some(&rrd), Some(&mcap)),
         &s.vehicle,
         "rig-test",
         Rates::default(),
@@ -171,8 +170,10 @@ fn recording_does_not_change_the_physics() {
     let dir = tempfile::tempdir().unwrap();
     let s = setup();
     let mut rec = Recorders::open(
-        Some(&dir.path().join("a.rrd")),
-        Some(&dir.path().join("a.mcap")),
+        &Targets::files(
+            Some(&dir.path().join("a.rrd")),
+            Some(&dir.path().join("a.mcap")),
+        ),
         &s.vehicle,
         "same",
         Rates::default(),
@@ -188,8 +189,13 @@ fn recording_does_not_change_the_physics() {
 fn an_unwritable_path_names_the_file() {
     let s = setup();
     let bad = Path::new("/nonexistent-dir/x.mcap");
-    let err = Recorders::open(None, Some(bad), &s.vehicle, "t", Rates::default())
-        .err()
-        .expect("cannot create");
+    let err = Recorders::open(
+        &Targets::files(None, Some(bad)),
+        &s.vehicle,
+        "t",
+        Rates::default(),
+    )
+    .err()
+    .expect("cannot create");
     assert!(err.to_string().contains("/nonexistent-dir/x.mcap"), "{err}");
 }

@@ -146,7 +146,7 @@ fn foxglove_client(address: String) -> std::thread::JoinHandle<Result<u64, Strin
         )?;
         c.subscribe_all()?;
         let mut n = 0;
-        while c.next()?.is_some() {
+        while c.receive()?.is_some() {
             n += 1;
         }
         Ok(n)
