@@ -1,6 +1,6 @@
 //! Live streams with real clients: `uatv run --connect` into a real `rerun` process saving
 //! what it receives (read back with the reference reader), and `uatv run --foxglove` to a
-//! `foxglove.websocket.v1` client that subscribes to every channel and decodes each message
+//! Foxglove WebSocket client (`foxglove.sdk.v1`) that subscribes to every channel and decodes each message
 //! against the schema the server advertised, the MCAP file's schema for the same topic.
 
 use std::collections::BTreeMap;

@@ -1,11 +1,12 @@
-//! A minimal `foxglove.websocket.v1` client, as Foxglove's app speaks it: it reads the server's
-//! `serverInfo` and channel advertisements, subscribes to every channel and receives the
-//! binary message frames. The bench drives the live server with it, and the tests decode what
-//! it receives against the advertised schemas.
+//! A minimal Foxglove WebSocket client, as Foxglove's app speaks to the `foxglove` crate's
+//! server: it reads the server's `serverInfo` and channel advertisements, subscribes to every
+//! channel and receives the binary message frames. The bench drives the live server with it,
+//! and the tests decode what it receives against the advertised schemas.
 //!
-//! Protocol: <https://github.com/foxglove/ws-protocol/blob/main/docs/spec.md> — text frames
-//! are JSON with an `op`; a binary frame of opcode 1 is a message: u32 subscription id, u64
-//! log time (ns), then the payload, little-endian.
+//! Protocol: `foxglove.websocket.v1` (<https://github.com/foxglove/ws-protocol/blob/main/docs/spec.md>)
+//! under the name the `foxglove` 0.30 server negotiates, `foxglove.sdk.v1` (it refuses the old
+//! name with HTTP 400): text frames are JSON with an `op`; a binary frame of opcode 1 is a
+//! message: u32 subscription id, u64 log time (ns), then the payload, little-endian.
 
 use std::collections::BTreeMap;
 use std::net::TcpStream;
@@ -16,8 +17,8 @@ use tungstenite::client::IntoClientRequest;
 use tungstenite::stream::MaybeTlsStream;
 use tungstenite::{Message, WebSocket};
 
-/// The subprotocol a Foxglove client asks for.
-pub const SUBPROTOCOL: &str = "foxglove.websocket.v1";
+/// The subprotocol a Foxglove client asks for (inline schemas in the advertisements).
+pub const SUBPROTOCOL: &str = "foxglove.sdk.v1";
 /// Binary opcode of a message frame.
 const MESSAGE_DATA: u8 = 1;
 
@@ -84,8 +85,11 @@ impl FoxgloveClient {
             );
             match tungstenite::connect(request) {
                 Ok((ws, _)) => break ws,
-                Err(e) if Instant::now() >= deadline => return Err(format!("{url}: {e}")),
-                Err(_) => std::thread::sleep(Duration::from_millis(20)),
+                // Not listening yet: try again.
+                Err(tungstenite::Error::Url(_)) if Instant::now() < deadline => {
+                    std::thread::sleep(Duration::from_millis(20));
+                }
+                Err(e) => return Err(format!("{url}: {e}")),
             }
         };
         if let MaybeTlsStream::Plain(s) = ws.get_mut() {

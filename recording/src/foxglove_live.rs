@@ -1,4 +1,5 @@
-//! A live Foxglove WebSocket server (`foxglove.websocket.v1`, the `foxglove` crate) carrying
+//! A live Foxglove WebSocket server (the `foxglove` crate's, subprotocol `foxglove.sdk.v1`:
+//! `foxglove.websocket.v1` under its new name) carrying
 //! the MCAP recording's topics, schemas and JSON messages as the run makes them; Foxglove's app
 //! connects to `ws://ADDR:PORT` and plays the run as it happens, its clock on simulated time.
 //!
