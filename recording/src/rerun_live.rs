@@ -2,11 +2,12 @@
 //! and reached over gRPC), or both at once through one [`TeeSink`], so the live stream carries
 //! exactly what the file holds (blueprint, timeline, entities).
 //!
-//! The live side never holds the simulation back: messages for the viewer wait in a queue of
-//! [`LIVE_QUEUE`] messages in front of the gRPC client, and when that queue is full (a viewer
-//! slower than the run) the newest message is dropped and counted. A viewer closed mid-run ends
-//! the stream, not the run: what follows is counted as dropped. The file side keeps the SDK's
-//! own back-pressure (a disk is not allowed to lose data).
+//! The live side never holds the simulation back: messages for the viewer wait in a queue of at
+//! most [`LIVE_QUEUE`] messages and [`LIVE_QUEUE_BYTES`] in front of the gRPC client, and when
+//! that queue is full (a viewer slower than the run) the newest message is dropped and counted.
+//! A viewer closed mid-run ends the stream, not the run: what follows is counted as dropped.
+//! Closing waits at most 2 × [`LIVE_FLUSH_S`] + 2 s for a viewer that stopped reading. The file
+//! side keeps the SDK's own back-pressure (a disk is not allowed to lose data).
 
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -26,7 +27,10 @@ use crate::RecordingError;
 
 /// Messages (Arrow chunks, a few kB to a few MB each) queued for the viewer before the newest
 /// is dropped.
-pub const LIVE_QUEUE: usize = 256;
+pub const LIVE_QUEUE: usize = 1024;
+/// Bytes of Arrow data queued for the viewer before the newest message is dropped (the
+/// default job's whole stream is about 25 MB of Arrow data).
+pub const LIVE_QUEUE_BYTES: u64 = 64 << 20;
 /// Longest wait for a viewer to take what is queued when a recording closes, s.
 pub const LIVE_FLUSH_S: u64 = 5;
 
@@ -122,7 +126,8 @@ impl LiveLog {
 
 /// A command for the thread feeding the viewer.
 enum Cmd {
-    Msg(LogMsg),
+    /// A message and its size, bytes.
+    Msg(LogMsg, u64),
     /// Flush the client, then answer whether it emptied within the timeout.
     Flush(SyncSender<Result<(), String>>),
 }
@@ -132,6 +137,16 @@ enum Cmd {
 struct Counts {
     sent: AtomicU64,
     dropped: AtomicU64,
+    /// Bytes queued and not yet handed to the client.
+    queued_bytes: AtomicU64,
+}
+
+/// The Arrow data a message carries, bytes.
+fn size(msg: &LogMsg) -> u64 {
+    match msg {
+        LogMsg::ArrowMsg(_, m) => m.batch.get_array_memory_size() as u64,
+        _ => 0,
+    }
 }
 
 /// The live half of a [`TeeSink`]: the bounded queue and the thread that feeds the client.
@@ -148,12 +163,14 @@ fn feed(client: GrpcSink, commands: Receiver<Cmd>, counts: Arc<Counts>) -> Optio
     let gone = |c: &GrpcSink| matches!(c.status(), GrpcSinkConnectionState::Disconnected(_));
     for cmd in commands {
         match cmd {
-            Cmd::Msg(_) if gone(&client) => {
-                counts.dropped.fetch_add(1, Ordering::Relaxed);
-            }
-            Cmd::Msg(msg) => {
-                client.send(msg);
-                counts.sent.fetch_add(1, Ordering::Relaxed);
+            Cmd::Msg(msg, bytes) => {
+                if gone(&client) {
+                    counts.dropped.fetch_add(1, Ordering::Relaxed);
+                } else {
+                    client.send(msg);
+                    counts.sent.fetch_add(1, Ordering::Relaxed);
+                }
+                counts.queued_bytes.fetch_sub(bytes, Ordering::Relaxed);
             }
             Cmd::Flush(answer) => {
                 let result = client
@@ -195,13 +212,16 @@ impl Live {
     }
 
     fn send(&self, msg: LogMsg) {
-        if self.queue.try_send(Cmd::Msg(msg)).is_err() {
+        let bytes = size(&msg);
+        let queued = self.counts.queued_bytes.fetch_add(bytes, Ordering::Relaxed);
+        if queued + bytes > LIVE_QUEUE_BYTES || self.queue.try_send(Cmd::Msg(msg, bytes)).is_err() {
+            self.counts.queued_bytes.fetch_sub(bytes, Ordering::Relaxed);
             self.counts.dropped.fetch_add(1, Ordering::Relaxed);
         }
     }
 
-    /// Asks the client to deliver what is queued, waiting at most [`LIVE_FLUSH_S`] (twice:
-    /// for room in the queue, then for the viewer).
+    /// Asks the client to deliver what is queued, waiting at most [`LIVE_FLUSH_S`] for room in
+    /// the queue, then as long again (and a second) for the client's own flush.
     fn flush(&self) -> Result<(), String> {
         let deadline = Instant::now() + Duration::from_secs(LIVE_FLUSH_S);
         let (answer, done) = sync_channel(1);
@@ -216,7 +236,7 @@ impl Live {
                 Err(_) => return Err("the viewer did not take the queued data in time".into()),
             }
         }
-        match done.recv_timeout(Duration::from_secs(2 * LIVE_FLUSH_S)) {
+        match done.recv_timeout(Duration::from_secs(LIVE_FLUSH_S + 1)) {
             Ok(r) => r,
             Err(_) => Err("the viewer did not take the queued data in time".into()),
         }
@@ -347,4 +367,58 @@ pub(crate) fn open_stream(
         .set_sinks(sinks)
         .map_err(|e| RecordingError::open(&name, e))?;
     Ok((rec, name))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn connect_takes_a_port_or_a_proxy_url_and_refuses_the_rest() {
+        assert_eq!(
+            RerunLive::connect("9877"),
+            Ok(RerunLive::Connect(
+                "rerun+http://127.0.0.1:9877/proxy".into()
+            ))
+        );
+        let url = "rerun+http://10.0.0.2:9876/proxy";
+        assert_eq!(RerunLive::connect(url), Ok(RerunLive::Connect(url.into())));
+        let err = RerunLive::connect("http://host:9876").unwrap_err();
+        assert!(err.contains("rerun+http://HOST:PORT/proxy"), "{err}");
+    }
+
+    /// A viewer that stops reading (here a port whose listener never accepts: the kernel takes
+    /// the connection, nobody reads it) costs the recording data, counted, never time: logging
+    /// goes on at full speed and closing waits 2 × `LIVE_FLUSH_S` + 2 s at most.
+    #[test]
+    fn a_viewer_that_stops_reading_loses_data_not_time() {
+        let listener = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
+        let port = listener.local_addr().unwrap().port();
+        let live = RerunLive::connect(&port.to_string()).unwrap();
+        let log = LiveLog::default();
+        let blueprint = Blueprint::new(rerun::blueprint::Vertical::new([]));
+        let (rec, _) = open_stream(None, Some(&live), &log, "stalled", blueprint).unwrap();
+        // 400 messages of 1.2 MB: 480 MB, far beyond what the queue and the socket hold.
+        let points = vec![[0.5f32; 3]; 100_000];
+        let start = Instant::now();
+        for k in 0..400 {
+            rec.set_duration_secs("t", f64::from(k));
+            rec.log(format!("p{}", k % 4), &rerun::Points3D::new(points.clone()))
+                .unwrap();
+        }
+        let logged = start.elapsed();
+        rec.flush_blocking().unwrap();
+        rec.disconnect();
+        let closing = start.elapsed() - logged;
+        let report = log.take().pop().expect("a report");
+        eprintln!("{report}; logging {logged:?}, closing {closing:?}");
+        assert!(report.dropped > 0, "{report}");
+        assert!(report.ended.is_some(), "{report}");
+        assert!(logged < Duration::from_secs(30), "logging took {logged:?}");
+        assert!(
+            closing < Duration::from_secs(2 * LIVE_FLUSH_S + 3),
+            "closing took {closing:?}"
+        );
+        drop(listener);
+    }
 }

@@ -24,8 +24,10 @@
 use std::path::{Path, PathBuf};
 
 use glam::{EulerRot, Quat};
+use rerun::blueprint::components::PanelState;
 use rerun::blueprint::{
-    Blueprint, Horizontal, Spatial3DView, Tabs, TextLogView, TimeSeriesView, Vertical,
+    Blueprint, BlueprintPanel, Horizontal, SelectionPanel, Spatial3DView, Tabs, TextLogView,
+    TimePanel, TimeSeriesView, Vertical,
 };
 use rerun::{RecordingStream, SerializationResult, SerializedComponentColumn};
 use sim::observer::Sample;
@@ -48,8 +50,9 @@ const RUT_RADIUS_M: f64 = 2.0;
 pub const CHASE: &str = "world/chase";
 /// The ground around the vehicle drawn in the chase view, one mesh.
 pub const GROUND_NEAR: &str = "world/ground_near";
-/// Radius of ground drawn around the vehicle in the chase view, m (the hull is ~3 m long).
-const GROUND_NEAR_RADIUS_M: f64 = 6.0;
+/// Radius of ground drawn around the vehicle in the chase view, m (the hull is ~3 m long): it
+/// sets the chase camera's distance, which frames the bounds of what the view shows.
+const GROUND_NEAR_RADIUS_M: f64 = 4.0;
 /// Vertex spacing of that ground, in bed cells (0.4 m at the beach's 0.1 m cells).
 const GROUND_NEAR_STRIDE: usize = 4;
 /// Travel after which the ground around the vehicle is drawn again, m.
@@ -267,6 +270,10 @@ fn blueprint() -> Blueprint {
         ])
         .into(),
     ]))
+    // The views get the whole window (the time panel keeps its bar); the panels open with a click.
+    .with_blueprint_panel(BlueprintPanel::from_state(PanelState::Collapsed))
+    .with_selection_panel(SelectionPanel::from_state(PanelState::Collapsed))
+    .with_time_panel(TimePanel::new().with_state(PanelState::Collapsed))
 }
 
 impl RerunSink {
