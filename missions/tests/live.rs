@@ -4,6 +4,7 @@
 //! against the schema the server advertised, the MCAP file's schema for the same topic.
 
 use std::collections::BTreeMap;
+use std::os::unix::process::CommandExt;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
@@ -29,12 +30,25 @@ fn free_port() -> u16 {
     l.local_addr().unwrap().port()
 }
 
-/// A process this test started, killed if the test fails before it ends.
+/// A process this test started, in a process group of its own (`rerun` on the PATH may be a
+/// Python launcher whose child is the server), ended with the group if the test fails first.
 struct Started(Child);
+
+impl Started {
+    /// Sends `signal` (`INT`, `KILL`) to the process's group.
+    fn signal(&self, signal: &str) {
+        let group = format!("-{}", self.0.id());
+        let _ = Command::new("kill")
+            .args([&format!("-{signal}"), "--", &group])
+            .status();
+    }
+}
 
 impl Drop for Started {
     fn drop(&mut self) {
-        let _ = self.0.kill();
+        if self.0.try_wait().ok().flatten().is_none() {
+            self.signal("KILL");
+        }
         let _ = self.0.wait();
     }
 }
@@ -65,7 +79,8 @@ fn a_run_streams_to_a_real_rerun_server_what_its_file_holds() {
         .args(["--bind", "127.0.0.1", "--port", &port.to_string(), "--save"])
         .arg(&received)
         .stdout(Stdio::null())
-        .stderr(Stdio::piped())
+        .stderr(Stdio::null())
+        .process_group(0)
         .spawn()
         .unwrap();
     let mut server = Started(server);
@@ -88,15 +103,8 @@ fn a_run_streams_to_a_real_rerun_server_what_its_file_holds() {
     );
     assert!(stdout.contains("live Rerun stream"), "{stdout}");
     assert!(stdout.contains(" 0 dropped"), "{stdout}");
-    // The server writes what it has received; SIGINT ends it cleanly.
-    let pid = server.0.id().to_string();
-    assert!(
-        Command::new("kill")
-            .args(["-INT", &pid])
-            .status()
-            .unwrap()
-            .success()
-    );
+    // The server has written what it received; SIGINT ends it.
+    server.signal("INT");
     let _ = server.0.wait();
 
     // The file written beside the stream is whole.

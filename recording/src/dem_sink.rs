@@ -281,7 +281,7 @@ impl DemMcap {
             color: Color::rgba8([150, 150, 150, 40]),
         });
         Ok(Self {
-            writer: file.start(),
+            writer: file.start()?,
             tf,
             model,
             particles,

@@ -85,8 +85,10 @@ impl FoxgloveClient {
             );
             match tungstenite::connect(request) {
                 Ok((ws, _)) => break ws,
-                // Not listening yet: try again.
-                Err(tungstenite::Error::Url(_)) if Instant::now() < deadline => {
+                // Not listening (or not accepting) yet: try again.
+                Err(tungstenite::Error::Url(_) | tungstenite::Error::Io(_))
+                    if Instant::now() < deadline =>
+                {
                     std::thread::sleep(Duration::from_millis(20));
                 }
                 Err(e) => return Err(format!("{url}: {e}")),

@@ -30,44 +30,55 @@ impl ServerListener for TerrainWanted {
     }
 }
 
-/// A running server and its channels.
+/// A server's channels, then the running server.
 pub struct FoxgloveLive {
     context: Arc<Context>,
     server: Option<WebSocketServerHandle>,
     channels: Vec<Arc<RawChannel>>,
     terrain_wanted: Arc<AtomicBool>,
-    /// `ws://host:port` as bound.
+    host: String,
+    port: u16,
+    /// `ws://host:port` (as bound once serving).
     address: String,
 }
 
 impl FoxgloveLive {
-    /// Starts a server on `address` (`HOST:PORT`; port 0 picks a free one).
-    pub fn start(address: &str) -> Result<Self, String> {
+    /// A server for `address` (`HOST:PORT`; port 0 picks a free one), whose channels are
+    /// declared next and which listens from [`Self::serve`] on (so that a client sees every
+    /// channel at once).
+    pub fn new(address: &str) -> Result<Self, String> {
         let (host, port) = address
             .rsplit_once(':')
             .ok_or_else(|| format!("--foxglove {address}: give HOST:PORT (e.g. 127.0.0.1:8765)"))?;
         let port: u16 = port.parse().map_err(|_| {
             format!("--foxglove {address}: the port must be a number from 0 to 65535")
         })?;
-        let context = Context::new();
-        let terrain_wanted = Arc::new(AtomicBool::new(false));
-        let server = context
+        Ok(Self {
+            context: Context::new(),
+            server: None,
+            channels: Vec::new(),
+            terrain_wanted: Arc::new(AtomicBool::new(false)),
+            host: host.to_string(),
+            port,
+            address: format!("ws://{address}"),
+        })
+    }
+
+    /// Starts listening.
+    pub fn serve(&mut self) -> Result<(), String> {
+        let server = self
+            .context
             .websocket_server()
             .name("uatv")
-            .bind(host, port)
+            .bind(self.host.clone(), self.port)
             .capabilities([Capability::Time])
             .message_backlog_size(CLIENT_BACKLOG)
-            .listener(Arc::new(TerrainWanted(terrain_wanted.clone())))
+            .listener(Arc::new(TerrainWanted(self.terrain_wanted.clone())))
             .start_blocking()
-            .map_err(|e| format!("--foxglove {address}: {e}"))?;
-        let address = format!("ws://{host}:{}", server.port());
-        Ok(Self {
-            context,
-            server: Some(server),
-            channels: Vec::new(),
-            terrain_wanted,
-            address,
-        })
+            .map_err(|e| format!("--foxglove {}:{}: {e}", self.host, self.port))?;
+        self.address = format!("ws://{}:{}", self.host, server.port());
+        self.server = Some(server);
+        Ok(())
     }
 
     /// The server's address, `ws://host:port`.

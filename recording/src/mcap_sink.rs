@@ -256,7 +256,7 @@ impl McapSink {
             "/dem/particles",
         )?;
         Ok(Self {
-            writer: file.start(),
+            writer: file.start()?,
             channels: Channels {
                 tf,
                 scene,

@@ -74,7 +74,7 @@ impl McapSetup {
             })
             .transpose()?;
         let live = foxglove
-            .map(|a| FoxgloveLive::start(a).map_err(|e| RecordingError::open(Path::new(a), e)))
+            .map(|a| FoxgloveLive::new(a).map_err(|e| RecordingError::open(Path::new(a), e)))
             .transpose()?;
         let path = match (file, &live) {
             (Some(p), _) => p.to_path_buf(),
@@ -120,8 +120,13 @@ impl McapSetup {
         Ok((self.file_ids.len() - 1) as u16)
     }
 
-    /// Starts the writer thread; messages go to it from then on.
-    pub fn start(self) -> McapThread {
+    /// Starts the live server (its channels all declared) and the writer thread; messages go
+    /// to it from then on.
+    pub fn start(mut self) -> Result<McapThread, RecordingError> {
+        if let Some(live) = &mut self.live {
+            live.serve()
+                .map_err(|e| RecordingError::open(&self.path, e))?;
+        }
         let (queue, jobs) = sync_channel(QUEUE);
         let terrain_wanted = self.live.as_ref().map(FoxgloveLive::terrain_wanted);
         let live_target = self
@@ -137,7 +142,7 @@ impl McapSetup {
             .name("mcap_writer".into())
             .spawn(move || run(out, jobs))
             .expect("the OS starts a thread");
-        McapThread {
+        Ok(McapThread {
             queue: Some(queue),
             thread: Some(thread),
             batch: Vec::with_capacity(BATCH),
@@ -150,7 +155,7 @@ impl McapSetup {
             terrain_wanted,
             live_target,
             log: self.log,
-        }
+        })
     }
 }
 
@@ -372,7 +377,7 @@ mod tests {
         let mut setup = McapSetup::create(Some(&path), None, &LiveLog::default()).unwrap();
         let schema = serde_json::json!({"type": "object"});
         let channel = setup.channel("test.Value", &schema, "/value").unwrap();
-        let mut file = setup.start();
+        let mut file = setup.start().unwrap();
         for k in 0..(3 * BATCH as u32 + 5) {
             file.write(
                 channel,

@@ -93,7 +93,7 @@ mod tests {
         let mut setup = McapSetup::create(Some(&whole), None, &crate::LiveLog::default()).unwrap();
         let schema = serde_json::json!({"type": "object"});
         let channel = setup.channel("test.Value", &schema, "/value").unwrap();
-        let mut file = setup.start();
+        let mut file = setup.start().unwrap();
         // 10 s at 100 Hz: 40 chunks of 0.25 s.
         for k in 0..1000u32 {
             file.write(

@@ -31,6 +31,8 @@ pub const LIVE_QUEUE: usize = 1024;
 /// Bytes of Arrow data queued for the viewer before the newest message is dropped (the
 /// default job's whole stream is about 25 MB of Arrow data).
 pub const LIVE_QUEUE_BYTES: u64 = 64 << 20;
+/// Longest wait for a spawned viewer to listen, s.
+const SPAWN_WAIT_S: u64 = 10;
 /// Longest wait for a viewer to take what is queued when a recording closes, s.
 pub const LIVE_FLUSH_S: u64 = 5;
 
@@ -59,11 +61,21 @@ impl RerunLive {
     fn uri(&self) -> Result<ProxyUri, String> {
         match self {
             Self::Spawn => {
-                let opts = rerun::SpawnOptions {
-                    wait_for_bind: true,
-                    ..Default::default()
-                };
-                let port = rerun::spawn(&opts).map_err(|e| e.to_string())?.port;
+                // The SDK's own wait for the viewer's port debug-asserts when the viewer cannot
+                // start (no display): wait here instead, and report it.
+                let port = rerun::spawn(&rerun::SpawnOptions::default())
+                    .map_err(|e| e.to_string())?
+                    .port;
+                let start = Instant::now();
+                while std::net::TcpStream::connect(("127.0.0.1", port)).is_err() {
+                    if start.elapsed() > Duration::from_secs(SPAWN_WAIT_S) {
+                        return Err(format!(
+                            "the spawned Rerun viewer did not listen on port {port} within \
+                             {SPAWN_WAIT_S} s (no display? see its messages above)"
+                        ));
+                    }
+                    std::thread::sleep(Duration::from_millis(50));
+                }
                 proxy_uri(&format!("rerun+http://127.0.0.1:{port}/proxy"))
             }
             Self::Connect(url) => proxy_uri(url),
@@ -86,9 +98,10 @@ fn proxy_uri(url: &str) -> Result<ProxyUri, String> {
 pub struct LiveReport {
     /// The stream: its kind and address.
     pub target: String,
-    /// Messages handed to the client.
+    /// Messages handed to the client library (delivered unless the stream `ended` early).
     pub sent: u64,
-    /// Messages dropped (queue full, or the client gone).
+    /// Messages dropped: the queue full, the client gone, or left queued for a viewer that
+    /// stopped reading.
     pub dropped: u64,
     /// How the stream ended when not cleanly (the viewer closed, a flush timed out).
     pub ended: Option<String>,
@@ -139,6 +152,8 @@ struct Counts {
     dropped: AtomicU64,
     /// Bytes queued and not yet handed to the client.
     queued_bytes: AtomicU64,
+    /// Messages queued and not yet handed to the client.
+    queued: AtomicU64,
 }
 
 /// The Arrow data a message carries, bytes.
@@ -171,6 +186,7 @@ fn feed(client: GrpcSink, commands: Receiver<Cmd>, counts: Arc<Counts>) -> Optio
                     counts.sent.fetch_add(1, Ordering::Relaxed);
                 }
                 counts.queued_bytes.fetch_sub(bytes, Ordering::Relaxed);
+                counts.queued.fetch_sub(1, Ordering::Relaxed);
             }
             Cmd::Flush(answer) => {
                 let result = client
@@ -214,8 +230,10 @@ impl Live {
     fn send(&self, msg: LogMsg) {
         let bytes = size(&msg);
         let queued = self.counts.queued_bytes.fetch_add(bytes, Ordering::Relaxed);
+        self.counts.queued.fetch_add(1, Ordering::Relaxed);
         if queued + bytes > LIVE_QUEUE_BYTES || self.queue.try_send(Cmd::Msg(msg, bytes)).is_err() {
             self.counts.queued_bytes.fetch_sub(bytes, Ordering::Relaxed);
+            self.counts.queued.fetch_sub(1, Ordering::Relaxed);
             self.counts.dropped.fetch_add(1, Ordering::Relaxed);
         }
     }
@@ -346,6 +364,10 @@ impl Drop for TeeSink {
         }
         report.sent = live.counts.sent.load(Ordering::Relaxed);
         report.dropped = live.counts.dropped.load(Ordering::Relaxed);
+        if !flushed {
+            // Left in the queue of a viewer that stopped reading: never delivered.
+            report.dropped += live.counts.queued.load(Ordering::Relaxed);
+        }
         self.log.push(report);
     }
 }

@@ -2,6 +2,7 @@
 //! with the beach tow streamed live (to a `rerun --serve-grpc` the bench starts, when `rerun`
 //! is on the PATH, and to the Foxglove server with the bench's own client).
 
+use std::os::unix::process::CommandExt;
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
@@ -22,13 +23,15 @@ pub struct BenchArgs {
     json: bool,
 }
 
-/// A `rerun --serve-grpc` process, stopped when dropped.
+/// A `rerun --serve-grpc` process in a process group of its own (`rerun` on the PATH may be a
+/// Python launcher whose child is the server), ended with its group when dropped.
 struct RerunServer(Child);
 
 impl Drop for RerunServer {
     fn drop(&mut self) {
-        // Ours to end: started by this command, by its handle.
-        let _ = self.0.kill();
+        // Ours to end: the group this command started.
+        let group = format!("-{}", self.0.id());
+        let _ = Command::new("kill").args(["-TERM", "--", &group]).status();
         let _ = self.0.wait();
     }
 }
@@ -51,6 +54,7 @@ fn rerun_server() -> Option<(RerunServer, u16)> {
         .stdin(Stdio::null())
         .stdout(Stdio::null())
         .stderr(Stdio::null())
+        .process_group(0)
         .spawn();
     let Ok(child) = child else {
         eprintln!(
