@@ -13,6 +13,7 @@ and a Vulkan driver (Debian `mesa-vulkan-drivers`: llvmpipe renders without a GP
 import argparse
 import json
 import os
+import signal
 import socket
 import subprocess
 import sys
@@ -50,7 +51,9 @@ def main():
     viewer = subprocess.Popen(
         [a.rerun, "--headless", "--renderer", "vulkan", "--hide-welcome-screen",
          "--window-size", a.size, "--bind", "127.0.0.1", "--port", str(port)],
-        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+        # `rerun` may be a Python launcher: the viewer is its child, ended with its group.
+        start_new_session=True)
     try:
         wait_listening(port)
         url = f"rerun+http://127.0.0.1:{port}/proxy"
@@ -67,12 +70,22 @@ def main():
                 except (OSError, ValueError):
                     pass
                 time.sleep(0.005)
-            client.save_screenshot(os.path.abspath(a.out))
+            shot = os.path.abspath(a.out)
+            if os.path.exists(shot):
+                os.remove(shot)
+            client.save_screenshot(shot)
             stdout, stderr = run.communicate()
+            # The viewer writes the file on its next frame: wait for it before ending the viewer.
+            start = time.time()
+            while not (os.path.exists(shot) and os.path.getsize(shot) > 0):
+                if time.time() - start > 60:
+                    sys.exit("the viewer wrote no screenshot")
+                time.sleep(0.2)
+            time.sleep(1.0)
             print(f"screenshot requested at simulated t = {t:.1f} s", file=sys.stderr)
             print(stdout, stderr, file=sys.stderr)
     finally:
-        viewer.terminate()
+        os.killpg(viewer.pid, signal.SIGTERM)
         viewer.wait()
 
 
