@@ -1,4 +1,5 @@
-//! Recording sinks for the UATV simulation: Rerun (`.rrd`) and Foxglove MCAP (`.mcap`).
+//! Recording sinks for the UATV simulation: Rerun (`.rrd`, and live to a viewer) and Foxglove
+//! MCAP (`.mcap`, and live over WebSocket), to any of their [`Targets`].
 //!
 //! Both implement the simulation's [`sim::Observer`] through [`Recorders`], so the physics
 //! does not depend on them and runs the same without them; with neither file requested a

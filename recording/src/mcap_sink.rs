@@ -1,5 +1,6 @@
 //! MCAP recording for Foxglove: chunked, zstd-compressed, JSON messages with JSON Schemas,
-//! log and publish times in simulated nanoseconds.
+//! log and publish times in simulated nanoseconds; the same messages, live, to a Foxglove
+//! WebSocket server ([`crate::foxglove_live`]).
 //!
 //! Topics:
 //! - `/tf` (`foxglove.FrameTransforms`): `world` → `hull` and `world` → each track frame;
