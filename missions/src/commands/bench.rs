@@ -39,10 +39,7 @@ impl Drop for RerunServer {
 /// Starts `rerun --serve-grpc` on a free port and waits until it listens; `None` (with a note)
 /// when `rerun` is not on the PATH or does not start.
 fn rerun_server() -> Option<(RerunServer, u16)> {
-    let port = std::net::TcpListener::bind("127.0.0.1:0")
-        .and_then(|l| l.local_addr())
-        .ok()?
-        .port();
+    let port = bench::free_port().ok()?;
     let child = Command::new("rerun")
         .args([
             "--serve-grpc",

@@ -28,7 +28,7 @@ pub struct Bench {
     pub rtf_beach_tow_one_recording: BTreeMap<String, f64>,
     /// The beach tow streamed live and headless otherwise, with a real client at the other
     /// end: `rerun-grpc` (to a `rerun --serve-grpc` process), `foxglove-ws` (the WebSocket
-    /// server with a `foxglove.websocket.v1` client subscribed to every channel).
+    /// server with a Foxglove WebSocket client subscribed to every channel).
     pub rtf_beach_tow_live: BTreeMap<String, f64>,
     /// What each live stream of the fastest run delivered: messages sent, dropped, and for
     /// Foxglove those its client received.
@@ -127,7 +127,7 @@ pub fn beach_tow_rtf(
 }
 
 /// A free local port (the OS's pick; free again when this returns).
-fn free_port() -> Result<u16, Error> {
+pub fn free_port() -> Result<u16, Error> {
     let l = std::net::TcpListener::bind("127.0.0.1:0")
         .map_err(|e| Error::io(Path::new("127.0.0.1:0"), e))?;
     l.local_addr()
