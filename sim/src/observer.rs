@@ -209,7 +209,7 @@ mod tests {
         }
         assert!(!s.aground());
         assert_eq!(s.slips_aground(), [None; TRACKS]);
-        s.buoyancy_n = 3_000.0;
+        s.buoyancy_n = 2_000.0;
         s.tracks[1].normal_n = 0.0;
         assert!(s.aground());
         assert_eq!(s.slips_aground(), [Some(0.5), None, Some(0.5), Some(0.5)]);
