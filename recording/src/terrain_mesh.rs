@@ -177,6 +177,37 @@ impl TerrainTiles {
         out
     }
 
+    /// The tiles within `radius_m` of `point` (x, y), m, meshed at `stride` cells, as one mesh:
+    /// the ground under and around a vehicle.
+    pub fn near(
+        &self,
+        bed: &Heightfield,
+        point: [f64; 2],
+        radius_m: f64,
+        stride: usize,
+    ) -> TileMesh {
+        let mut patch = TileMesh {
+            key: (0, 0),
+            positions: Vec::new(),
+            normals: Vec::new(),
+            colors: Vec::new(),
+            triangles: Vec::new(),
+        };
+        let mut keys = self.keys_near(&[point], [radius_m; 2]);
+        keys.sort_unstable();
+        for key in keys {
+            let m = self.mesh(bed, key, stride);
+            let base = patch.positions.len() as u32;
+            patch.positions.extend(m.positions);
+            patch.normals.extend(m.normals);
+            patch.colors.extend(m.colors);
+            patch
+                .triangles
+                .extend(m.triangles.iter().map(|t| t.map(|v| v + base)));
+        }
+        patch
+    }
+
     fn cell_range(&self, key: (usize, usize)) -> ([usize; 2], [usize; 2]) {
         let lo = [key.0 * TILE_CELLS, key.1 * TILE_CELLS];
         // One cell past the tile, so neighbouring tiles share their seam vertices.
