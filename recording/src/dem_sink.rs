@@ -240,11 +240,7 @@ impl DemMcap {
         boxes: &[ShoeBox],
         rates: Rates,
     ) -> Result<Self, RecordingError> {
-        let mut file = McapSetup::create(
-            targets.mcap.as_deref(),
-            targets.foxglove.as_deref(),
-            &targets.log,
-        )?;
+        let mut file = McapSetup::for_targets(targets)?;
         let tf = file.channel(
             "foxglove.FrameTransforms",
             &fg::frame_transforms_schema(),

@@ -216,11 +216,7 @@ impl McapSink {
         vehicle: &Vehicle,
         rates: Rates,
     ) -> Result<Self, RecordingError> {
-        let mut file = McapSetup::create(
-            targets.mcap.as_deref(),
-            targets.foxglove.as_deref(),
-            &targets.log,
-        )?;
+        let mut file = McapSetup::for_targets(targets)?;
         let mut channel =
             |schema: &str, body: serde_json::Value, topic: &str| file.channel(schema, &body, topic);
         let tf = channel(

@@ -52,6 +52,15 @@ pub struct McapSetup {
 }
 
 impl McapSetup {
+    /// [`Self::create`] for the MCAP file and Foxglove server of `targets`.
+    pub fn for_targets(targets: &crate::Targets) -> Result<Self, RecordingError> {
+        Self::create(
+            targets.mcap.as_deref(),
+            targets.foxglove.as_deref(),
+            &targets.log,
+        )
+    }
+
     /// Creates `file` (chunked, zstd-compressed) and starts a Foxglove server on `foxglove`
     /// (`HOST:PORT`), as asked; live streams report to `log` when closed.
     pub fn create(
