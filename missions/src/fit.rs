@@ -228,6 +228,7 @@ impl<'a> Problem<'a> {
             kphi: x[4],
             n: x[5],
             bulk_density_kg_m3: self.targets.bulk_density_kg_m3,
+            hump_shear: None,
         })
     }
 

@@ -7,10 +7,11 @@
 //! speed u_t while it slips over the ground at v_rel, so j obeys ∂j/∂t + u_t·∂j/∂s = v_rel
 //! (s: distance from the leading edge). In steady state j = v_rel·s/u_t = −i·s, the paper's
 //! eq 7 (Wong eq 2.55). It is integrated with an implicit upwind scheme (stable at any
-//! u_t·dt/ds), and each station's mobilisation is the exact mean of 1 − e^(−j/K) over a j
+//! u_t·dt/ds), and each station's mobilisation is the exact mean of the soil's shear curve over a j
 //! varying linearly between its two boundaries, so in steady state the sum over stations is
 //! the paper's eq 21 bracket for any N.
 
+use terrain::shear::Mobilisation;
 use terrain::{Soil, TrackGeometry, shear, track};
 
 /// Displacement scale, m, over which the inflow boundary relaxes to j = 0 (keeps j continuous
@@ -20,19 +21,6 @@ const INFLOW_RELAXATION_M: f64 = 1e-4;
 /// Length of a 2-D vector (plain square root: `hypot`'s overflow care costs here and is not needed).
 fn norm(v: [f64; 2]) -> f64 {
     (v[0] * v[0] + v[1] * v[1]).sqrt()
-}
-
-/// ∫₀ˣ(1 − e^(−s/k))ds = x + k·(e^(−x/k) − 1), m.
-fn exp_integral(x: f64, k: f64) -> f64 {
-    x + k * (-x / k).exp_m1()
-}
-
-/// Mean of 1 − e^(−s/k) over s varying linearly from `a` to `b` (both ≥ 0, m).
-fn mean_mobilisation(a: f64, b: f64, k: f64) -> f64 {
-    if (b - a).abs() < 1e-6 * k {
-        return -(-0.5 * (a + b) / k).exp_m1();
-    }
-    (exp_integral(b, k) - exp_integral(a, k)) / (b - a)
 }
 
 /// Contact-law constants that the paper does not give.
@@ -173,7 +161,7 @@ impl Belt {
     /// Soil forces on station `k` under static normal pressure `pressure_pa` on `soil`, N.
     ///
     /// Base shear: Mohr–Coulomb strength (eq 3) mobilised by |j| (Janosi–Hanamoto, Wong eq
-    /// 2.56) along −j, so the same law gives traction and the lateral resistance that skid
+    /// 2.56, or Wong's hump where the soil has one) along −j, so the same law gives traction and the lateral resistance that skid
     /// steering works against. Grouser passive thrust (eq 22, F2) and flank shear (eq 23, F3)
     /// are the paper's per-track terms shared over the stations by length (both are affine in
     /// the pressure, so the shares sum to the analytic values) and mobilised longitudinally by
@@ -193,7 +181,7 @@ impl Belt {
         let mid = [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])];
         let mag = norm(mid);
         if mag > 0.0 {
-            let m = mean_mobilisation(norm(a), norm(b), soil.shear_modulus_k());
+            let m = soil.mobilisation().mean_between(norm(a), norm(b));
             let tau =
                 (terms.strength0 + terms.strength_slope * pressure_pa) * g.width_m * self.ds * m;
             f.x -= tau * mid[0] / mag;
@@ -201,7 +189,10 @@ impl Belt {
         }
         if mid[0] != 0.0 {
             let passive = terms.passive0 + terms.passive_slope * pressure_pa;
-            let m = mean_mobilisation(a[0].abs(), b[0].abs(), self.passive_k);
+            let m = Mobilisation::Exponential {
+                k_m: self.passive_k,
+            }
+            .mean_between(a[0].abs(), b[0].abs());
             f.x -= passive * m * mid[0].signum();
         }
         f

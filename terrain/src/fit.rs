@@ -63,6 +63,20 @@ pub struct JanosiFit {
     pub on_bound: bool,
 }
 
+/// Wong's hump-shaped shear curve fitted by least squares (`shear::Mobilisation::Hump`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct HumpFit {
+    /// K_r, residual over peak shear stress, dimensionless.
+    pub residual_ratio: f64,
+    /// K_w, shear displacement at the peak, m.
+    pub peak_displacement_m: f64,
+    /// Root-mean-square residual, in the units of the curve's stress.
+    pub rms: f64,
+    /// True when K_w ended on an end of [`K_BOUNDS`] or K_r on one of
+    /// `soil::limits::RESIDUAL_RATIO`.
+    pub on_bound: bool,
+}
+
 fn error(owner: &str, field: &'static str, value: f64, allowed: &str) -> ParamError {
     ParamError {
         owner: owner.to_string(),
@@ -320,5 +334,50 @@ pub fn janosi(curve: &[(f64, f64)]) -> Result<JanosiFit, ParamError> {
         tau_max_pa: tau,
         rms_pa: (sse / curve.len() as f64).sqrt(),
         on_bound: lnk - lo < tol || hi - lnk < tol,
+    })
+}
+
+/// Least-squares fit of Wong's hump τ/τ_peak = m(j) to `curve` (j m, τ over its peak, the
+/// whole curve, rise and post-peak drop). At fixed K_w the curve is linear in K_r,
+/// m = K_r·[(1 − e^(−u)) − e(e^(−u) − e^(−2u))] + e(e^(−u) − e^(−2u))/(1 − 1/e), u = j/K_w,
+/// so K_r is solved exactly (then held to `soil::limits::RESIDUAL_RATIO`) and ln K_w is
+/// searched over [`K_BOUNDS`].
+pub fn hump(curve: &[(f64, f64)]) -> Result<HumpFit, ParamError> {
+    check_shear("hump shear fit", curve)?;
+    let (kr_lo, kr_hi) = crate::soil::limits::RESIDUAL_RATIO;
+    let e = std::f64::consts::E;
+    let solve = |kw: f64| {
+        // m = kr·a(u) + c(u).
+        let parts = |j: f64| {
+            let u = j / kw;
+            let bump = e * ((-u).exp() - (-2.0 * u).exp());
+            (-(-u).exp_m1() - bump, bump / (1.0 - 1.0 / e))
+        };
+        let (mut saa, mut sar) = (0.0, 0.0);
+        for &(j, t) in curve {
+            let (a, c) = parts(j);
+            saa += a * a;
+            sar += a * (t - c);
+        }
+        let kr = if saa > 0.0 { sar / saa } else { 1.0 }.clamp(kr_lo, kr_hi);
+        let sse: f64 = curve
+            .iter()
+            .map(|&(j, t)| {
+                let (a, c) = parts(j);
+                (t - kr * a - c).powi(2)
+            })
+            .sum();
+        (kr, sse)
+    };
+    let (lo, hi) = (K_BOUNDS.0.ln(), K_BOUNDS.1.ln());
+    let lnkw = minimise(&|x| solve(x.exp()).1, lo, hi, 400);
+    let kw = lnkw.exp();
+    let (kr, sse) = solve(kw);
+    let tol = 1e-6 * (hi - lo);
+    Ok(HumpFit {
+        residual_ratio: kr,
+        peak_displacement_m: kw,
+        rms: (sse / curve.len() as f64).sqrt(),
+        on_bound: lnkw - lo < tol || hi - lnkw < tol || kr <= kr_lo || kr >= kr_hi,
     })
 }

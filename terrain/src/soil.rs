@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{ParamError, TerrainError, check_range};
+use crate::shear::{HumpShear, Mobilisation};
 
 /// The soil parameters of the Bekker–Wong and Mohr–Coulomb relations, as written in files.
 ///
@@ -30,6 +31,10 @@ pub struct SoilSpec {
     pub n: f64,
     /// Bulk density ρ, kg/m³; the unit weight is γ = ρ·g (paper eq 14).
     pub bulk_density_kg_m3: f64,
+    /// Wong's hump-shaped shear curve of a dense sand (table `[hump_shear]`); without it the
+    /// shear follows Janosi–Hanamoto with K (`shear_modulus_k_m`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hump_shear: Option<HumpShear>,
 }
 
 /// A validated soil. Construct with [`Soil::new`] or load with [`Soil::from_toml_file`].
@@ -58,6 +63,8 @@ pub mod limits {
     pub const N: (f64, f64) = (0.05, 2.0);
     /// ρ, kg/m³.
     pub const BULK_DENSITY_KG_M3: (f64, f64) = (100.0, 3000.0);
+    /// K_r of the hump-shaped shear curve, dimensionless (1: no drop after the peak).
+    pub const RESIDUAL_RATIO: (f64, f64) = (0.05, 1.0);
 }
 
 impl Soil {
@@ -101,6 +108,24 @@ impl Soil {
             BULK_DENSITY_KG_M3.1,
             "kg/m^3",
         )?;
+        if let Some(h) = &spec.hump_shear {
+            check_range(
+                o,
+                "hump_shear.residual_ratio",
+                h.residual_ratio,
+                RESIDUAL_RATIO.0,
+                RESIDUAL_RATIO.1,
+                "",
+            )?;
+            check_range(
+                o,
+                "hump_shear.peak_displacement_m",
+                h.peak_displacement_m,
+                SHEAR_MODULUS_K_M.0,
+                SHEAR_MODULUS_K_M.1,
+                "m",
+            )?;
+        }
         // With kc, kφ >= 0 the sinkage modulus kc/b + kφ (Wong eq 2.1) is positive at every
         // width b > 0 unless both are 0; then no load is carried and the sinkage is infinite.
         if spec.kc == 0.0 && spec.kphi == 0.0 {
@@ -251,6 +276,16 @@ impl Soil {
     /// Janosi–Hanamoto shear deformation modulus K, m.
     pub fn shear_modulus_k(&self) -> f64 {
         self.spec.shear_modulus_k_m
+    }
+    /// The shear stress–displacement curve: Wong's hump where the soil has one, else
+    /// Janosi–Hanamoto with K.
+    pub fn mobilisation(&self) -> Mobilisation {
+        match self.spec.hump_shear {
+            Some(h) => Mobilisation::Hump(h),
+            None => Mobilisation::Exponential {
+                k_m: self.spec.shear_modulus_k_m,
+            },
+        }
     }
     /// Bekker kc, N/m^(n+1).
     pub fn kc(&self) -> f64 {

@@ -20,6 +20,7 @@ fn soil() -> Soil {
         kphi: 1.0e6,
         n: 1.0,
         bulk_density_kg_m3: 1600.0,
+        hump_shear: None,
     })
     .unwrap()
 }

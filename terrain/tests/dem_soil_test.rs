@@ -46,9 +46,40 @@ fn plate_pressure_rises_with_sinkage_to_the_test_pressure() {
     assert!(last >= test.max_pressure_pa, "ended at {last} Pa");
 }
 
+/// The standard box stopped at 60 mm: enough for the peaks, which these tests are about.
+const PEAK_BOX: ShearBox = ShearBox {
+    travel_m: 0.06,
+    ..ShearBox::STANDARD
+};
+
+/// The dense DEM sand softens after its peak, as dense sand does (Wong §2.4.3): over the last
+/// quarter of the 120 mm travel at 15 kPa the shear stress is below 0.85 of the peak, and it
+/// has not collapsed (above 0.4). The hump fit of the whole curve finds K_r in 0.3–0.85 (0.46
+/// at this scale, 0.56 of the peak over the last quarter; a collapse would end K_r on its 0.05 bound).
+#[test]
+fn dense_sand_softens_after_its_peak() {
+    let sb = ShearBox::STANDARD;
+    let bed = bed(&sb.bin(RADIUS_M, 11));
+    let c = shear(&bed, &sb, 15e3).unwrap();
+    let tail = c.residual_pa();
+    let h = terrain::fit::hump(&c.normalised()).unwrap();
+    eprintln!(
+        "peak {:.0} Pa at {:.1} mm, last quarter {tail:.0} Pa ({:.2}); hump {h:?}",
+        c.peak_pa,
+        c.peak_displacement_m * 1e3,
+        tail / c.peak_pa
+    );
+    assert!(
+        tail < 0.85 * c.peak_pa && tail > 0.4 * c.peak_pa,
+        "{tail} vs {}",
+        c.peak_pa
+    );
+    assert!(h.residual_ratio < 0.85 && h.residual_ratio > 0.3, "{h:?}");
+}
+
 #[test]
 fn shear_strength_rises_with_normal_stress() {
-    let sb = ShearBox::STANDARD;
+    let sb = PEAK_BOX;
     let bed = bed(&sb.bin(RADIUS_M, 11));
     let low = shear(&bed, &sb, 5e3).unwrap();
     let high = shear(&bed, &sb, 30e3).unwrap();
@@ -105,7 +136,7 @@ fn bad_soil_test_input_names_the_field() {
 /// 1.47 as the step was halved four times; `verlet::spin_kick`).
 #[test]
 fn shear_strength_does_not_depend_on_the_time_step() {
-    let sb = ShearBox::STANDARD;
+    let sb = PEAK_BOX;
     let bin = sb.bin(RADIUS_M, 11);
     let ratio = |fraction: f64| {
         let mut params = DemParams::table1(bin.min_radius()).unwrap();

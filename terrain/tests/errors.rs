@@ -223,3 +223,41 @@ fn bad_geometry_and_operating_point() {
             .contains("weight_n")
     );
 }
+
+#[test]
+fn a_hump_shear_table_is_read_and_its_fields_checked() {
+    let base = toml::to_string(&spec()).unwrap();
+    let with = |table: &str| {
+        Soil::from_toml_str(
+            &format!("{base}\n[hump_shear]\n{table}"),
+            Path::new("h.toml"),
+        )
+    };
+    let s = with("residual_ratio = 0.6\npeak_displacement_m = 0.03").unwrap();
+    assert_eq!(
+        s.mobilisation(),
+        terrain::shear::Mobilisation::Hump(terrain::shear::HumpShear {
+            residual_ratio: 0.6,
+            peak_displacement_m: 0.03
+        })
+    );
+    let e = with("residual_ratio = 1.5\npeak_displacement_m = 0.03")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("h.toml")
+            && e.contains("`hump_shear.residual_ratio` = 1.5")
+            && e.contains("0.05 ..= 1"),
+        "{e}"
+    );
+    let e = with("residual_ratio = 0.6\npeak_displacement_m = -1")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("`hump_shear.peak_displacement_m` = -1"), "{e}");
+    let e = with("residual_ratio = 0.6\npeak_displacement_m = 0.03\nkw = 1")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("unknown field `kw`"), "{e}");
+    let e = with("residual_ratio = 0.6").unwrap_err().to_string();
+    assert!(e.contains("missing field `peak_displacement_m`"), "{e}");
+}

@@ -25,6 +25,7 @@ fn soil_strategy() -> impl Strategy<Value = Soil> {
                 kphi,
                 n,
                 bulk_density_kg_m3: 1638.0,
+                hump_shear: None,
             })
             .unwrap()
         })

@@ -1,7 +1,8 @@
 //! The soil-parameter fits recover the parameters of synthetic curves made from known ones,
 //! and refuse data that cannot determine them.
 
-use terrain::fit::{PlateData, bekker, janosi, mohr_coulomb, shear_modulus_eq4};
+use terrain::fit::{PlateData, bekker, hump, janosi, mohr_coulomb, shear_modulus_eq4};
+use terrain::shear::{HumpShear, Mobilisation};
 
 /// Pressure–sinkage points of Bekker's law with kc, kφ, n at plate width `b`, z to 60 mm.
 fn plate(b: f64, kc: f64, kphi: f64, n: f64) -> PlateData {
@@ -93,4 +94,34 @@ fn eq4_and_least_squares_recover_k_of_a_janosi_curve() {
         shear_modulus_eq4(&[(0.01, 1.0)], tau).unwrap_err().field,
         "points"
     );
+}
+
+#[test]
+fn least_squares_recovers_the_hump_of_a_dense_sand_curve() {
+    let truth = HumpShear {
+        residual_ratio: 0.65,
+        peak_displacement_m: 0.022,
+    };
+    let m = Mobilisation::Hump(truth);
+    let curve: Vec<(f64, f64)> = (0..=120)
+        .map(|i| (1e-3 * i as f64, m.at(1e-3 * i as f64)))
+        .collect();
+    let f = hump(&curve).unwrap();
+    assert!(
+        (f.residual_ratio / truth.residual_ratio - 1.0).abs() < 1e-5,
+        "{f:?}"
+    );
+    assert!(
+        (f.peak_displacement_m / truth.peak_displacement_m - 1.0).abs() < 1e-5,
+        "{f:?}"
+    );
+    assert!(f.rms < 1e-6 && !f.on_bound, "{f:?}");
+    // A curve with no drop after its peak is fitted with K_r held at its upper bound, 1, and says so.
+    let flat: Vec<(f64, f64)> = curve
+        .iter()
+        .map(|&(j, _)| (j, -(-j / 0.01f64).exp_m1() * 1.3))
+        .collect();
+    let g = hump(&flat).unwrap();
+    assert!(g.residual_ratio == 1.0 && g.on_bound, "{g:?}");
+    assert_eq!(hump(&[(0.01, 1.0)]).unwrap_err().field, "points");
 }

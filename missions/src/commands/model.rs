@@ -88,6 +88,8 @@ pub struct ModelInputs {
     pub friction_angle_rad: f64,
     /// K, m.
     pub shear_modulus_k_m: f64,
+    /// The shear stress–displacement curve the model used (Janosi–Hanamoto K, or Wong's hump).
+    pub mobilisation: terrain::shear::Mobilisation,
     /// kc, N/m^(n+1).
     pub kc: f64,
     /// kφ, N/m^(n+2).
@@ -126,6 +128,7 @@ impl ModelInputs {
             cohesion_pa: soil.cohesion(),
             friction_angle_rad: soil.friction_angle(),
             shear_modulus_k_m: soil.shear_modulus_k(),
+            mobilisation: soil.mobilisation(),
             kc: soil.kc(),
             kphi: soil.kphi(),
             n: soil.n(),

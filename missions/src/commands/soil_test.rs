@@ -118,6 +118,22 @@ fn summary(r: &SoilTestReport) -> Result<(), Error> {
         f.k_least_squares.rms_pa
     );
     crate::say!(
+        "  Wong's hump: K_r = {:.3} (residual / peak, by test {}), K_w = {:.1} mm (the peaks' \
+         mean displacement); least squares on the whole curves: K_r {:.3}, K_w {:.1} mm, rms {:.3} \
+         of the peak{}",
+        d.residual_ratio,
+        f.residual_ratio_by_test
+            .iter()
+            .map(|k| format!("{k:.2}"))
+            .collect::<Vec<_>>()
+            .join(", "),
+        d.peak_shear_displacement_m * 1e3,
+        f.hump.residual_ratio,
+        f.hump.peak_displacement_m * 1e3,
+        f.hump.rms,
+        if f.hump.on_bound { ", on a bound" } else { "" }
+    );
+    crate::say!(
         "  kc = {:.4e} N/m^(n+1), kφ = {:.4e} N/m^(n+2), n = {:.3} (rms {:.0} Pa, {:.1} %{})",
         d.kc,
         d.kphi,

@@ -43,14 +43,16 @@ impl ShearBox {
     /// A 0.3 m box with 0.2 m of sand (ASTM D3080 asks for a side of at least 10 and a height
     /// of at least 6 largest grain diameters: met for grains up to 30 mm across, a mean radius
     /// of 13.6 mm with the ±10 % spread, scale 4.5 of Table 1's 3 mm; coarser, the box holds
-    /// fewer grains across), consolidated 0.15 s and sheared at 0.1 m/s to 60 mm (20 % of the
-    /// side: under 50 kPa the soft Table 1 grains still gain strength at 45 mm).
+    /// fewer grains across), consolidated 0.15 s and sheared at 0.1 m/s to 120 mm (40 % of the
+    /// side, beyond ASTM's 10–20 %: the dense DEM sand peaks at 17–54 mm and reaches its
+    /// residual strength only by about 90 mm, which Wong's hump curve needs; τ and σ are both
+    /// over the nominal area, so their ratio holds as the halves' overlap shrinks).
     pub const STANDARD: ShearBox = ShearBox {
         side_m: 0.3,
         height_m: 0.2,
         consolidate_s: 0.15,
         speed_m_s: 0.1,
-        travel_m: 0.06,
+        travel_m: 0.12,
         sample_s: 2.5e-3,
     };
 
@@ -112,6 +114,22 @@ impl ShearCurve {
             .zip(&self.shear_pa)
             .take_while(|(j, _)| **j <= self.peak_displacement_m)
             .map(|(&j, &t)| (j, t))
+            .collect()
+    }
+
+    /// Mean shear stress over the last quarter of the travel, Pa: the residual strength once a
+    /// dense sand has softened past its peak (Wong's τ_r, §2.4.3).
+    pub fn residual_pa(&self) -> f64 {
+        let tail = &self.shear_pa[self.shear_pa.len() * 3 / 4..];
+        tail.iter().sum::<f64>() / tail.len().max(1) as f64
+    }
+
+    /// The whole curve, each τ over the peak: (j m, τ/τ_peak).
+    pub fn normalised(&self) -> Vec<(f64, f64)> {
+        self.displacement_m
+            .iter()
+            .zip(&self.shear_pa)
+            .map(|(&j, &t)| (j, t / self.peak_pa))
             .collect()
     }
 }

@@ -11,7 +11,8 @@ use super::plate_sinkage::{PlateCurve, PlateTest, press};
 use super::shear_box::{ShearBox, ShearCurve, shear};
 use crate::dem::{CoarseGraining, DemParams, Interaction};
 use crate::error::{ParamError, check_range};
-use crate::fit::{self, BekkerFit, JanosiFit, MohrCoulombFit, PlateData};
+use crate::fit::{self, BekkerFit, HumpFit, JanosiFit, MohrCoulombFit, PlateData};
+use crate::shear::HumpShear;
 use crate::soil::{Soil, SoilSpec};
 
 /// Plate widths, m: Wong's two-plate method with the suggested 0.1 and 0.2 m.
@@ -87,6 +88,10 @@ pub struct Derived {
     pub n: f64,
     /// Interior bulk density of the wider plate's bed, kg/m³.
     pub bulk_density_kg_m3: f64,
+    /// K_r of Wong's hump: residual over peak shear stress (mean over the tests), dimensionless.
+    pub residual_ratio: f64,
+    /// K_w of Wong's hump: shear displacement at the peak (mean over the tests), m.
+    pub peak_shear_displacement_m: f64,
     /// Angle of repose, degrees (not a soil-file field: the calibration check of Table 1).
     pub angle_of_repose_deg: f64,
 }
@@ -107,6 +112,18 @@ pub struct Fits {
     pub k_eq4_by_test_m: Vec<f64>,
     /// Per shear test: the least-squares fit.
     pub k_least_squares_by_test: Vec<JanosiFit>,
+    /// Wong's K_r as he reads it off the curves: the residual (the mean τ over the last
+    /// quarter of the travel) over the peak, averaged over the tests.
+    pub residual_ratio: f64,
+    /// Per shear test: residual over peak.
+    pub residual_ratio_by_test: Vec<f64>,
+    /// Wong's K_w as he reads it: the displacement at the peak, averaged over the tests, m.
+    pub peak_shear_displacement_m: f64,
+    /// A check on the two readings: Wong's hump fitted by least squares to the pooled whole
+    /// curves, each over its peak (rms a fraction of the peak).
+    pub hump: HumpFit,
+    /// Per shear test: Wong's hump on its whole curve over its peak.
+    pub hump_by_test: Vec<HumpFit>,
 }
 
 /// The raw curves.
@@ -254,6 +271,8 @@ impl SoilTest {
                 kphi: fits.bekker.kphi,
                 n: fits.bekker.n,
                 bulk_density_kg_m3: density,
+                residual_ratio: fits.residual_ratio,
+                peak_shear_displacement_m: fits.peak_shear_displacement_m,
                 angle_of_repose_deg: tests.repose.angle_deg,
             },
             fits,
@@ -310,7 +329,29 @@ pub fn fit_all(tests: &Curves) -> Result<Fits, ParamError> {
         .zip(&branches)
         .flat_map(|(c, b)| b.iter().map(move |&(j, t)| (j, t / c.peak_pa)))
         .collect();
+    let normalised: Vec<Vec<(f64, f64)>> =
+        tests.shear_box.iter().map(ShearCurve::normalised).collect();
+    let hump_by_test = normalised
+        .iter()
+        .map(|c| fit::hump(c))
+        .collect::<Result<Vec<_>, _>>()?;
+    let residual_ratio_by_test: Vec<f64> = tests
+        .shear_box
+        .iter()
+        .map(|c| c.residual_pa() / c.peak_pa)
+        .collect();
+    let tests_n = tests.shear_box.len().max(1) as f64;
     Ok(Fits {
+        residual_ratio: residual_ratio_by_test.iter().sum::<f64>() / tests_n,
+        peak_shear_displacement_m: tests
+            .shear_box
+            .iter()
+            .map(|c| c.peak_displacement_m)
+            .sum::<f64>()
+            / tests_n,
+        residual_ratio_by_test,
+        hump: fit::hump(&normalised.concat())?,
+        hump_by_test,
         bekker,
         mohr_coulomb,
         k_eq4_m: fit::shear_modulus_eq4(&pooled, 1.0)?,
@@ -346,6 +387,10 @@ impl SoilTestReport {
             kphi: d.kphi,
             n: d.n,
             bulk_density_kg_m3: d.bulk_density_kg_m3,
+            hump_shear: Some(HumpShear {
+                residual_ratio: d.residual_ratio,
+                peak_displacement_m: d.peak_shear_displacement_m,
+            }),
         })
     }
 
@@ -387,6 +432,10 @@ impl SoilTestReport {
              #   stresses {normals} kPa; rms residual {mc_rms:.0} Pa{c_bound}.\n\
              # K: the paper's eq 4 on the rising branches (each over its peak), pooled; least-squares\n\
              #   Janosi–Hanamoto on the same points gives {k_ls:.2} mm (rms {k_ls_rms:.3} of the peak).\n\
+             # hump_shear: Wong's hump-shaped curve read off the box curves (sheared to {travel:.0} mm) as he\n\
+             #   reads it: K_r = residual (mean tau over the last quarter) / peak, by test {krs}; K_w = the\n\
+             #   peak's displacement, by test {kws} mm; both averaged. Least squares on the whole curves\n\
+             #   gives K_r {h_kr:.2}, K_w {h_kw:.1} mm (rms {h_rms:.3} of the peak{h_bound}).\n\
              # kc, kphi, n: plate sinkage, plates {plates},\n\
              #   sinkage from first contact, least squares in pressure on both plates: rms residual {b_rms:.0} Pa\n\
              #   ({b_rel:.1} % of the mean pressure){b_bound}.\n\
@@ -402,6 +451,24 @@ impl SoilTestReport {
             k_ls = f.k_least_squares.k_m * 1e3,
             k_ls_rms = f.k_least_squares.rms_pa,
             plates = widths.join(" and "),
+            travel = self.tests.box_spec.travel_m * 1e3,
+            h_rms = f.hump.rms,
+            h_bound = if f.hump.on_bound { " (on a bound)" } else { "" },
+            krs = f
+                .residual_ratio_by_test
+                .iter()
+                .map(|k| format!("{k:.2}"))
+                .collect::<Vec<_>>()
+                .join(", "),
+            kws = self
+                .tests
+                .shear_box
+                .iter()
+                .map(|c| format!("{:.0}", c.peak_displacement_m * 1e3))
+                .collect::<Vec<_>>()
+                .join(", "),
+            h_kr = f.hump.residual_ratio,
+            h_kw = f.hump.peak_displacement_m * 1e3,
             b_rms = f.bekker.rms_pa,
             b_rel = f.bekker.relative_rms * 100.0,
             b_bound = if f.bekker.on_bound.is_empty() {
