@@ -306,6 +306,17 @@ pub fn shear_modulus_eq4(curve: &[(f64, f64)], tau_max_pa: f64) -> Result<f64, P
     Ok(-num / den)
 }
 
+/// Searches ln K over [`K_BOUNDS`] for the least sum of squares `solve(K).1`, the fit's linear
+/// parameter `solve(K).0` being solved exactly at each K. Returns (K m, that parameter, the sum
+/// of squares, whether K ended on a bound).
+fn search_k(solve: &dyn Fn(f64) -> (f64, f64)) -> (f64, f64, f64, bool) {
+    let (lo, hi) = (K_BOUNDS.0.ln(), K_BOUNDS.1.ln());
+    let lnk = minimise(&|x| solve(x.exp()).1, lo, hi, 400);
+    let (p, sse) = solve(lnk.exp());
+    let tol = 1e-6 * (hi - lo);
+    (lnk.exp(), p, sse, lnk - lo < tol || hi - lnk < tol)
+}
+
 /// Least-squares Janosi–Hanamoto fit τ = τmax·(1 − e^(−j/K)) to `curve` (j m, τ Pa): τmax
 /// is linear at fixed K (solved exactly), ln K is searched over [`K_BOUNDS`].
 pub fn janosi(curve: &[(f64, f64)]) -> Result<JanosiFit, ParamError> {
@@ -324,16 +335,12 @@ pub fn janosi(curve: &[(f64, f64)]) -> Result<JanosiFit, ParamError> {
             .sum();
         (tau, sse)
     };
-    let (lo, hi) = (K_BOUNDS.0.ln(), K_BOUNDS.1.ln());
-    let lnk = minimise(&|x| solve(x.exp()).1, lo, hi, 400);
-    let k = lnk.exp();
-    let (tau, sse) = solve(k);
-    let tol = 1e-6 * (hi - lo);
+    let (k, tau, sse, on_bound) = search_k(&solve);
     Ok(JanosiFit {
         k_m: k,
         tau_max_pa: tau,
         rms_pa: (sse / curve.len() as f64).sqrt(),
-        on_bound: lnk - lo < tol || hi - lnk < tol,
+        on_bound,
     })
 }
 
@@ -369,15 +376,11 @@ pub fn hump(curve: &[(f64, f64)]) -> Result<HumpFit, ParamError> {
             .sum();
         (kr, sse)
     };
-    let (lo, hi) = (K_BOUNDS.0.ln(), K_BOUNDS.1.ln());
-    let lnkw = minimise(&|x| solve(x.exp()).1, lo, hi, 400);
-    let kw = lnkw.exp();
-    let (kr, sse) = solve(kw);
-    let tol = 1e-6 * (hi - lo);
+    let (kw, kr, sse, kw_on_bound) = search_k(&solve);
     Ok(HumpFit {
         residual_ratio: kr,
         peak_displacement_m: kw,
         rms: (sse / curve.len() as f64).sqrt(),
-        on_bound: lnkw - lo < tol || hi - lnkw < tol || kr <= kr_lo || kr >= kr_hi,
+        on_bound: kw_on_bound || kr <= kr_lo || kr >= kr_hi,
     })
 }
