@@ -7,9 +7,9 @@
 //! speed u_t while it slips over the ground at v_rel, so j obeys ∂j/∂t + u_t·∂j/∂s = v_rel
 //! (s: distance from the leading edge). In steady state j = v_rel·s/u_t = −i·s, the paper's
 //! eq 7 (Wong eq 2.55). It is integrated with an implicit upwind scheme (stable at any
-//! u_t·dt/ds), and each station's mobilisation is the exact mean of the soil's shear curve over a j
-//! varying linearly between its two boundaries, so in steady state the sum over stations is
-//! the paper's eq 21 bracket for any N.
+//! u_t·dt/ds), and each station's mobilisation is the exact mean of the soil's shear curve
+//! over a j varying linearly between its two boundaries, so in steady state the sum over
+//! stations is the paper's eq 21 bracket for any N.
 
 use terrain::shear::Mobilisation;
 use terrain::{Soil, TrackGeometry, shear, track};
@@ -161,8 +161,8 @@ impl Belt {
     /// Soil forces on station `k` under static normal pressure `pressure_pa` on `soil`, N.
     ///
     /// Base shear: Mohr–Coulomb strength (eq 3) mobilised by |j| (Janosi–Hanamoto, Wong eq
-    /// 2.56, or Wong's hump where the soil has one) along −j, so the same law gives traction and the lateral resistance that skid
-    /// steering works against. Grouser passive thrust (eq 22, F2) and flank shear (eq 23, F3)
+    /// 2.56, or Wong's hump where the soil has one) along −j, so the same law gives traction
+    /// and the lateral resistance that skid steering works against. Grouser passive thrust (eq 22, F2) and flank shear (eq 23, F3)
     /// are the paper's per-track terms shared over the stations by length (both are affine in
     /// the pressure, so the shares sum to the analytic values) and mobilised longitudinally by
     /// the displacement the Rankine passive state needs ([`ContactParams`]); no thrust at j = 0.
