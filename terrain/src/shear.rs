@@ -12,7 +12,7 @@ pub fn strength(soil: &Soil, normal_pa: f64) -> f64 {
 }
 
 /// The fraction of the shear strength mobilised at a shear displacement j, dimensionless.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub enum Mobilisation {
     /// Janosi–Hanamoto 1 − e^(−j/K), K in m (eq 3): rises to the strength and stays there.
     Exponential {
