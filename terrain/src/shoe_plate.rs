@@ -25,6 +25,18 @@
 //! (Bekker's eq 1 under each part, Wong §2.2). Where the tips alone carry w before the base
 //! touches (s < h), only the embedded height s of each grouser pushes soil: T3 + T4 and T5 then
 //! use s in place of h. This is our assumption; the paper is silent.
+//! [`Reading::TipPlane`] keeps those equilibrium pressures and reads T5 differently: the sand
+//! between the grousers, and ahead of the first one under the plate's overhang, is held under the
+//! rigid plate and moves with it, so it fails on the plane of the grouser tips, which T1 + T2
+//! already count (Bekker's grousered plate, *Theory of Land Locomotion* 1956, whose thrust is the
+//! tip-plane shear and the side shear of eq 13; Wong, *Theory of Ground Vehicles* §2.4). It cannot
+//! also build a Rankine passive state under the plate's pressure p, so eq 17's b·h·p·Kp is not
+//! added. The one face that pushes a passive wedge is the plate's leading face, s deep (tips below
+//! the undisturbed surface), into the free surface ahead: eq 17 with p = 0 and h = s, times eq 22's
+//! factor as above. The DEM plates (7.5 mm grains, three packings) draw this reading's thrust
+//! within 15 % on nine of Table 2's ten shoes (README, "The shoe as a plate"); eq 17's surcharge
+//! term adds 4–10 % of the load, and the DEM's thrust per unit load falls with the load where
+//! that term makes it rise.
 
 use serde::Serialize;
 
@@ -33,34 +45,39 @@ use crate::soil::Soil;
 use crate::track::EXTRA_GROUSER_FRACTION;
 use crate::{bekker, grouser, shear};
 
-/// How the plate's base and grouser-base pressures are found.
+/// How the plate's base and grouser-base pressures, and its passive thrust T5, are found.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Reading {
     /// Eq 1 at p = w/(bL) under the base and eq 2 at the same sinkage under the grouser bases,
-    /// as printed: the two carry more than the load.
+    /// as printed: the two carry more than the load. T5 by eq 17 under p.
     Printed,
-    /// Base and grouser bases together carry the load (vertical equilibrium).
+    /// Base and grouser bases together carry the load (vertical equilibrium). T5 by eq 17
+    /// under the base pressure.
     Equilibrium,
+    /// Vertical equilibrium, the sand under the plate failing on the grouser-tip plane: T5 only
+    /// from the leading face into the free surface (eq 17 with p = 0 over the tip depth).
+    TipPlane,
 }
 
 impl Reading {
-    /// Both readings, the printed one first.
-    pub const ALL: [Reading; 2] = [Reading::Printed, Reading::Equilibrium];
+    /// Every reading, the printed one first.
+    pub const ALL: [Reading; 3] = [Reading::Printed, Reading::Equilibrium, Reading::TipPlane];
 
     /// The spelling in reports.
     pub fn name(self) -> &'static str {
         match self {
             Reading::Printed => "printed",
             Reading::Equilibrium => "equilibrium",
+            Reading::TipPlane => "tip-plane",
         }
     }
 }
 
-/// The reading reports use by default: vertical equilibrium, the one of the two in which the
-/// pressures carry the load the shoe is given (its thrust is the nearer to the DEM's, README
-/// "The shoe as a plate").
-pub const DEFAULT_READING: Reading = Reading::Equilibrium;
+/// The reading reports use by default: the tip plane, whose pressures carry the load the shoe is
+/// given and whose thrust is the nearest of the three to the DEM plates' (nine of Table 2's ten
+/// within 15 %, against four in equilibrium; README "The shoe as a plate").
+pub const DEFAULT_READING: Reading = Reading::TipPlane;
 
 /// The thrust of one plate and the pressures behind it, SI units.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -141,7 +158,7 @@ pub fn plate_thrust(
             let z = bekker::sinkage(soil, b, p);
             (p, bekker::grouser_tip_pressure(soil, b, z, h), z, h, true)
         }
-        Reading::Equilibrium => {
+        Reading::Equilibrium | Reading::TipPlane => {
             let s = equilibrium_tip_depth(soil, b, tips, base, h, load_n);
             let z = (s - h).max(0.0);
             (
@@ -162,10 +179,15 @@ pub fn plate_thrust(
     };
     let t2 = b * tips * shear::strength(soil, p_tip) * mobilised;
     let t3_t4 = grouser::flank_shear(load_n, b, embedded);
+    // The face that pushes soil, and the pressure on the surface ahead of it.
+    let (face_m, surcharge_pa) = match reading {
+        Reading::TipPlane => (z + embedded, 0.0),
+        Reading::Printed | Reading::Equilibrium => (embedded, p_base),
+    };
     let mut pushing = *geometry;
-    pushing.grouser.height_m = embedded;
-    let t5 =
-        grouser::passive_thrust(soil, &pushing, p_base) * (1.0 + n as f64 * EXTRA_GROUSER_FRACTION);
+    pushing.grouser.height_m = face_m;
+    let t5 = grouser::passive_thrust(soil, &pushing, surcharge_pa)
+        * (1.0 + n as f64 * EXTRA_GROUSER_FRACTION);
     PlateThrust {
         reading,
         grousers: n,
@@ -263,7 +285,47 @@ mod tests {
     }
 
     #[test]
-    fn thrust_rises_with_load_and_grouser_height_in_both_readings() {
+    fn tip_plane_t5_is_the_leading_face_pushing_into_the_free_surface() {
+        let soil = dry_sand();
+        let g = plate(0.3, 0.1, 0.015, 0.005);
+        let t = plate_thrust(&soil, &g, 1000.0, 1.0, Reading::TipPlane);
+        let e = plate_thrust(&soil, &g, 1000.0, 1.0, Reading::Equilibrium);
+        assert!(t.sinkage_m > 0.0, "the base bears: {t:?}");
+        // Straight grousers: eq 17 with p = 0 is ½bγs²Kp, s the tips' depth, Kp = tan²(45° + φ/2).
+        let s = t.sinkage_m + t.embedded_height_m;
+        let kp = (std::f64::consts::FRAC_PI_4 + 0.5 * soil.friction_angle())
+            .tan()
+            .powi(2);
+        let free = 0.5 * 0.28 * soil.unit_weight() * s * s * kp;
+        assert!((t.t5 / free - (1.0 + 3.0 * 0.0493)).abs() < 1e-9, "{t:?}");
+        // Same pressures and shears as equilibrium; only the surcharge on T5 is gone.
+        assert_eq!((t.t1, t.t2, t.t3_t4), (e.t1, e.t2, e.t3_t4));
+        assert_eq!(t.carried_load_n, e.carried_load_n);
+        assert!(t.t5 < e.t5, "{} against {}", t.t5, e.t5);
+    }
+
+    #[test]
+    fn on_a_cohesionless_sand_the_tip_plane_shear_is_the_load_times_tan_phi_mobilised() {
+        // With c = 0 and the base bearing, T1 + T2 = W·tan φ × the mean mobilisation over L
+        // (eqs 7–9) however the load splits between base and grouser tips.
+        let mut spec = dry_sand().spec().clone();
+        spec.cohesion_pa = 0.0;
+        let soil = Soil::new(spec).unwrap();
+        for (w, h, l) in [
+            (1000.0, 0.015, 0.1),
+            (2000.0, 0.02, 0.05),
+            (800.0, 0.01, 0.075),
+        ] {
+            let t = plate_thrust(&soil, &plate(0.3, l, h, 0.01), w, 1.0, Reading::TipPlane);
+            assert!(t.sinkage_m > 0.0, "{t:?}");
+            let expected =
+                w * soil.friction_angle().tan() * shear::mean_mobilisation(&soil, 0.3, 1.0);
+            assert!(((t.t1 + t.t2) / expected - 1.0).abs() < 1e-9, "{t:?}");
+        }
+    }
+
+    #[test]
+    fn thrust_rises_with_load_and_grouser_height_in_every_reading() {
         let soil = dry_sand();
         for r in Reading::ALL {
             let at = |w: f64, h: f64| {

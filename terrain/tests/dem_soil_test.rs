@@ -6,6 +6,7 @@ use terrain::dem::DemParams;
 use terrain::dem::rigs::bin::fill;
 use terrain::dem::rigs::plate_sinkage::{PlateTest, press};
 use terrain::dem::rigs::shear_box::{ShearBox, shear};
+use terrain::dem::rigs::shear_plate::{self, ShearPlate};
 use terrain::dem::rigs::soil_test::SoilTest;
 use terrain::dem::{Interaction, rigs::bin::SoilBed};
 
@@ -103,6 +104,33 @@ fn shear_strength_rises_with_normal_stress() {
         "{} vs {}",
         high.peak_pa,
         low.peak_pa
+    );
+}
+
+/// The grousered shear plate, by the difference of its two plates: the interior carries the
+/// applied pressure (σ within 10 %: the end and flank forces cancel vertically too), and its
+/// whole-curve strength rises with σ as a frictional sand's does, τmax/σ between tan 17° and
+/// tan 45° over 5 → 30 kPa (0.5–0.6 at scales 4 to 2.5).
+#[test]
+fn the_shear_plate_interior_carries_its_pressure_by_friction() {
+    let sp = ShearPlate::STANDARD;
+    let bed = bed(&sp.bin(RADIUS_M, 31));
+    let run = |p: f64| {
+        let c = shear_plate::shear(&bed, &sp, p, &Interaction::TABLE1_PARTICLE_RUBBER).unwrap();
+        (
+            c.mean_normal_pa(),
+            terrain::fit::janosi(&c.points()).unwrap(),
+        )
+    };
+    let ((s_lo, f_lo), (s_hi, f_hi)) = (run(5e3), run(30e3));
+    eprintln!("σ {s_lo:.0}: {f_lo:?}\nσ {s_hi:.0}: {f_hi:?}");
+    for (s, applied) in [(s_lo, 5e3), (s_hi, 30e3)] {
+        assert!((s - applied).abs() < 0.1 * applied, "σ {s} at {applied}");
+    }
+    let slope = (f_hi.tau_max_pa - f_lo.tau_max_pa) / (s_hi - s_lo);
+    assert!(
+        slope > 17f64.to_radians().tan() && slope < 1.0,
+        "dτmax/dσ {slope}"
     );
 }
 

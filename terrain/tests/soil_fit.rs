@@ -125,3 +125,54 @@ fn least_squares_recovers_the_hump_of_a_dense_sand_curve() {
     assert!(g.residual_ratio == 1.0 && g.on_bound, "{g:?}");
     assert_eq!(hump(&[(0.01, 1.0)]).unwrap_err().field, "points");
 }
+
+/// The shear plate's fit reads c, φ and K off Janosi–Hanamoto curves under the stick–slip the
+/// DEM plate shows: ±40 % of the mobilised stress, five whole periods of 24 mm over the 120 mm
+/// travel (the DEM's 20–30 mm), which the whole-curve least squares averages out and a peak pick
+/// would not. The oscillation is not orthogonal to the mobilisation curve, so the fit is biased
+/// (here φ −0.56°, c −11 Pa, K −13 %); the bounds are what matters to the model: 1° of φ moves
+/// τmax by about 3 %.
+#[test]
+fn the_shear_plate_fit_sees_through_stick_slip() {
+    use terrain::dem::rigs::shear_box::ShearCurve;
+    use terrain::dem::rigs::soil_test::fit_plate_shear;
+    let (c, phi, k) = (500.0, 30f64.to_radians(), 8e-3);
+    let curves: Vec<ShearCurve> = [5e3, 15e3, 30e3, 50e3]
+        .iter()
+        .map(|&sigma| {
+            let tau_max = c + sigma * phi.tan();
+            ShearCurve::from_samples(
+                sigma,
+                (1..=240).map(|i| {
+                    let j = 0.5e-3 * i as f64;
+                    let slip = 0.4 * (std::f64::consts::TAU * j / 0.024).sin();
+                    [
+                        j,
+                        tau_max * (1.0 - (-j / k).exp()) * (1.0 + slip),
+                        sigma,
+                        0.0,
+                    ]
+                }),
+            )
+        })
+        .collect();
+    let f = fit_plate_shear(&curves).unwrap();
+    eprintln!("{f:?}");
+    let mc = f.mohr_coulomb;
+    assert!((mc.cohesion_pa - c).abs() < 200.0, "{mc:?}");
+    assert!(
+        (mc.friction_angle_rad - phi).abs().to_degrees() < 1.0,
+        "{mc:?}"
+    );
+    assert!(
+        (f.k_least_squares.k_m / k - 1.0).abs() < 0.15,
+        "{:?}",
+        f.k_least_squares
+    );
+    // Eq 4 reads the oscillation about the plateau as mobilisation still under way (its
+    // logarithm weights the points just below τmax): K several times too long, which is why
+    // the plate's K is the least-squares one.
+    assert!(f.k_eq4_m > 3.0 * k, "{}", f.k_eq4_m);
+    // Each curve's largest sample is 1.4 τmax: a peak pick would overstate the strength so.
+    assert!(curves[3].peak_pa > 1.3 * f.janosi_by_test[3].tau_max_pa);
+}

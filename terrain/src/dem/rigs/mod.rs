@@ -1,5 +1,5 @@
 //! Rigs built on the DEM engine: soil bin, shoe drag test, patch under a track, bench, and
-//! the virtual soil tests (plate sinkage, shear box) that derive a soil from the sand.
+//! the virtual soil tests (plate sinkage, shear box, shear plate) that derive a soil from the sand.
 
 pub mod belt;
 pub mod bench;
@@ -9,6 +9,7 @@ pub mod patch;
 pub mod patch_rig;
 pub mod plate_sinkage;
 pub mod shear_box;
+pub mod shear_plate;
 pub mod shoe;
 pub mod shoe_drag;
 pub mod soil_test;

@@ -9,9 +9,18 @@ use super::bin::{BinSpec, SoilBed, highest_top};
 use crate::dem::{Interaction, RigidBody, Rot3, Shape, V3};
 use crate::error::{ParamError, check_range};
 
-/// Sand beside each long side of the plate, in plate widths: the bin's x is 3 b, so the
-/// walls stand one width from the plate's edges.
+/// Sand beside each long side of the plate in a standard test, in plate widths: the bin's x
+/// is 3 b, so the walls stand one width from the plate's edges (at the track's pressures the
+/// curves are those of a bin three times as wide within a millimetre).
 const SIDE_MARGIN_PER_WIDTH: f64 = 1.0;
+/// Sand beside each long side of a plate pushed to bearing failure, in plate widths. Walls at
+/// one width hold the failure back (22 Dec, scale 4: the 0.2 m plate sinks 66 mm at 400 kPa);
+/// at three it fails at 366 kPa, 7 % under Terzaghi's ½γBN_γ with the box's peak φ (Terzaghi,
+/// *Theoretical Soil Mechanics*, 1943). Prandtl's mechanism reaches the surface farther out
+/// (2·r0·e^((π/2)·tan φ)·cos(45° − φ/2) with r0 = (b/2)/cos(45° + φ/2): 4.3 b beside the plate
+/// at φ = 30°, 8 b at 40°), so three widths is a compromise with the cost, the particles
+/// growing with the bin's width.
+pub const FAILURE_SIDE_MARGIN_PER_WIDTH: f64 = 3.0;
 /// Sand beyond each end of the plate, in plate widths.
 const END_MARGIN_PER_WIDTH: f64 = 0.5;
 /// Depth of the bed in plate widths: the plate sinks at most 0.75 b (see
@@ -20,6 +29,8 @@ const DEPTH_PER_WIDTH: f64 = 2.0;
 /// Pressure at which the plate is taken to have reached the sand, Pa: the datum of the
 /// fitted sinkage (see [`PlateCurve::points`]), 2 % of the 50 kPa the test must reach.
 pub const CONTACT_PRESSURE_PA: f64 = 1e3;
+/// Pressure at which a standard test ends, Pa: above the track's 34–57 kPa (Table 6).
+pub const DEFAULT_MAX_PRESSURE_PA: f64 = 60e3;
 /// Plate thickness, m (rigid: only its bottom and the first millimetres of its sides touch sand).
 const PLATE_THICKNESS_M: f64 = 0.02;
 
@@ -38,11 +49,13 @@ pub struct PlateTest {
     pub max_sinkage_m: f64,
     /// Sampling interval (each sample is the mean over it), s.
     pub sample_s: f64,
+    /// Sand beside each long side of the plate, in plate widths.
+    pub side_margin_widths: f64,
 }
 
 impl PlateTest {
-    /// A plate `width_m` wide and 3 widths long pushed in at 0.1 m/s up to 60 kPa (above
-    /// the track's 34–57 kPa, Table 6) or 0.75 widths of sinkage, sampled every 5 ms.
+    /// A plate `width_m` wide and 3 widths long pushed in at 0.1 m/s up to
+    /// [`DEFAULT_MAX_PRESSURE_PA`] or 0.75 widths of sinkage, sampled every 5 ms.
     ///
     /// 0.1 m/s keeps the test quasi-static: the soil's inertial pressure ρv² ≈ 16 Pa is
     /// a thousandth of the pressures measured.
@@ -51,9 +64,10 @@ impl PlateTest {
             width_m,
             length_m: 3.0 * width_m,
             speed_m_s: 0.1,
-            max_pressure_pa: 60e3,
+            max_pressure_pa: DEFAULT_MAX_PRESSURE_PA,
             max_sinkage_m: 0.75 * width_m,
             sample_s: 5e-3,
+            side_margin_widths: SIDE_MARGIN_PER_WIDTH,
         };
         t.validate()?;
         Ok(t)
@@ -82,14 +96,22 @@ impl PlateTest {
             "m (less than the bed depth)",
         )?;
         check_range(o, "sample_s", self.sample_s, 1e-5, 1.0, "s")?;
+        check_range(
+            o,
+            "side_margin_widths",
+            self.side_margin_widths,
+            0.5,
+            10.0,
+            "plate widths",
+        )?;
         Ok(())
     }
 
-    /// The bin this plate is tested in: a width of sand beside each long side, half a width
-    /// beyond each end, two widths deep; particles of mean radius `radius_m` (±10 %).
+    /// The bin this plate is tested in: `side_margin_widths` of sand beside each long side,
+    /// half a width beyond each end, two widths deep; particles of mean radius `radius_m` (±10 %).
     pub fn bin(&self, radius_m: f64, seed: u64) -> BinSpec {
         BinSpec::settled(
-            self.width_m * (1.0 + 2.0 * SIDE_MARGIN_PER_WIDTH),
+            self.width_m * (1.0 + 2.0 * self.side_margin_widths),
             self.length_m + 2.0 * END_MARGIN_PER_WIDTH * self.width_m,
             DEPTH_PER_WIDTH * self.width_m,
             radius_m,

@@ -106,6 +106,34 @@ pub struct ShearCurve {
 }
 
 impl ShearCurve {
+    /// The curve of samples (j m, τ Pa, σ Pa, dilation m) under the applied pressure
+    /// `applied_pa`: its peak is the largest τ, its normal stress the mean σ up to the peak.
+    pub fn from_samples(applied_pa: f64, samples: impl IntoIterator<Item = [f64; 4]>) -> Self {
+        let mut curve = ShearCurve {
+            applied_pa,
+            normal_pa: f64::NAN,
+            displacement_m: Vec::new(),
+            shear_pa: Vec::new(),
+            normal_by_sample_pa: Vec::new(),
+            dilation_m: Vec::new(),
+            peak_pa: f64::NEG_INFINITY,
+            peak_displacement_m: 0.0,
+        };
+        for [j, tau, sigma, dilation] in samples {
+            curve.displacement_m.push(j);
+            curve.shear_pa.push(tau);
+            curve.normal_by_sample_pa.push(sigma);
+            curve.dilation_m.push(dilation);
+            if tau > curve.peak_pa {
+                curve.peak_pa = tau;
+                curve.peak_displacement_m = j;
+            }
+        }
+        let to_peak = curve.rising_branch().len();
+        curve.normal_pa = curve.normal_by_sample_pa[..to_peak].iter().sum::<f64>() / to_peak as f64;
+        curve
+    }
+
     /// The (j, τ) points from the start of shearing to the peak: the rising branch that
     /// Janosi–Hanamoto's relation describes (a dense sand softens after its peak).
     pub fn rising_branch(&self) -> Vec<(f64, f64)> {
@@ -122,6 +150,21 @@ impl ShearCurve {
     pub fn residual_pa(&self) -> f64 {
         let tail = &self.shear_pa[self.shear_pa.len() * 3 / 4..];
         tail.iter().sum::<f64>() / tail.len().max(1) as f64
+    }
+
+    /// The whole curve as (j m, τ Pa) points.
+    pub fn points(&self) -> Vec<(f64, f64)> {
+        self.displacement_m
+            .iter()
+            .copied()
+            .zip(self.shear_pa.iter().copied())
+            .collect()
+    }
+
+    /// Mean normal stress over the whole curve, Pa.
+    pub fn mean_normal_pa(&self) -> f64 {
+        let n = &self.normal_by_sample_pa;
+        n.iter().sum::<f64>() / n.len().max(1) as f64
     }
 
     /// The whole curve, each τ over the peak: (j m, τ/τ_peak).
@@ -242,16 +285,7 @@ pub fn shear(bed: &SoilBed, spec: &ShearBox, pressure_pa: f64) -> Result<ShearCu
     }
     let z_start = world.bodies[platen].position.z;
     let samples = (spec.travel_m / spec.speed_m_s / (per_sample as f64 * dt)).ceil() as usize;
-    let mut curve = ShearCurve {
-        applied_pa: pressure_pa,
-        normal_pa: f64::NAN,
-        displacement_m: Vec::with_capacity(samples),
-        shear_pa: Vec::with_capacity(samples),
-        normal_by_sample_pa: Vec::with_capacity(samples),
-        dilation_m: Vec::with_capacity(samples),
-        peak_pa: f64::NEG_INFINITY,
-        peak_displacement_m: 0.0,
-    };
+    let mut points = Vec::with_capacity(samples);
     for _ in 0..samples {
         let (mut fx, mut fz) = (0.0, 0.0);
         for _ in 0..per_sample {
@@ -260,20 +294,12 @@ pub fn shear(bed: &SoilBed, spec: &ShearBox, pressure_pa: f64) -> Result<ShearCu
             fz += world.bodies[platen].force.z;
         }
         let k = per_sample as f64;
-        let tau = fx / k / area;
-        curve.normal_by_sample_pa.push((fz / k + weight) / area);
-        let j = world.bodies[ring].position.x;
-        curve.displacement_m.push(j);
-        curve.shear_pa.push(tau);
-        curve
-            .dilation_m
-            .push(world.bodies[platen].position.z - z_start);
-        if tau > curve.peak_pa {
-            curve.peak_pa = tau;
-            curve.peak_displacement_m = j;
-        }
+        points.push([
+            world.bodies[ring].position.x,
+            fx / k / area,
+            (fz / k + weight) / area,
+            world.bodies[platen].position.z - z_start,
+        ]);
     }
-    let to_peak = curve.rising_branch().len().max(1);
-    curve.normal_pa = curve.normal_by_sample_pa[..to_peak].iter().sum::<f64>() / to_peak as f64;
-    Ok(curve)
+    Ok(ShearCurve::from_samples(pressure_pa, points))
 }

@@ -99,9 +99,19 @@ impl Timeline {
         }
     }
 
+    /// Distance dragged by time `t`, m (the integral of [`Self::speed`]).
+    pub fn distance(&self, t: f64) -> f64 {
+        let moving = (t - self.settle_s).max(0.0);
+        if moving < self.accel_s {
+            0.5 * self.speed_m_s * moving * moving / self.accel_s
+        } else {
+            self.speed_m_s * (moving - 0.5 * self.accel_s)
+        }
+    }
+
     /// Distance dragged by the end, m.
     pub fn travel(&self) -> f64 {
-        self.speed_m_s * (self.end_s - self.settle_s - 0.5 * self.accel_s)
+        self.distance(self.end_s)
     }
 }
 
@@ -258,6 +268,9 @@ pub fn drag_observed(
     Ok(rec)
 }
 
+/// Coarse graining of [`DragTest::quick`]'s particles (7.5 mm).
+pub const QUICK_SCALE: f64 = 2.5;
+
 /// A soil-bin drag campaign: one bin, one timeline, many shoes.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct DragTest {
@@ -293,13 +306,23 @@ impl DragTest {
         })
     }
 
-    /// The quick test: 7.5 mm particles (scale 2.5) in a 0.4 × 0.34 × 0.1 m bin, enough for
-    /// a 280 mm shoe and the widest Table 2 V, on the quick timeline (about 4,600 particles).
+    /// The quick test: 7.5 mm particles (scale [`QUICK_SCALE`]) in a 0.4 × 0.34 × 0.1 m bin,
+    /// enough for a 280 mm shoe and the widest Table 2 V, on the quick timeline (about 4,600
+    /// particles).
     pub fn quick() -> Self {
-        let cg = CoarseGraining {
+        Self::quick_bin(CoarseGraining {
             reference_radius_m: 3e-3,
-            scale: 2.5,
-        };
+            scale: QUICK_SCALE,
+        })
+    }
+
+    /// The quick bin and timeline with particles `scale` times Table 1's 3 mm radius: finer
+    /// grains resolve closely spaced grousers, at a cost growing about as scale⁻⁴.
+    pub fn quick_at(scale: f64) -> Result<Self, ParamError> {
+        Ok(Self::quick_bin(CoarseGraining::table1(scale)?))
+    }
+
+    fn quick_bin(cg: CoarseGraining) -> Self {
         Self {
             bin: BinSpec {
                 length_m: 0.4,

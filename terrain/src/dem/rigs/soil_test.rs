@@ -1,23 +1,27 @@
 //! The virtual soil tests of the DEM sand at one particle scale: plate sinkage at two
-//! widths (Bekker kc, kφ, n), the direct shear box at four normal stresses (Mohr–Coulomb
-//! c, φ; Janosi–Hanamoto K), bulk density and angle of repose; the soil they define.
+//! widths (Bekker kc, kφ, n), the grousered shear plate at four normal pressures (Mohr–Coulomb
+//! c, φ; Janosi–Hanamoto K: the shear a track's grousers mobilise, Wong §2.4), the direct shear
+//! box at the same four (the soil-mechanics strength, peak and residual, beside it), bulk
+//! density and angle of repose; the soil they define.
 
 use std::time::Instant;
 
 use serde::Serialize;
 
-use super::bin::{BinSpec, Repose, angle_of_repose, bulk_density, fill};
-use super::plate_sinkage::{PlateCurve, PlateTest, press};
-use super::shear_box::{ShearBox, ShearCurve, shear};
+use super::bin::{BinSpec, Repose, SoilBed, angle_of_repose, bulk_density, fill};
+use super::plate_sinkage::{
+    DEFAULT_MAX_PRESSURE_PA, FAILURE_SIDE_MARGIN_PER_WIDTH, PlateCurve, PlateTest, press,
+};
+use super::shear_box::{self, ShearBox, ShearCurve};
+use super::shear_plate::{self, ShearPlate};
 use crate::dem::{CoarseGraining, DemParams, Interaction};
 use crate::error::{ParamError, check_range};
 use crate::fit::{self, BekkerFit, HumpFit, JanosiFit, MohrCoulombFit, PlateData};
-use crate::shear::HumpShear;
 use crate::soil::{Soil, SoilSpec};
 
 /// Plate widths, m: Wong's two-plate method with the suggested 0.1 and 0.2 m.
 pub const PLATE_WIDTHS_M: [f64; 2] = [0.1, 0.2];
-/// Platen pressures of the shear tests, Pa: the track's range (Table 6: 34–57 kPa under
+/// Normal pressures of the shear tests (plate and box), Pa: the track's range (Table 6: 34–57 kPa under
 /// the tracks, a few kPa under a lightly loaded shoe).
 pub const SHEAR_PRESSURES_PA: [f64; 4] = [5e3, 15e3, 30e3, 50e3];
 /// Side of the cubic angle-of-repose column in mean particle diameters: the same grain
@@ -33,11 +37,14 @@ pub struct SoilTest {
     pub coarse_graining: CoarseGraining,
     /// The plate-sinkage tests.
     pub plates: Vec<PlateTest>,
+    /// The grousered shear plate.
+    pub shear_plate: ShearPlate,
     /// The shear box.
     pub shear_box: ShearBox,
-    /// Platen pressures of the shear tests, Pa.
+    /// Normal pressures of the shear tests, Pa.
     pub shear_pressures_pa: Vec<f64>,
-    /// Plate–sand coefficients (Table 1 particle–rubber: the plates stand for the track).
+    /// Plate–sand coefficients of the sinkage and shear plates (Table 1 particle–rubber: the
+    /// plates stand for the track).
     pub plate_interaction: Interaction,
 }
 
@@ -48,6 +55,13 @@ pub enum Stage {
     Plate {
         /// Plate width, m.
         width_m: f64,
+    },
+    /// Filling the shear plate's bin.
+    ShearPlateFill,
+    /// Dragging the shear plates at one normal pressure.
+    ShearPlate {
+        /// Normal pressure, Pa.
+        pressure_pa: f64,
     },
     /// Filling the shear box.
     ShearFill,
@@ -64,6 +78,10 @@ impl std::fmt::Display for Stage {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             Stage::Plate { width_m } => write!(f, "plate sinkage, b = {width_m} m"),
+            Stage::ShearPlateFill => write!(f, "filling the shear plate's bin"),
+            Stage::ShearPlate { pressure_pa } => {
+                write!(f, "shear plate, {} kPa", pressure_pa * 1e-3)
+            }
             Stage::ShearFill => write!(f, "filling the shear box"),
             Stage::Shear { pressure_pa } => write!(f, "shear box, {} kPa", pressure_pa * 1e-3),
             Stage::Repose => write!(f, "angle of repose"),
@@ -74,11 +92,11 @@ impl std::fmt::Display for Stage {
 /// The soil parameters derived from the tests (the fields of a soil file).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Derived {
-    /// Cohesion c, Pa (Mohr–Coulomb on the peak strengths).
+    /// Cohesion c, Pa (Mohr–Coulomb on the shear plate's τmax).
     pub cohesion_pa: f64,
-    /// Angle of internal friction φ, degrees.
+    /// Angle of internal friction φ, degrees (the same line).
     pub friction_angle_deg: f64,
-    /// Shear deformation modulus K, m (eq 4 on the pooled rising branches).
+    /// Shear deformation modulus K, m (least squares on the shear plate's pooled curves).
     pub shear_modulus_k_m: f64,
     /// Cohesive modulus kc, N/m^(n+1).
     pub kc: f64,
@@ -88,10 +106,6 @@ pub struct Derived {
     pub n: f64,
     /// Interior bulk density of the wider plate's bed, kg/m³.
     pub bulk_density_kg_m3: f64,
-    /// K_r of Wong's hump: residual over peak shear stress (mean over the tests), dimensionless.
-    pub residual_ratio: f64,
-    /// K_w of Wong's hump: shear displacement at the peak (mean over the tests), m.
-    pub peak_shear_displacement_m: f64,
     /// Angle of repose, degrees (not a soil-file field: the calibration check of Table 1).
     pub angle_of_repose_deg: f64,
 }
@@ -101,8 +115,40 @@ pub struct Derived {
 pub struct Fits {
     /// Bekker's relation on both plates.
     pub bekker: BekkerFit,
+    /// The shear plate's curves: the soil's c, φ and K.
+    pub shear_plate: PlateShearFits,
+    /// The shear box's curves: the sand's peak and residual strength, beside the plate's.
+    pub shear_box: BoxShearFits,
+}
+
+/// The fits of the shear plate's curves. Its τ(j) shows stick–slip of ±30–50 % about a level
+/// (shear bands forming and failing every 20–30 mm of travel) and no softening that stands out
+/// of it, so each curve is fitted whole by Janosi–Hanamoto least squares in Pa, and its τmax,
+/// not its largest sample, is the strength.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PlateShearFits {
+    /// Per test: Janosi–Hanamoto least squares on the whole curve (τmax and rms in Pa).
+    pub janosi_by_test: Vec<JanosiFit>,
+    /// Per test: the mean normal stress over the drag, Pa.
+    pub normal_by_test_pa: Vec<f64>,
+    /// The Mohr–Coulomb line on (mean σ, τmax).
+    pub mohr_coulomb: MohrCoulombFit,
+    /// Janosi–Hanamoto least squares on the pooled curves, each over its τmax (τmax and rms
+    /// fractions of τmax): the soil's K.
+    pub k_least_squares: JanosiFit,
+    /// K by the paper's eq 4 on the same points, m, beside it: eq 4 reads the stick–slip about
+    /// the plateau as mobilisation still under way and comes out several times longer.
+    pub k_eq4_m: f64,
+}
+
+/// The fits of the shear box's curves, which have clear peaks (a dense sand's dilatant peak
+/// and its softening to a residual).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BoxShearFits {
     /// The Mohr–Coulomb line on the peak strengths.
     pub mohr_coulomb: MohrCoulombFit,
+    /// The Mohr–Coulomb line on the residual strengths (the mean τ over the last quarter).
+    pub residual_mohr_coulomb: MohrCoulombFit,
     /// K by eq 4 on the pooled rising branches, each normalised by its peak, m.
     pub k_eq4_m: f64,
     /// Janosi–Hanamoto least squares on the same pooled, normalised points (its τmax and rms
@@ -131,6 +177,10 @@ pub struct Fits {
 pub struct Curves {
     /// Pressure–sinkage, one per plate.
     pub plate_sinkage: Vec<PlateCurve>,
+    /// The shear plates the plate curves were measured with.
+    pub plate_spec: ShearPlate,
+    /// The shear plate's interior shear stress–displacement, one per normal pressure.
+    pub shear_plate: Vec<ShearCurve>,
     /// The shear box the shear curves were measured in.
     pub box_spec: ShearBox,
     /// Shear stress–displacement, one per normal stress.
@@ -144,6 +194,10 @@ pub struct Curves {
 pub struct WallTimes {
     /// Each plate: fill and penetration.
     pub plates_s: Vec<f64>,
+    /// Filling the shear plate's bin.
+    pub shear_plate_fill_s: f64,
+    /// Each shear-plate pressure (both plates).
+    pub shear_plate_s: Vec<f64>,
     /// Filling the shear box.
     pub shear_fill_s: f64,
     /// Each shear test.
@@ -182,10 +236,26 @@ impl SoilTest {
                 .iter()
                 .map(|&b| PlateTest::for_width(b))
                 .collect::<Result<_, _>>()?,
+            shear_plate: ShearPlate::STANDARD,
             shear_box: ShearBox::STANDARD,
             shear_pressures_pa: SHEAR_PRESSURES_PA.to_vec(),
             plate_interaction: Interaction::TABLE1_PARTICLE_RUBBER,
         })
+    }
+
+    /// The tests with the plates pushed to `pa` instead of [`DEFAULT_MAX_PRESSURE_PA`]
+    /// (a heavier vehicle's range, or past the sand's bearing capacity), Pa. Above the default
+    /// the bins are widened to [`FAILURE_SIDE_MARGIN_PER_WIDTH`], room for the sand to fail
+    /// (the plate passes cost about three times as long).
+    pub fn with_plate_max_pressure(mut self, pa: f64) -> Result<Self, ParamError> {
+        for p in &mut self.plates {
+            p.max_pressure_pa = pa;
+            if pa > DEFAULT_MAX_PRESSURE_PA {
+                p.side_margin_widths = FAILURE_SIDE_MARGIN_PER_WIDTH;
+            }
+            p.validate()?;
+        }
+        Ok(self)
     }
 
     /// The stages in the order [`Self::run`] runs them.
@@ -195,6 +265,12 @@ impl SoilTest {
             .iter()
             .map(|p| Stage::Plate { width_m: p.width_m })
             .collect();
+        s.push(Stage::ShearPlateFill);
+        s.extend(
+            self.shear_pressures_pa
+                .iter()
+                .map(|&p| Stage::ShearPlate { pressure_pa: p }),
+        );
         s.push(Stage::ShearFill);
         s.extend(
             self.shear_pressures_pa
@@ -210,7 +286,6 @@ impl SoilTest {
     pub fn run(&self, progress: &mut dyn FnMut(Stage)) -> Result<SoilTestReport, ParamError> {
         let start = Instant::now();
         let radius = self.coarse_graining.radius();
-        let params = |bin: &BinSpec| DemParams::table1(bin.min_radius());
         let mut particles = Vec::new();
         let (mut plates, mut plates_s) = (Vec::new(), Vec::new());
         let (mut density, mut widest) = (f64::NAN, 0.0);
@@ -220,7 +295,7 @@ impl SoilTest {
             });
             let t = Instant::now();
             let bin = test.bin(radius, 1 + k as u64);
-            let bed = fill(&bin, params(&bin)?)?;
+            let bed = fill(&bin, sand(&bin)?)?;
             particles.push(bed.world.particles.len());
             plates.push(press(&bed, test, &self.plate_interaction)?);
             plates_s.push(t.elapsed().as_secs_f64());
@@ -230,19 +305,21 @@ impl SoilTest {
                 density = bulk_density(&bed);
             }
         }
-        progress(Stage::ShearFill);
-        let t = Instant::now();
-        let bin = self.shear_box.bin(radius, 11);
-        let bed = fill(&bin, params(&bin)?)?;
-        particles.push(bed.world.particles.len());
-        let shear_fill_s = t.elapsed().as_secs_f64();
-        let (mut shears, mut shear_s) = (Vec::new(), Vec::new());
-        for &p in &self.shear_pressures_pa {
-            progress(Stage::Shear { pressure_pa: p });
-            let t = Instant::now();
-            shears.push(shear(&bed, &self.shear_box, p)?);
-            shear_s.push(t.elapsed().as_secs_f64());
-        }
+        let plate = self.shear_series(
+            &self.shear_plate.bin(radius, 31),
+            Stage::ShearPlateFill,
+            |p| Stage::ShearPlate { pressure_pa: p },
+            &|bed, p| shear_plate::shear(bed, &self.shear_plate, p, &self.plate_interaction),
+            progress,
+        )?;
+        let shear_box = self.shear_series(
+            &self.shear_box.bin(radius, 11),
+            Stage::ShearFill,
+            |p| Stage::Shear { pressure_pa: p },
+            &|bed, p| shear_box::shear(bed, &self.shear_box, p),
+            progress,
+        )?;
+        particles.extend([plate.particles, shear_box.particles]);
         progress(Stage::Repose);
         let t = Instant::now();
         let side = REPOSE_COLUMN_DIAMETERS * 2.0 * radius;
@@ -252,27 +329,31 @@ impl SoilTest {
             depth_m: side,
             ..self.shear_box.bin(radius, 21)
         };
-        let repose = angle_of_repose(&column, params(&column)?, REPOSE_COLLAPSE_S)?;
+        let repose = angle_of_repose(&column, sand(&column)?, REPOSE_COLLAPSE_S)?;
         particles.push(repose.particles);
         let repose_s = t.elapsed().as_secs_f64();
         let tests = Curves {
             plate_sinkage: plates,
+            plate_spec: self.shear_plate,
+            shear_plate: plate.curves,
             box_spec: self.shear_box,
-            shear_box: shears,
+            shear_box: shear_box.curves,
             repose,
         };
         let fits = fit_all(&tests)?;
         Ok(SoilTestReport {
             derived: Derived {
-                cohesion_pa: fits.mohr_coulomb.cohesion_pa,
-                friction_angle_deg: fits.mohr_coulomb.friction_angle_rad.to_degrees(),
-                shear_modulus_k_m: fits.k_eq4_m,
+                cohesion_pa: fits.shear_plate.mohr_coulomb.cohesion_pa,
+                friction_angle_deg: fits
+                    .shear_plate
+                    .mohr_coulomb
+                    .friction_angle_rad
+                    .to_degrees(),
+                shear_modulus_k_m: fits.shear_plate.k_least_squares.k_m,
                 kc: fits.bekker.kc,
                 kphi: fits.bekker.kphi,
                 n: fits.bekker.n,
                 bulk_density_kg_m3: density,
-                residual_ratio: fits.residual_ratio,
-                peak_shear_displacement_m: fits.peak_shear_displacement_m,
                 angle_of_repose_deg: tests.repose.angle_deg,
             },
             fits,
@@ -283,10 +364,60 @@ impl SoilTest {
             wall_s: start.elapsed().as_secs_f64(),
             wall_by_test: WallTimes {
                 plates_s,
-                shear_fill_s,
-                shear_s,
+                shear_plate_fill_s: plate.fill_s,
+                shear_plate_s: plate.test_s,
+                shear_fill_s: shear_box.fill_s,
+                shear_s: shear_box.test_s,
                 repose_s,
             },
+        })
+    }
+}
+
+/// Table 1's sand for `bin`, its time step set by the bin's smallest grain.
+fn sand(bin: &BinSpec) -> Result<DemParams, ParamError> {
+    DemParams::table1(bin.min_radius())
+}
+
+/// One shear test at every normal pressure on copies of one bed.
+struct ShearSeries {
+    /// One curve per pressure.
+    curves: Vec<ShearCurve>,
+    /// Particles in the bed.
+    particles: usize,
+    /// Wall-clock time of the fill, s.
+    fill_s: f64,
+    /// Wall-clock time of each test, s.
+    test_s: Vec<f64>,
+}
+
+impl SoilTest {
+    /// Fills `bin` and runs `test` on copies of it at each shear pressure, telling `progress`
+    /// `fill` and then `stage(p)` as each starts.
+    fn shear_series(
+        &self,
+        bin: &BinSpec,
+        fill_stage: Stage,
+        stage: fn(f64) -> Stage,
+        test: &dyn Fn(&SoilBed, f64) -> Result<ShearCurve, ParamError>,
+        progress: &mut dyn FnMut(Stage),
+    ) -> Result<ShearSeries, ParamError> {
+        progress(fill_stage);
+        let t = Instant::now();
+        let bed = fill(bin, sand(bin)?)?;
+        let fill_s = t.elapsed().as_secs_f64();
+        let (mut curves, mut test_s) = (Vec::new(), Vec::new());
+        for &p in &self.shear_pressures_pa {
+            progress(stage(p));
+            let t = Instant::now();
+            curves.push(test(&bed, p)?);
+            test_s.push(t.elapsed().as_secs_f64());
+        }
+        Ok(ShearSeries {
+            curves,
+            particles: bed.world.particles.len(),
+            fill_s,
+            test_s,
         })
     }
 }
@@ -301,20 +432,52 @@ pub fn fit_all(tests: &Curves) -> Result<Fits, ParamError> {
             points: c.points(),
         })
         .collect();
-    let bekker = fit::bekker(&plates)?;
-    let strengths: Vec<(f64, f64)> = tests
-        .shear_box
+    Ok(Fits {
+        bekker: fit::bekker(&plates)?,
+        shear_plate: fit_plate_shear(&tests.shear_plate)?,
+        shear_box: fit_box_shear(&tests.shear_box)?,
+    })
+}
+
+/// The shear plate's fits (see [`PlateShearFits`]).
+pub fn fit_plate_shear(curves: &[ShearCurve]) -> Result<PlateShearFits, ParamError> {
+    let janosi_by_test = curves
         .iter()
-        .map(|c| (c.normal_pa, c.peak_pa))
-        .collect();
-    let mohr_coulomb = fit::mohr_coulomb(&strengths)?;
-    let branches: Vec<Vec<(f64, f64)>> = tests
-        .shear_box
+        .map(|c| fit::janosi(&c.points()))
+        .collect::<Result<Vec<_>, _>>()?;
+    let normal_by_test_pa: Vec<f64> = curves.iter().map(ShearCurve::mean_normal_pa).collect();
+    let strengths: Vec<(f64, f64)> = normal_by_test_pa
         .iter()
-        .map(ShearCurve::rising_branch)
+        .zip(&janosi_by_test)
+        .map(|(&s, f)| (s, f.tau_max_pa))
         .collect();
-    let k_eq4_by_test_m = tests
-        .shear_box
+    let pooled: Vec<(f64, f64)> = curves
+        .iter()
+        .zip(&janosi_by_test)
+        .flat_map(|(c, f)| {
+            c.points()
+                .into_iter()
+                .map(move |(j, t)| (j, t / f.tau_max_pa))
+        })
+        .collect();
+    Ok(PlateShearFits {
+        mohr_coulomb: fit::mohr_coulomb(&strengths)?,
+        k_eq4_m: fit::shear_modulus_eq4(&pooled, 1.0)?,
+        k_least_squares: fit::janosi(&pooled)?,
+        janosi_by_test,
+        normal_by_test_pa,
+    })
+}
+
+/// The shear box's fits (see [`BoxShearFits`]).
+pub fn fit_box_shear(curves: &[ShearCurve]) -> Result<BoxShearFits, ParamError> {
+    let strengths: Vec<(f64, f64)> = curves.iter().map(|c| (c.normal_pa, c.peak_pa)).collect();
+    let residuals: Vec<(f64, f64)> = curves
+        .iter()
+        .map(|c| (c.mean_normal_pa(), c.residual_pa()))
+        .collect();
+    let branches: Vec<Vec<(f64, f64)>> = curves.iter().map(ShearCurve::rising_branch).collect();
+    let k_eq4_by_test_m = curves
         .iter()
         .zip(&branches)
         .map(|(c, b)| fit::shear_modulus_eq4(b, c.peak_pa))
@@ -323,37 +486,28 @@ pub fn fit_all(tests: &Curves) -> Result<Fits, ParamError> {
         .iter()
         .map(|b| fit::janosi(b))
         .collect::<Result<Vec<_>, _>>()?;
-    let pooled: Vec<(f64, f64)> = tests
-        .shear_box
+    let pooled: Vec<(f64, f64)> = curves
         .iter()
         .zip(&branches)
         .flat_map(|(c, b)| b.iter().map(move |&(j, t)| (j, t / c.peak_pa)))
         .collect();
-    let normalised: Vec<Vec<(f64, f64)>> =
-        tests.shear_box.iter().map(ShearCurve::normalised).collect();
+    let normalised: Vec<Vec<(f64, f64)>> = curves.iter().map(ShearCurve::normalised).collect();
     let hump_by_test = normalised
         .iter()
         .map(|c| fit::hump(c))
         .collect::<Result<Vec<_>, _>>()?;
-    let residual_ratio_by_test: Vec<f64> = tests
-        .shear_box
-        .iter()
-        .map(|c| c.residual_pa() / c.peak_pa)
-        .collect();
-    let tests_n = tests.shear_box.len().max(1) as f64;
-    Ok(Fits {
+    let residual_ratio_by_test: Vec<f64> =
+        curves.iter().map(|c| c.residual_pa() / c.peak_pa).collect();
+    let tests_n = curves.len().max(1) as f64;
+    Ok(BoxShearFits {
+        mohr_coulomb: fit::mohr_coulomb(&strengths)?,
+        residual_mohr_coulomb: fit::mohr_coulomb(&residuals)?,
         residual_ratio: residual_ratio_by_test.iter().sum::<f64>() / tests_n,
-        peak_shear_displacement_m: tests
-            .shear_box
-            .iter()
-            .map(|c| c.peak_displacement_m)
-            .sum::<f64>()
+        peak_shear_displacement_m: curves.iter().map(|c| c.peak_displacement_m).sum::<f64>()
             / tests_n,
         residual_ratio_by_test,
         hump: fit::hump(&normalised.concat())?,
         hump_by_test,
-        bekker,
-        mohr_coulomb,
         k_eq4_m: fit::shear_modulus_eq4(&pooled, 1.0)?,
         k_least_squares: fit::janosi(&pooled)?,
         k_eq4_by_test_m,
@@ -376,8 +530,8 @@ impl SoilTestReport {
         Soil::new(SoilSpec {
             name: name.to_string(),
             source: format!(
-                "uatv soil-test --dem --scale {}: virtual plate-sinkage, direct-shear and \
-                 density tests on the paper's Table 1 DEM sand",
+                "uatv soil-test --dem --scale {}: virtual plate-sinkage, shear-plate, \
+                 direct-shear and density tests on the paper's Table 1 DEM sand",
                 self.scale
             ),
             cohesion_pa: d.cohesion_pa,
@@ -387,10 +541,8 @@ impl SoilTestReport {
             kphi: d.kphi,
             n: d.n,
             bulk_density_kg_m3: d.bulk_density_kg_m3,
-            hump_shear: Some(HumpShear {
-                residual_ratio: d.residual_ratio,
-                peak_displacement_m: d.peak_shear_displacement_m,
-            }),
+            // The plate's curves show no softening out of their stick–slip (PlateShearFits).
+            hump_shear: None,
         })
     }
 
@@ -418,57 +570,67 @@ impl SoilTestReport {
                 )
             })
             .collect();
-        let normals: Vec<String> = self
-            .tests
-            .shear_box
-            .iter()
-            .map(|c| format!("{:.1}", c.normal_pa * 1e-3))
-            .collect();
+        let kpa = |v: &mut dyn Iterator<Item = f64>| -> String {
+            v.map(|x| format!("{:.1}", x * 1e-3))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        let (fp, fb) = (&f.shear_plate, &f.shear_box);
+        let plate = &self.tests.plate_spec;
         let bound = |b: bool| if b { " (on its bound c >= 0)" } else { "" };
+        let deg = |m: &fit::MohrCoulombFit| m.friction_angle_rad.to_degrees();
         let header = format!(
-            "# Written by `uatv soil-test --dem --scale {scale}`: virtual soil tests on the paper's Table 1\n\
+            "# Written by `uatv soil-test --dem --scale {scale}{max}`: virtual soil tests on the paper's Table 1\n\
              # DEM sand (Hertz–Mindlin, no cohesion), particles {r:.1} mm ({scale} × 3 mm), {wall:.0} s wall.\n\
-             # c, phi: direct shear box {side} m, Mohr–Coulomb line on the peak strengths at normal\n\
-             #   stresses {normals} kPa; rms residual {mc_rms:.0} Pa{c_bound}.\n\
-             # K: the paper's eq 4 on the rising branches (each over its peak), pooled; least-squares\n\
-             #   Janosi–Hanamoto on the same points gives {k_ls:.2} mm (rms {k_ls_rms:.3} of the peak).\n\
-             # hump_shear: Wong's hump-shaped curve read off the box curves (sheared to {travel:.0} mm) as he\n\
-             #   reads it: K_r = residual (mean tau over the last quarter) / peak, by test {krs}; K_w = the\n\
-             #   peak's displacement, by test {kws} mm; both averaged. Least squares on the whole curves\n\
-             #   gives K_r {h_kr:.2}, K_w {h_kw:.1} mm (rms {h_rms:.3} of the peak{h_bound}).\n\
+             # c, phi, K: grousered shear plate (Wong's bevameter shear test), {pw} m wide, {ph:.0} mm grousers\n\
+             #   {pl} m apart, plates of {n0} and {n1} grousers dragged at {pv} m/s for {pt:.0} mm, the interior shear\n\
+             #   stress by their difference; Janosi–Hanamoto least squares on each whole curve gives tau_max at\n\
+             #   normal stresses {pn} kPa: tau_max {pts} kPa; Mohr–Coulomb on them, rms {p_rms:.0} Pa{p_bound}.\n\
+             #   K: least squares on the pooled curves (each over its tau_max), rms {p_ls_rms:.3} of tau_max; the\n\
+             #   paper's eq 4 on the same points gives {p_eq4:.1} mm, misreading the stick-slip as mobilisation.\n\
+             #   No hump_shear: the plate's curves show no softening that stands out of their stick-slip.\n\
+             # Beside it, the direct shear box {side} m at normal stresses {normals} kPa: peak c {bc:.0} Pa,\n\
+             #   phi {bphi:.1} deg (rms {mc_rms:.0} Pa{c_bound}); residual c {brc:.0} Pa, phi {brphi:.1} deg; Wong's hump\n\
+             #   K_r {kr:.2}, K_w {kw:.1} mm. The box measures the dense sand's dilatant peak, which a dragged\n\
+             #   grouser plate does not mobilise.\n\
              # kc, kphi, n: plate sinkage, plates {plates},\n\
              #   sinkage from first contact, least squares in pressure on both plates: rms residual {b_rms:.0} Pa\n\
              #   ({b_rel:.1} % of the mean pressure){b_bound}.\n\
              # Bulk density: interior of the {bw} m plate's settled bin. Angle of repose {repose:.1} deg.\n\
              # Regenerate with the command above; do not edit by hand.\n",
             scale = self.scale,
+            max = match self.tests.plate_sinkage.first() {
+                Some(c) if c.test.max_pressure_pa != DEFAULT_MAX_PRESSURE_PA => {
+                    format!(" --plate-max-kpa {}", c.test.max_pressure_pa * 1e-3)
+                }
+                _ => String::new(),
+            },
             r = self.particle_radius_m * 1e3,
             wall = self.wall_s,
+            pw = plate.width_m,
+            ph = plate.grouser_height_m * 1e3,
+            pl = plate.spacing_m,
+            n0 = plate.grousers[0],
+            n1 = plate.grousers[1],
+            pv = plate.timeline.speed_m_s,
+            pt = plate.timeline.travel() * 1e3,
+            pn = kpa(&mut fp.normal_by_test_pa.iter().copied()),
+            pts = kpa(&mut fp.janosi_by_test.iter().map(|j| j.tau_max_pa)),
+            p_rms = fp.mohr_coulomb.rms_pa,
+            p_bound = bound(fp.mohr_coulomb.cohesion_on_bound),
+            p_eq4 = fp.k_eq4_m * 1e3,
+            p_ls_rms = fp.k_least_squares.rms_pa,
             side = self.tests.box_spec.side_m,
-            normals = normals.join(", "),
-            mc_rms = f.mohr_coulomb.rms_pa,
-            c_bound = bound(f.mohr_coulomb.cohesion_on_bound),
-            k_ls = f.k_least_squares.k_m * 1e3,
-            k_ls_rms = f.k_least_squares.rms_pa,
+            normals = kpa(&mut self.tests.shear_box.iter().map(|c| c.normal_pa)),
+            bc = fb.mohr_coulomb.cohesion_pa,
+            bphi = deg(&fb.mohr_coulomb),
+            mc_rms = fb.mohr_coulomb.rms_pa,
+            c_bound = bound(fb.mohr_coulomb.cohesion_on_bound),
+            brc = fb.residual_mohr_coulomb.cohesion_pa,
+            brphi = deg(&fb.residual_mohr_coulomb),
+            kr = fb.residual_ratio,
+            kw = fb.peak_shear_displacement_m * 1e3,
             plates = widths.join(" and "),
-            travel = self.tests.box_spec.travel_m * 1e3,
-            h_rms = f.hump.rms,
-            h_bound = if f.hump.on_bound { " (on a bound)" } else { "" },
-            krs = f
-                .residual_ratio_by_test
-                .iter()
-                .map(|k| format!("{k:.2}"))
-                .collect::<Vec<_>>()
-                .join(", "),
-            kws = self
-                .tests
-                .shear_box
-                .iter()
-                .map(|c| format!("{:.0}", c.peak_displacement_m * 1e3))
-                .collect::<Vec<_>>()
-                .join(", "),
-            h_kr = f.hump.residual_ratio,
-            h_kw = f.hump.peak_displacement_m * 1e3,
             b_rms = f.bekker.rms_pa,
             b_rel = f.bekker.relative_rms * 100.0,
             b_bound = if f.bekker.on_bound.is_empty() {
