@@ -4,25 +4,18 @@
 use std::path::{Path, PathBuf};
 
 use recording::dem_sink::DemRecorders;
-use recording::{LiveLog, Rates, Recorders, RerunLive, Targets};
+use recording::{Rates, Recorders, Targets};
 use vehicle_models::Vehicle;
 
 use crate::error::Error;
 
 /// Which recordings to write and stream (the `--rrd`, `--mcap`, `--spawn`, `--connect` and
-/// `--foxglove` flags).
+/// `--foxglove` flags): the targets as asked, before each run's file names are derived from them.
 #[derive(Debug, Clone, Default)]
 pub struct Recordings {
-    /// The Rerun recording.
-    pub rrd: Option<PathBuf>,
-    /// The Foxglove MCAP recording.
-    pub mcap: Option<PathBuf>,
-    /// The live Rerun viewer.
-    pub rerun_live: Option<RerunLive>,
-    /// The live Foxglove WebSocket server's `HOST:PORT`.
-    pub foxglove: Option<String>,
-    /// What each live stream delivered, as its run's recording closed.
-    pub live_log: LiveLog,
+    /// The files and live streams asked for; a command that records several runs writes each
+    /// to its own file named from these (see [`run_path`]).
+    pub asked: Targets,
 }
 
 /// `tow.rrd` with run `pre` → `tow.pre.rrd` (commands that simulate several runs write one
@@ -64,8 +57,8 @@ impl Recordings {
     fn targets(&self, run: Option<&str>) -> Result<Targets, Error> {
         recording::interrupt::install();
         self.check()?;
-        let rrd = self.rrd.as_deref().map(|p| run_path(p, run));
-        let mcap = self.mcap.as_deref().map(|p| run_path(p, run));
+        let rrd = self.asked.rrd.as_deref().map(|p| run_path(p, run));
+        let mcap = self.asked.mcap.as_deref().map(|p| run_path(p, run));
         if let (Some(r), Some(m)) = (&rrd, &mcap) {
             crate::output::check_distinct(&[("--rrd", r), ("--mcap", m)])?;
         }
@@ -81,16 +74,15 @@ impl Recordings {
         Ok(Targets {
             rrd,
             mcap,
-            rerun_live: self.rerun_live.clone(),
-            foxglove: self.foxglove.clone(),
-            log: self.live_log.clone(),
+            ..self.asked.clone()
         })
     }
 
     /// Refuses recordings that cannot be files before anything runs: a folder, or both flags
     /// naming one file.
     pub fn check(&self) -> Result<(), Error> {
-        for (flag, p) in [("--rrd", &self.rrd), ("--mcap", &self.mcap)] {
+        let asked = &self.asked;
+        for (flag, p) in [("--rrd", &asked.rrd), ("--mcap", &asked.mcap)] {
             if let Some(p) = p.as_deref().filter(|p| p.is_dir()) {
                 return Err(Error::Usage(format!(
                     "{flag} {}: is a folder; give a file",
@@ -98,7 +90,7 @@ impl Recordings {
                 )));
             }
         }
-        if let (Some(r), Some(m)) = (&self.rrd, &self.mcap) {
+        if let (Some(r), Some(m)) = (&asked.rrd, &asked.mcap) {
             crate::output::check_distinct(&[("--rrd", r), ("--mcap", m)])?;
         }
         Ok(())
@@ -106,10 +98,7 @@ impl Recordings {
 
     /// Whether any file or live stream is asked for.
     pub fn any(&self) -> bool {
-        self.rrd.is_some()
-            || self.mcap.is_some()
-            || self.rerun_live.is_some()
-            || self.foxglove.is_some()
+        self.asked.rerun() || self.asked.foxglove_any()
     }
 
     /// Opens the requested files for one soil-bin drag test called `title` (`run` as in

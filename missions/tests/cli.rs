@@ -22,6 +22,15 @@ fn json(args: &[&str]) -> Value {
     serde_json::from_str(&out).unwrap()
 }
 
+/// A JSON array of numbers.
+fn floats(v: &Value) -> Vec<f64> {
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect()
+}
+
 #[test]
 fn table6_json_has_the_stable_shape() {
     let v = json(&["table6", "--json"]);
@@ -108,27 +117,39 @@ fn shoe_json_and_table2() {
 #[test]
 fn shoe_on_the_joint_calibration_takes_the_papers_v_angles_at_90_mm() {
     // The joint d (10.5 mm) fits a 60° V at 90 mm spacing, which the Table 6 fit's 50 mm does
-    // not; at 5 kPa the thrust is of the order of the load and rises with the V-angle.
-    let mut ratios = Vec::new();
-    for v in ["0", "30", "45", "60"] {
-        let r = json(&[
-            "shoe",
-            "--calibration",
-            "joint-sand",
-            "--soil",
-            "dem-sand",
-            "--spacing-mm",
-            "90",
-            "--v-angle-deg",
-            v,
-            "--pressure-kpa",
-            "5",
-            "--json",
-        ]);
-        ratios.push(r["thrust_n"].as_f64().unwrap() / r["load_n"].as_f64().unwrap());
-    }
-    assert!(ratios.windows(2).all(|w| w[0] < w[1]), "{ratios:?}");
-    assert!(ratios.iter().all(|r| (0.5..3.0).contains(r)), "{ratios:?}");
+    // not; at 5 kPa on dem-sand the thrust is of the order of the load. The V-angle enters the
+    // shoe only through the cohesion term c·h·b·tan α (eq 16), so on dem-sand (c = 0) the thrust
+    // is the same at every angle, and on the cohesive joint-sand it rises with the angle.
+    let ratios = |soil: &str| -> Vec<f64> {
+        ["0", "30", "45", "60"]
+            .iter()
+            .map(|v| {
+                let r = json(&[
+                    "shoe",
+                    "--calibration",
+                    "joint-sand",
+                    "--soil",
+                    soil,
+                    "--spacing-mm",
+                    "90",
+                    "--v-angle-deg",
+                    v,
+                    "--pressure-kpa",
+                    "5",
+                    "--json",
+                ]);
+                r["thrust_n"].as_f64().unwrap() / r["load_n"].as_f64().unwrap()
+            })
+            .collect()
+    };
+    let dem = ratios("dem-sand");
+    assert!(
+        dem.iter().all(|r| (r / dem[0] - 1.0).abs() < 1e-12),
+        "{dem:?}"
+    );
+    assert!(dem.iter().all(|r| (0.5..3.0).contains(r)), "{dem:?}");
+    let joint = ratios("joint-sand");
+    assert!(joint.windows(2).all(|w| w[0] < w[1]), "{joint:?}");
     let (ok, _, err) = uatv(&[
         "shoe",
         "--spacing-mm",
@@ -147,7 +168,7 @@ fn shoe_on_the_joint_calibration_takes_the_papers_v_angles_at_90_mm() {
 }
 
 #[test]
-fn shoe_plate_reports_both_readings_and_the_equilibrium_one_carries_the_load() {
+fn shoe_plate_reports_every_reading_and_the_equilibrium_ones_carry_the_load() {
     let v = json(&[
         "shoe",
         "--pressure-kpa",
@@ -164,18 +185,27 @@ fn shoe_plate_reports_both_readings_and_the_equilibrium_one_carries_the_load() {
     ]);
     let load = v["load_n"].as_f64().unwrap();
     let plate = &v["plate"];
-    assert_eq!(plate["default_reading"], "equilibrium");
+    assert_eq!(plate["default_reading"], "tip-plane");
     let readings = plate["readings"].as_array().unwrap();
+    assert_eq!(readings.len(), 3);
     let by = |name: &str| readings.iter().find(|r| r["reading"] == name).unwrap();
-    let (printed, equilibrium) = (by("printed"), by("equilibrium"));
+    let (printed, equilibrium, tip) = (by("printed"), by("equilibrium"), by("tip-plane"));
     assert_eq!(equilibrium["grousers"], 3);
     let carried = |r: &serde_json::Value| r["carried_load_n"].as_f64().unwrap();
-    assert!(
-        (carried(equilibrium) / load - 1.0).abs() < 1e-9,
-        "{equilibrium}"
-    );
+    for r in [equilibrium, tip] {
+        assert!((carried(r) / load - 1.0).abs() < 1e-9, "{r}");
+    }
     assert!(carried(printed) > load, "{printed}");
-    assert_eq!(plate["thrust_n"], equilibrium["thrust_n"]);
+    // The tip plane drops eq 17's surcharge term and nothing else; on this stiff sand the tips
+    // carry the 126 N and the base floats, so there is no surcharge and the two coincide.
+    let f = |r: &serde_json::Value, k: &str| r[k].as_f64().unwrap();
+    assert_eq!(
+        f(tip, "t1") + f(tip, "t2"),
+        f(equilibrium, "t1") + f(equilibrium, "t2")
+    );
+    assert_eq!(f(equilibrium, "base_pressure_pa"), 0.0, "{equilibrium}");
+    assert_eq!(f(tip, "t5"), f(equilibrium, "t5"), "{tip} {equilibrium}");
+    assert_eq!(plate["thrust_n"], tip["thrust_n"]);
 }
 
 #[test]
@@ -439,8 +469,8 @@ fn compare_writes_a_side_by_side_table_and_plots() {
     assert!(!ok && err.contains("beach-tow"), "{err}");
 }
 
-/// The soil tests at the coarsest scale (24 mm particles, ≈ 15 s): the JSON's shape, and a
-/// written soil file that loads as a soil.
+/// The soil tests at the coarsest scale (24 mm particles, ≈ 15 s), the plates pushed to 100
+/// kPa: the JSON's shape, and a written soil file that loads as a soil.
 #[test]
 fn soil_test_json_and_written_soil() {
     let dir = tempfile::tempdir().unwrap();
@@ -450,6 +480,8 @@ fn soil_test_json_and_written_soil() {
         "--dem",
         "--scale",
         "8",
+        "--plate-max-kpa",
+        "100",
         "--json",
         "--write",
         file.to_str().unwrap(),
@@ -469,8 +501,32 @@ fn soil_test_json_and_written_soil() {
     }
     assert_eq!(v["scale"], 8.0);
     assert!(v["wall_s"].as_f64().unwrap() > 0.0);
-    assert_eq!(v["tests"]["plate_sinkage"].as_array().unwrap().len(), 2);
+    let plates = v["tests"]["plate_sinkage"].as_array().unwrap();
+    assert_eq!(plates.len(), 2);
+    // Each plate goes on to the asked 100 kPa (its last sample the first at or above it),
+    // unless it reaches its sinkage limit first.
+    for c in plates {
+        let f = |k: &str| c["test"][k].as_f64().unwrap();
+        assert_eq!(f("max_pressure_pa"), 100e3);
+        let p = floats(&c["pressure_pa"]);
+        let z = *floats(&c["sinkage_m"]).last().unwrap();
+        let last = *p.last().unwrap();
+        assert!(
+            (last >= 100e3 && p[..p.len() - 1].iter().all(|&x| x < 100e3))
+                || z >= f("max_sinkage_m") - 1e-9,
+            "plate {}: ends at {last} Pa, {z} m",
+            f("width_m")
+        );
+    }
     assert_eq!(v["tests"]["shear_box"].as_array().unwrap().len(), 4);
+    assert_eq!(v["tests"]["shear_plate"].as_array().unwrap().len(), 4);
+    assert_eq!(
+        v["fits"]["shear_plate"]["janosi_by_test"]
+            .as_array()
+            .unwrap()
+            .len(),
+        4
+    );
     assert!(
         v["tests"]["shear_box"][0]["shear_pa"]
             .as_array()
@@ -487,7 +543,7 @@ fn soil_test_json_and_written_soil() {
         assert!(
             std::fs::read_to_string(&file)
                 .unwrap()
-                .contains("# Written by `uatv soil-test --dem --scale 8`")
+                .contains("# Written by `uatv soil-test --dem --scale 8 --plate-max-kpa 100`")
         );
     } else {
         assert!(!file.exists());
@@ -502,4 +558,52 @@ fn soil_test_json_and_written_soil() {
             "{err}"
         );
     }
+}
+
+/// `--scale` with `--quick`: the quick bin filled with other grains (12 and 9 mm, a 200 mm
+/// shoe, which leaves the four grains the bin needs beside it; seconds).
+#[test]
+fn soil_bin_quick_takes_a_particle_scale() {
+    let run = |s: &str| {
+        json(&[
+            "soil-bin",
+            "--dem",
+            "--quick",
+            "--width-mm",
+            "200",
+            "--scale",
+            s,
+            "--json",
+        ])
+    };
+    let (s4, s3) = (run("4"), run("3"));
+    let f = |v: &Value, k: &str| v[k].as_f64().unwrap();
+    assert_eq!(f(&s4, "coarse_graining_scale"), 4.0);
+    assert!((f(&s3, "particle_radius_mm") - 9.0).abs() < 1e-9);
+    // One bin holds (4/3)³ ≈ 2.37 times as many 9 mm grains as 12 mm ones.
+    let ratio = f(&s3, "particles") / f(&s4, "particles");
+    assert!((2.0..2.8).contains(&ratio), "{ratio}");
+    for v in [&s4, &s3] {
+        let t = f(&v["rows"][0], "dem_thrust_n");
+        assert!(t.is_finite() && t > 0.0, "{t}");
+    }
+}
+
+#[test]
+fn soil_bin_packings_average_independently_packed_beds() {
+    let one = json(&["soil-bin", "--dem", "--quick", "--json"]);
+    let two = json(&["soil-bin", "--dem", "--quick", "--packings", "2", "--json"]);
+    assert_eq!(two["packings"], 2);
+    let (r1, r2) = (&one["rows"][0], &two["rows"][0]);
+    let by = floats(&r2["dem_thrust_by_packing_n"]);
+    assert_eq!(by.len(), 2);
+    // The first packing is the bed of a one-packing run (seed 1); the second is another bed.
+    assert_eq!(by[0], r1["dem_thrust_n"].as_f64().unwrap());
+    assert_ne!(by[0], by[1]);
+    let f = |r: &Value, k: &str| r[k].as_f64().unwrap();
+    assert!((f(r2, "dem_thrust_n") - 0.5 * (by[0] + by[1])).abs() < 1e-9);
+    // Two values' sample standard deviation is their difference over √2.
+    let sd = (by[0] - by[1]).abs() / std::f64::consts::SQRT_2;
+    assert!((f(r2, "dem_thrust_packing_sd_n") - sd).abs() < 1e-9, "{r2}");
+    assert_eq!(f(r1, "dem_thrust_packing_sd_n"), 0.0);
 }

@@ -5,7 +5,7 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use recording::RerunLive;
+use recording::{RerunLive, Targets};
 
 use crate::error::Error;
 use crate::record::Recordings;
@@ -56,15 +56,17 @@ impl RecordArgs {
     /// The recordings the flags ask for.
     pub fn recordings(&self) -> Recordings {
         Recordings {
-            rrd: self.rrd.clone(),
-            mcap: self.mcap.clone(),
-            rerun_live: if self.spawn {
-                Some(RerunLive::Spawn)
-            } else {
-                self.connect.clone()
+            asked: Targets {
+                rrd: self.rrd.clone(),
+                mcap: self.mcap.clone(),
+                rerun_live: if self.spawn {
+                    Some(RerunLive::Spawn)
+                } else {
+                    self.connect.clone()
+                },
+                foxglove: self.foxglove.clone(),
+                log: recording::LiveLog::default(),
             },
-            foxglove: self.foxglove.clone(),
-            live_log: recording::LiveLog::default(),
         }
     }
 }
@@ -79,7 +81,7 @@ pub fn print_written(files: &[PathBuf]) -> Result<(), Error> {
 
 /// Prints what each live stream of `recordings` delivered (messages sent and dropped).
 pub fn print_live(recordings: &Recordings) -> Result<(), Error> {
-    for r in recordings.live_log.take() {
+    for r in recordings.asked.log.take() {
         crate::say!("{r}");
     }
     Ok(())

@@ -67,8 +67,8 @@ pub fn run(args: &RunArgs) -> Result<(), Error> {
     let out = args.out_dir(&mission);
     crate::output::prepare_dir("--out", &out)?;
     let mut record = args.record.recordings();
-    if args.mission.is_none() && record.rrd.is_none() {
-        record.rrd = Some(out.join(format!("{}.rrd", mission.name)));
+    if args.mission.is_none() && record.asked.rrd.is_none() {
+        record.asked.rrd = Some(out.join(format!("{}.rrd", mission.name)));
     }
     let vehicle = crate::mission::vehicle_for(args.vehicle.as_deref(), &mission)?;
     let cal = args.soil.resolve()?;

@@ -42,8 +42,8 @@ pub struct ShoeArgs {
     #[command(flatten)]
     soil: SoilArgs,
     /// Model the shoe as a plate this long, mm, carrying round(L/l) grousers l apart
-    /// (`terrain::shoe_plate`), in both readings of its pressures (printed eq 2 and vertical
-    /// equilibrium), beside the one-pitch shoe.
+    /// (`terrain::shoe_plate`), in each reading (printed eq 2, vertical equilibrium, and
+    /// equilibrium with the tip-plane failure), beside the one-pitch shoe.
     #[arg(long, value_parser = super::range(1.0, 10000.0, "mm"))]
     plate_mm: Option<f64>,
     /// Run the paper's Table 2 matrix instead of one shoe.
@@ -83,7 +83,7 @@ struct ShoeReport {
     plate: Option<PlateReport>,
 }
 
-/// A plate of `--plate-mm` in both readings.
+/// A plate of `--plate-mm` in every reading.
 #[derive(Debug, Serialize)]
 struct PlateReport {
     length_mm: f64,
@@ -222,7 +222,11 @@ pub fn run(args: &ShoeArgs) -> Result<(), Error> {
             args.slip
         );
         let plate_head = args.plate_mm.map_or(String::new(), |l| {
-            format!("  plate {l} mm: printed/N equilibrium/N")
+            let names: Vec<String> = Reading::ALL
+                .iter()
+                .map(|r| format!("{}/N", r.name()))
+                .collect();
+            format!("  plate {l} mm: {}", names.join(" "))
         });
         crate::say!(
             "  set              h/mm  V/deg  l/mm  load/N   T1/N    T2/N  T3+T4/N   T5/N  thrust/N{plate_head}"

@@ -9,7 +9,9 @@ use clap::Args;
 use recording::dem_sink::{DemRecorders, ShoeSample};
 use serde::Serialize;
 use terrain::dem::rigs::shoe::{GROUSER_THICKNESS_M, ShoeSpec};
-use terrain::dem::rigs::shoe_drag::{DragCampaign, DragSample, DragTest, Timeline};
+use terrain::dem::rigs::shoe_drag::{
+    DragCampaign, DragRecord, DragSample, DragTest, QUICK_SCALE, Timeline,
+};
 use terrain::shoe_plate::{self, PlateThrust, Reading};
 use terrain::{Soil, TrackGeometry, grouser};
 
@@ -29,14 +31,17 @@ pub struct SoilBinArgs {
     /// Drag every shoe of the paper's Table 2 instead of the one given by the shoe flags.
     #[arg(long)]
     pub table2: bool,
-    /// Quick mode: 7.5 mm particles (2.5× coarse-grained) in a 0.4 × 0.34 × 0.1 m bin on a
-    /// 0.5 s timeline, seconds per shoe. Without it: the paper's 2.5 × 1 × 0.2 m bin and 2 s timeline.
+    /// Quick mode: 7.5 mm particles (2.5× coarse-grained; `--scale` for others) in a 0.4 ×
+    /// 0.34 × 0.1 m bin on a 0.5 s timeline, seconds per shoe. Without it: the paper's 2.5 × 1 ×
+    /// 0.2 m bin and 2 s timeline.
     #[arg(long)]
     pub quick: bool,
-    /// Particle size over the paper's 3 mm in full mode (coarse graining; 1 = the paper's
-    /// ~2.7 million particles, hours per shoe).
-    #[arg(long, default_value_t = 1.0, conflicts_with = "quick", value_parser = super::range(1.0, 20.0, "(× the paper's 3 mm particle)"))]
-    pub scale: f64,
+    /// Particle size over the paper's 3 mm (coarse graining; default 2.5 with `--quick`, where
+    /// the bed must be four grains deep and four grains wider than the shoe, so at most 2.5 for
+    /// the 280 mm shoe; else 1, the paper's ~2.7 million particles, hours per shoe; the cost
+    /// grows about as scale⁻⁴).
+    #[arg(long, value_parser = super::range(1.0, 20.0, "(× the paper's 3 mm particle)"))]
+    pub scale: Option<f64>,
     /// Print JSON.
     #[arg(long)]
     pub json: bool,
@@ -60,6 +65,11 @@ pub struct SoilBinArgs {
     /// `terrain/tests/dem_soil_bin.rs`; the bin must hold the plate and its travel).
     #[arg(long, value_parser = super::range(1.0, 10000.0, "mm"))]
     pub plate_mm: Option<f64>,
+    /// Packings: drag every shoe through this many independently packed beds (generator
+    /// seeds 1…N) and report the mean over them with the spread between packings (one bed's
+    /// drag moves by about ±10 % from one packing to the next). Not with recordings.
+    #[arg(long, default_value_t = 1, value_parser = super::range(1u64, 32, "(packed beds)"))]
+    pub packings: u64,
     /// Soil of the analytic shoe beside the DEM (a preset or a soil TOML file; e.g. `dem-sand`,
     /// the DEM sand's own measured parameters); default: the calibrated beach sand.
     #[arg(long)]
@@ -81,16 +91,24 @@ struct Row {
     grousers: usize,
     v_angle_deg: f64,
     load_n: f64,
+    /// Mean steady thrust over the packings, N.
     dem_thrust_n: f64,
+    /// Standard deviation of the thrust samples in the steady window, mean over the packings, N.
     dem_thrust_std_n: f64,
+    /// Steady thrust in each packing (seeds 1…N), N.
+    dem_thrust_by_packing_n: Vec<f64>,
+    /// Sample standard deviation of the steady thrust between packings, N (0 for one).
+    dem_thrust_packing_sd_n: f64,
+    /// Mean steady vertical reaction over the packings, N.
     dem_vertical_n: f64,
+    /// Sinkage at the end of the drag, mean over the packings, mm.
     dem_final_sinkage_mm: f64,
     /// The analytic thrust the DEM is set against, N: with `--plate-mm` the plate model
     /// (`terrain::shoe_plate`) in its default reading, else the one-pitch shoe (eqs 8–18).
     analytic_thrust_n: f64,
     /// A plate as n one-pitch shoes each carrying W/n, n·T(W/n), N.
     per_pitch_thrust_n: f64,
-    /// The plate model in both readings (printed, equilibrium), with `--plate-mm`.
+    /// The plate model in every reading (printed, equilibrium, tip-plane), with `--plate-mm`.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     plate: Vec<PlateThrust>,
 }
@@ -101,6 +119,9 @@ struct Report {
     bulk_density_kg_m3: f64,
     gross_bulk_density_kg_m3: f64,
     mode: &'static str,
+    /// Independently packed beds every shoe was dragged through.
+    packings: u64,
+    /// Particles in the first packing's bed.
     particles: usize,
     particle_radius_mm: f64,
     coarse_graining_scale: f64,
@@ -126,6 +147,16 @@ pub fn run(args: &SoilBinArgs) -> Result<(), Error> {
         return Err(Error::Usage(
             "soil-bin needs --dem (the analytic shoe model alone is `uatv shoe`)".into(),
         ));
+    }
+    let recordings = args.record.recordings();
+    // Refused before the bin is filled, not at the first sample after it.
+    recordings.check()?;
+    if args.packings > 1 && recordings.any() {
+        return Err(Error::Usage(format!(
+            "soil-bin: --packings {} cannot be recorded (each packing is a drag of its own); \
+             record with --packings 1",
+            args.packings
+        )));
     }
     let cases: Vec<Case> = if args.table2 {
         table2::ROWS
@@ -165,9 +196,9 @@ pub fn run(args: &SoilBinArgs) -> Result<(), Error> {
         })
         .collect::<Result<Vec<_>, _>>()?;
     let test = if args.quick {
-        DragTest::quick()
+        DragTest::quick_at(args.scale.unwrap_or(QUICK_SCALE))?
     } else {
-        DragTest::paper(args.scale)?
+        DragTest::paper(args.scale.unwrap_or(1.0))?
     }
     .with_room_for(&shoes);
     let soil = match &args.soil {
@@ -199,41 +230,60 @@ pub fn run(args: &SoilBinArgs) -> Result<(), Error> {
     if let Some(dir) = &args.out {
         crate::output::prepare_dir("--out", dir)?;
     }
-    let campaign = if args.record.recordings().any() {
-        recorded_campaign(&test, &shoes, &args.record)?
+    let campaigns: Vec<DragCampaign> = if recordings.any() {
+        vec![recorded_campaign(&test, &shoes, &args.record)?]
     } else {
-        test.run(&shoes)?
+        (1..=args.packings)
+            .map(|seed| {
+                let mut packed = test;
+                packed.bin.seed = seed;
+                packed.run(&shoes)
+            })
+            .collect::<Result<_, _>>()?
     };
+    let campaign = &campaigns[0];
     let rows: Vec<Row> = cases
         .iter()
-        .zip(&campaign.records)
+        .enumerate()
         .zip(&model)
-        .map(|((&(h, l, v, w), r), (per_pitch, plate))| Row {
-            grouser_height_mm: h,
-            grouser_spacing_mm: l,
-            grousers: grousers(l),
-            v_angle_deg: v,
-            load_n: w,
-            dem_thrust_n: r.steady_thrust_n,
-            dem_thrust_std_n: r.steady_thrust_std_n,
-            dem_vertical_n: r.steady_vertical_n,
-            dem_final_sinkage_mm: r.sinkage_m.last().copied().unwrap_or(0.0) * 1e3,
-            analytic_thrust_n: plate
-                .iter()
-                .find(|t| t.reading == shoe_plate::DEFAULT_READING)
-                .map_or(*per_pitch, |t| t.thrust_n),
-            per_pitch_thrust_n: *per_pitch,
-            plate: plate.clone(),
+        .take(campaign.records.len())
+        .map(|((k, &(h, l, v, w)), (per_pitch, plate))| {
+            let records: Vec<_> = campaigns.iter().map(|c| &c.records[k]).collect();
+            let mean = |f: &dyn Fn(&DragRecord) -> f64| {
+                records.iter().map(|r| f(r)).sum::<f64>() / records.len() as f64
+            };
+            let by_packing: Vec<f64> = records.iter().map(|r| r.steady_thrust_n).collect();
+            let thrust = mean(&|r| r.steady_thrust_n);
+            Row {
+                grouser_height_mm: h,
+                grouser_spacing_mm: l,
+                grousers: grousers(l),
+                v_angle_deg: v,
+                load_n: w,
+                dem_thrust_n: thrust,
+                dem_thrust_std_n: mean(&|r| r.steady_thrust_std_n),
+                dem_thrust_packing_sd_n: sample_sd(&by_packing, thrust),
+                dem_thrust_by_packing_n: by_packing,
+                dem_vertical_n: mean(&|r| r.steady_vertical_n),
+                dem_final_sinkage_mm: mean(&|r| r.sinkage_m.last().copied().unwrap_or(0.0)) * 1e3,
+                analytic_thrust_n: plate
+                    .iter()
+                    .find(|t| t.reading == shoe_plate::DEFAULT_READING)
+                    .map_or(*per_pitch, |t| t.thrust_n),
+                per_pitch_thrust_n: *per_pitch,
+                plate: plate.clone(),
+            }
         })
         .collect();
     if let Some(dir) = &args.out {
-        write_outputs(dir, &rows, &campaign)?;
+        write_outputs(dir, &rows, campaign)?;
     }
     let report = Report {
         rows,
         bulk_density_kg_m3: campaign.bulk_density_kg_m3,
         gross_bulk_density_kg_m3: campaign.gross_bulk_density_kg_m3,
         mode: if args.quick { "quick" } else { "full" },
+        packings: args.packings,
         particles: campaign.particles,
         particle_radius_mm: test.bin.radius_m * 1e3,
         coarse_graining_scale: test.coarse_graining.scale,
@@ -263,8 +313,16 @@ pub fn run(args: &SoilBinArgs) -> Result<(), Error> {
             .plate_reading
             .map_or(String::new(), |r| format!(", plate reading {}", r.name()))
     );
+    let plate_head: Vec<String> = match report.plate_reading {
+        Some(_) => Reading::ALL
+            .iter()
+            .map(|r| format!("{:>10}", format!("{}/N", r.name())))
+            .collect(),
+        None => Vec::new(),
+    };
     crate::say!(
-        "  h/mm  l/mm   n  α/°   W/N   DEM/N  (σ/N)  analytic/N  DEM/analytic  printed/N  equilibrium/N"
+        "  h/mm  l/mm   n  α/°   W/N   DEM/N  (σ/N)  analytic/N  DEM/analytic  {}",
+        plate_head.join("  ")
     );
     for r in &report.rows {
         let readings: Vec<String> = r
@@ -402,4 +460,14 @@ fn write_outputs(
             .collect(),
     };
     plot::write(&dir.join("thrust_vs_time.png"), &chart)
+}
+
+/// Sample standard deviation of `values` about their mean `mean` (n − 1 in the denominator; 0 for
+/// fewer than two values), in their units.
+fn sample_sd(values: &[f64], mean: f64) -> f64 {
+    if values.len() < 2 {
+        return 0.0;
+    }
+    let ss: f64 = values.iter().map(|v| (v - mean).powi(2)).sum();
+    (ss / (values.len() - 1) as f64).sqrt()
 }

@@ -1,5 +1,5 @@
-//! `uatv soil-test --dem`: the virtual soil tests on the DEM sand (plate sinkage, direct
-//! shear, density, repose) and the soil they define. All physics lives in
+//! `uatv soil-test --dem`: the virtual soil tests on the DEM sand (plate sinkage, shear
+//! plate, direct shear, density, repose) and the soil they define. All physics lives in
 //! `terrain::dem::rigs::soil_test`.
 
 use std::path::PathBuf;
@@ -11,7 +11,7 @@ use terrain::dem::rigs::soil_test::{SoilTest, SoilTestReport};
 use super::print_json;
 use crate::error::Error;
 
-/// Default particle scale: 15 mm particles, about 3 minutes on this project's 2-core machine.
+/// Default particle scale: 15 mm particles, a couple of minutes on this project's 2-core machine.
 pub const DEFAULT_SCALE: f64 = 5.0;
 
 /// Flags of `uatv soil-test`.
@@ -22,10 +22,15 @@ pub struct SoilTestArgs {
     #[arg(long)]
     pub dem: bool,
     /// Particle size over the paper's 3 mm (coarse graining); the cost grows as scale⁻⁴
-    /// (on this project's shared 2-core machine: 4, 12 mm particles, 10 min; 5, 3 min;
-    /// 6, 1 min).
+    /// (on this project's shared 2-core machine, 18 Dec: 2.5, 7.5 mm particles, 15 min; 3,
+    /// 8 min; 4, 3 min).
     #[arg(long, default_value_t = DEFAULT_SCALE, value_parser = super::range(1.0, 8.0, "(× the paper's 3 mm particle)"))]
     pub scale: f64,
+    /// Push the bevameter plates to this pressure, kPa (default 60, above the track's
+    /// 34–57 kPa; Bekker's fit covers the whole curve). Above 60 the plates' bins are three
+    /// widths of sand wider on each side, room for the sand to fail (about 3× the plate time).
+    #[arg(long, default_value_t = 60.0, value_parser = super::range(10.0, 1000.0, "kPa"))]
+    pub plate_max_kpa: f64,
     /// Print JSON (`derived`, `fits`, `tests` with the raw curves, `scale`, `wall_s`).
     #[arg(long)]
     pub json: bool,
@@ -52,7 +57,7 @@ pub fn run(args: &SoilTestArgs) -> Result<(), Error> {
             .unwrap_or(std::path::Path::new("."));
         crate::output::prepare_dir("--write", dir)?;
     }
-    let test = SoilTest::at_scale(args.scale)?;
+    let test = SoilTest::at_scale(args.scale)?.with_plate_max_pressure(args.plate_max_kpa * 1e3)?;
     let stages = test.stages();
     let bar = ProgressBar::new(stages.len() as u64);
     bar.set_style(
@@ -90,48 +95,66 @@ fn summary(r: &SoilTestReport) -> Result<(), Error> {
         r.particles,
         r.wall_s
     );
+    let (fp, fb) = (&f.shear_plate, &f.shear_box);
     crate::say!(
-        "  c = {:.0} Pa, φ = {:.1}° (Mohr–Coulomb on {} peak strengths, rms {:.0} Pa{})",
+        "  c = {:.0} Pa, φ = {:.1}° (shear plate: Mohr–Coulomb on {} Janosi–Hanamoto τmax, rms {:.0} Pa{})",
         d.cohesion_pa,
         d.friction_angle_deg,
-        r.tests.shear_box.len(),
-        f.mohr_coulomb.rms_pa,
-        if f.mohr_coulomb.cohesion_on_bound {
-            ", c held at 0"
-        } else {
-            ""
-        }
+        fp.janosi_by_test.len(),
+        fp.mohr_coulomb.rms_pa,
+        held(fp.mohr_coulomb.cohesion_on_bound)
     );
-    for c in &r.tests.shear_box {
+    for (s, j) in fp.normal_by_test_pa.iter().zip(&fp.janosi_by_test) {
         crate::say!(
-            "    σ {:6.0} Pa: peak τ {:6.0} Pa at j = {:4.1} mm (τ/σ {:.2})",
-            c.normal_pa,
-            c.peak_pa,
-            c.peak_displacement_m * 1e3,
-            c.peak_pa / c.normal_pa
+            "    σ {:6.0} Pa: τmax {:6.0} Pa (τ/σ {:.2}), K {:4.1} mm, rms {:5.0} Pa",
+            s,
+            j.tau_max_pa,
+            j.tau_max_pa / s,
+            j.k_m * 1e3,
+            j.rms_pa
         );
     }
     crate::say!(
-        "  K = {:.2} mm (eq 4), {:.2} mm (least squares, rms {:.3} of the peak)",
+        "  K = {:.2} mm (least squares, rms {:.3} of τmax); eq 4 {:.2} mm (misreads the stick–slip)",
         d.shear_modulus_k_m * 1e3,
-        f.k_least_squares.k_m * 1e3,
-        f.k_least_squares.rms_pa
+        fp.k_least_squares.rms_pa,
+        fp.k_eq4_m * 1e3
     );
     crate::say!(
-        "  Wong's hump: K_r = {:.3} (residual / peak, by test {}), K_w = {:.1} mm (the peaks' \
-         mean displacement); least squares on the whole curves: K_r {:.3}, K_w {:.1} mm, rms {:.3} \
-         of the peak{}",
-        d.residual_ratio,
-        f.residual_ratio_by_test
+        "  shear box (not in the soil): peak c {:.0} Pa, φ {:.1}° (rms {:.0} Pa{}); residual c {:.0} Pa, φ {:.1}°",
+        fb.mohr_coulomb.cohesion_pa,
+        fb.mohr_coulomb.friction_angle_rad.to_degrees(),
+        fb.mohr_coulomb.rms_pa,
+        held(fb.mohr_coulomb.cohesion_on_bound),
+        fb.residual_mohr_coulomb.cohesion_pa,
+        fb.residual_mohr_coulomb.friction_angle_rad.to_degrees()
+    );
+    for c in &r.tests.shear_box {
+        crate::say!(
+            "    σ {:6.0} Pa: peak τ {:6.0} Pa at j = {:4.1} mm (τ/σ {:.2}), residual {:6.0} Pa",
+            c.normal_pa,
+            c.peak_pa,
+            c.peak_displacement_m * 1e3,
+            c.peak_pa / c.normal_pa,
+            c.residual_pa()
+        );
+    }
+    crate::say!(
+        "    K {:.2} mm (eq 4); Wong's hump: K_r = {:.3} (residual / peak, by test {}), K_w = {:.1} mm \
+         (the peaks' mean displacement); least squares on the whole curves: K_r {:.3}, K_w {:.1} mm, \
+         rms {:.3} of the peak{}",
+        fb.k_eq4_m * 1e3,
+        fb.residual_ratio,
+        fb.residual_ratio_by_test
             .iter()
             .map(|k| format!("{k:.2}"))
             .collect::<Vec<_>>()
             .join(", "),
-        d.peak_shear_displacement_m * 1e3,
-        f.hump.residual_ratio,
-        f.hump.peak_displacement_m * 1e3,
-        f.hump.rms,
-        if f.hump.on_bound { ", on a bound" } else { "" }
+        fb.peak_shear_displacement_m * 1e3,
+        fb.hump.residual_ratio,
+        fb.hump.peak_displacement_m * 1e3,
+        fb.hump.rms,
+        if fb.hump.on_bound { ", on a bound" } else { "" }
     );
     crate::say!(
         "  kc = {:.4e} N/m^(n+1), kφ = {:.4e} N/m^(n+2), n = {:.3} (rms {:.0} Pa, {:.1} %{})",
@@ -153,13 +176,21 @@ fn summary(r: &SoilTestReport) -> Result<(), Error> {
     );
     let w = &r.wall_by_test;
     crate::say!(
-        "  wall: plates {} s, shear fill {:.1} s, shear {} s, repose {:.1} s",
+        "  wall: plates {} s, shear-plate fill {:.1} s, shear plate {} s, box fill {:.1} s, box {} s, \
+         repose {:.1} s",
         seconds(&w.plates_s),
+        w.shear_plate_fill_s,
+        seconds(&w.shear_plate_s),
         w.shear_fill_s,
         seconds(&w.shear_s),
         w.repose_s
     );
     Ok(())
+}
+
+/// ", c held at 0" when the Mohr–Coulomb cohesion ended on its bound.
+fn held(on_bound: bool) -> &'static str {
+    if on_bound { ", c held at 0" } else { "" }
 }
 
 /// Wall times as "1.0 / 6.3", s.

@@ -138,7 +138,7 @@ pub fn run(args: &SweepArgs) -> Result<(), Error> {
     let plan = Plan::load(path)?;
     let record = args.record.recordings();
     record.check()?;
-    if record.foxglove.is_some() {
+    if record.asked.foxglove.is_some() {
         return Err(Error::Usage(
             "uatv sweep: --foxglove serves one run, and a sweep runs its cases in parallel \
              (record them with --mcap, or stream them to one viewer with --connect)"

@@ -173,19 +173,22 @@ fn beach_tow_timed(
     let mut counts = LiveCounts::default();
     let dir = std::env::temp_dir().join(format!("uatv-bench-{}", std::process::id()));
     let mut args = crate::record::Recordings {
-        rrd: record[0].then(|| dir.join("bench.rrd")),
-        mcap: record[1].then(|| dir.join("bench.mcap")),
-        rerun_live: match live {
-            Some(LiveSink::Rerun(r)) => Some(r.clone()),
-            _ => None,
+        asked: recording::Targets {
+            rerun_live: match live {
+                Some(LiveSink::Rerun(r)) => Some(r.clone()),
+                _ => None,
+            },
+            ..recording::Targets::files(
+                record[0].then(|| dir.join("bench.rrd")).as_deref(),
+                record[1].then(|| dir.join("bench.mcap")).as_deref(),
+            )
         },
-        ..Default::default()
     };
     for _ in 0..repeats.max(1) {
         let client = match live {
             Some(LiveSink::Foxglove) => {
                 let address = format!("127.0.0.1:{}", free_port()?);
-                args.foxglove = Some(address.clone());
+                args.asked.foxglove = Some(address.clone());
                 Some(foxglove_client(address))
             }
             _ => None,
@@ -204,7 +207,7 @@ fn beach_tow_timed(
             Some(Err(_)) => return Err(Error::NoFigure("bench Foxglove client panicked".into())),
             None => 0,
         };
-        let report = args.live_log.take().pop();
+        let report = args.asked.log.take().pop();
         let out = out?;
         if let Some(source) = out.error {
             return Err(Error::Run {
@@ -221,7 +224,7 @@ fn beach_tow_timed(
             });
         }
         best = best.max(simulated / wall);
-        for (size, path) in sizes.iter_mut().zip([&args.rrd, &args.mcap]) {
+        for (size, path) in sizes.iter_mut().zip([&args.asked.rrd, &args.asked.mcap]) {
             if let Some(p) = path {
                 let bytes = std::fs::metadata(p).map_err(|e| Error::io(p, e))?.len();
                 *size = bytes as f64 / (simulated / 60.0);

@@ -87,6 +87,12 @@ const FLAGS: &[Flag] = &[
         "1 ..= 8",
         &["nan", "-1", "0", "9"],
     ),
+    (
+        &["soil-test", "--dem"],
+        "--plate-max-kpa",
+        "10 ..= 1000",
+        &["nan", "-60", "0", "5000"],
+    ),
     (QUICK_BIN, "--width-mm", "1 ..= 5000", &["nan", "-280", "0"]),
     (
         QUICK_BIN,
@@ -108,6 +114,7 @@ const FLAGS: &[Flag] = &[
         "1 ..= 10000",
         &["nan", "-200", "0"],
     ),
+    (QUICK_BIN, "--packings", "1 ..= 32", &["0", "33"]),
     (
         &["dp-curve", "--out", "out"],
         "--steps",
@@ -134,6 +141,7 @@ const FLAGS: &[Flag] = &[
 /// Integer flags given a negative number or NaN: clap's own usage error (status 2).
 const INTEGER_FLAGS: &[(&[&str], &str)] = &[
     (&["dp-curve", "--out", "out"], "--steps"),
+    (QUICK_BIN, "--packings"),
     (FAST_OPT, "--whales"),
     (FAST_OPT, "--iterations"),
     (FAST_OPT, "--runs"),
@@ -350,6 +358,19 @@ fn output_cases() -> Vec<Case> {
                 "same.rec",
             ],
             vec!["--rrd", "--mcap", "same."],
+        ),
+        (
+            "soil-bin-packings-recorded",
+            vec![
+                "soil-bin",
+                "--dem",
+                "--quick",
+                "--packings",
+                "2",
+                "--rrd",
+                "x.rrd",
+            ],
+            vec!["--packings 2", "recorded"],
         ),
         (
             "table6-rrd-mcap-same",

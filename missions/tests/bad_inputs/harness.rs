@@ -5,6 +5,7 @@ use std::io::Read;
 use std::os::unix::process::ExitStatusExt;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
+use std::sync::RwLock;
 use std::time::{Duration, Instant};
 
 /// How long one case may take before it is killed, s: every case is refused at load or
@@ -15,6 +16,13 @@ const CASE_TIMEOUT_S: u64 = 60;
 /// allocate tens of GB then fails at once (and shows as an abort) instead of exhausting the
 /// shared machine.
 const MEMORY_LIMIT_KIB: u64 = 8 * 1024 * 1024;
+
+/// Held shared while a case's child is spawned, and exclusively by a closed-stdout case from
+/// its pipe's creation to its child's exit. A child spawned on another thread holds copies of
+/// every open pipe end between its fork and its exec; were that window to overlap a
+/// closed-stdout case, the case's stdout would still have a reader and its writes would succeed
+/// (status 0, seen in CI).
+static SPAWNING: RwLock<()> = RwLock::new(());
 
 /// What the program's stdout is connected to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -176,7 +184,20 @@ pub fn run(case: &Case, root: &Path) -> Outcome {
         .iter()
         .map(|a| a.replace("{dir}", &dir.display().to_string()))
         .collect();
+    let exclusive = (case.stdout == Stdout::Closed).then(|| SPAWNING.write().unwrap());
+    let shared = exclusive.is_none().then(|| SPAWNING.read().unwrap());
     let start = Instant::now();
+    // A closed stdout is a pipe whose reading end is gone before the child exists: closed
+    // after the spawn, a child that writes at once (`--help`) could beat the close on a
+    // loaded machine and exit 0 (seen in CI and under load here).
+    let stdout = match case.stdout {
+        Stdout::Captured => Stdio::piped(),
+        Stdout::Closed => {
+            let (reader, writer) = std::io::pipe().unwrap();
+            drop(reader);
+            Stdio::from(writer)
+        }
+    };
     let mut child = Command::new("/bin/sh")
         .arg("-c")
         .arg(format!(
@@ -187,18 +208,12 @@ pub fn run(case: &Case, root: &Path) -> Outcome {
         .current_dir(&dir)
         .env("NO_COLOR", "1")
         .stdin(Stdio::null())
-        .stdout(Stdio::piped())
+        .stdout(stdout)
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
-    let stdout = child.stdout.take().unwrap();
-    let out_reader = match case.stdout {
-        Stdout::Captured => Some(read_all(stdout)),
-        Stdout::Closed => {
-            drop(stdout);
-            None
-        }
-    };
+    drop(shared);
+    let out_reader = child.stdout.take().map(read_all);
     let err_reader = read_all(child.stderr.take().unwrap());
     let deadline = start + Duration::from_secs(CASE_TIMEOUT_S);
     let status = loop {
@@ -212,6 +227,7 @@ pub fn run(case: &Case, root: &Path) -> Outcome {
         }
         std::thread::sleep(Duration::from_millis(5));
     };
+    drop(exclusive);
     let seconds = start.elapsed().as_secs_f64();
     if let Some(r) = out_reader {
         r.join().unwrap();
