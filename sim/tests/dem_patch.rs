@@ -18,9 +18,12 @@ fn sprocket(s: &Setup) -> f64 {
     s.vehicle.sidecar.drivetrain.sprocket_radius_m
 }
 
-/// A patch of 24 mm particles (scale 8) laid under `track` at its rig start.
+/// A patch of 24 mm particles (scale 8) laid under `track` at its rig start, from the default
+/// fill seed.
 fn patch_under(s: &Setup, track: Track) -> DemPatchSoil {
-    DemPatchSoil::new(&s.geometry, sprocket(s), 8.0, s.ground_run_start(track)).unwrap()
+    let o: DemPatchOptions = toml::from_str("scale = 8.0").unwrap();
+    o.model(&s.geometry, sprocket(s), s.ground_run_start(track))
+        .unwrap()
 }
 
 fn env(name: &str, default: f64) -> f64 {
@@ -63,6 +66,7 @@ fn patched_track_against_analytic_experiment() {
     let patch = DemPatchOptions {
         track: Track::Fl,
         scale,
+        seed: 11,
     };
     let (_, p) =
         drawbar_point_with(&s, slip, 1.0, settle, measure, Some(&patch), &mut Discard).unwrap();
@@ -168,6 +172,40 @@ fn a_patch_under_tilted_gravity_is_an_error_not_a_climb() {
     assert!(reason.contains("tilted 10.00°"), "{err}");
 }
 
+/// The fill seed of `[drawbar_pull.dem_patch]` is the packing: the same seed lays the same
+/// sand to the bit, another seed other sand of the same bulk (particle count and surface
+/// within a grain radius), and a mission file without one gets the README's seed.
+#[test]
+fn the_fill_seed_is_the_packing() {
+    let s = setup();
+    let lay = |seed: &str| {
+        let o: DemPatchOptions = toml::from_str(&format!("scale = 8.0\n{seed}")).unwrap();
+        let soil = o
+            .model(&s.geometry, sprocket(&s), s.ground_run_start(Track::Fl))
+            .unwrap();
+        (
+            o.seed,
+            soil.patch.world().snapshot(),
+            soil.patch.surface_z(),
+        )
+    };
+    let (default_seed, a, za) = lay("");
+    assert_eq!(default_seed, terrain::dem::rigs::patch::DEFAULT_PATCH_SEED);
+    let (_, again, _) = lay(&format!("seed = {default_seed}"));
+    assert_eq!(a, again, "the same seed must lay the same sand");
+    let (seed, b, zb) = lay("seed = 12");
+    assert_eq!(seed, 12);
+    assert_ne!(
+        a.positions_m, b.positions_m,
+        "another seed must pack other sand"
+    );
+    let (na, nb) = (a.radii_m.len() as f64, b.radii_m.len() as f64);
+    let radius = 8.0 * 3e-3;
+    eprintln!("seed 11: {na} particles, surface {za:.4} m; seed 12: {nb}, {zb:.4} m");
+    assert!((na - nb).abs() < 0.02 * na, "{na} against {nb} particles");
+    assert!((za - zb).abs() < radius, "surface {za} against {zb} m");
+}
+
 /// A patch that cannot be set up (particles below Table 1's size) is an error naming the
 /// track and the model, before any run.
 #[test]
@@ -176,6 +214,7 @@ fn a_patch_that_cannot_be_set_up_names_the_track() {
     let patch = DemPatchOptions {
         track: Track::Rr,
         scale: 0.5,
+        seed: 11,
     };
     let err = patch
         .model(&s.geometry, sprocket(&s), s.ground_run_start(Track::Rr))

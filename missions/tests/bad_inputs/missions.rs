@@ -704,6 +704,8 @@ fn reference_cases() -> Vec<Case> {
         ("scale", f(NAN), "1 ..= 20"),
         ("scale", f(-5.0), "1 ..= 20"),
         ("scale", f(1000.0), "1 ..= 20"),
+        ("seed", Value::Integer(-1), "0 ..= 9223372036854775807"),
+        ("seed", f(2.5), "0 ..= 9223372036854775807"),
     ];
     for (k, (key, v, range)) in patch.into_iter().enumerate() {
         let input = format!("[drawbar_pull.dem_patch] {key} = {v}");
@@ -714,13 +716,13 @@ fn reference_cases() -> Vec<Case> {
                 &input,
                 |t| set(t, &format!("drawbar_pull.dem_patch.{key}"), v),
             )
-            // A bad track fails to read as a `Track`: the TOML error shows its line, not
-            // the table's name.
+            // A bad track or seed fails to read: the TOML error shows its line, not the
+            // table's name.
             .expect(
                 2,
                 &[
                     "mission.toml",
-                    if key == "track" { "track" } else { "dem_patch" },
+                    if key == "scale" { "dem_patch" } else { key },
                     key,
                     range,
                 ],
@@ -734,19 +736,22 @@ fn reference_cases() -> Vec<Case> {
             "[drawbar_pull.dem_patch] radius = 3.0",
             |t| set(t, "drawbar_pull.dem_patch.radius", f(3.0)),
         )
-        .expect(
-            2,
-            &["mission.toml", "radius", "expected `track` or `scale`"],
-        ),
+        .expect(2, &["mission.toml", "radius", "`track`, `scale`, `seed`"]),
     );
     // `[beach_tow.dem_patch]`: each case a valid patch (fl, scale 12, x 32–38 m) with one
     // field made bad.
-    let beach_patch: [PatchCase; 6] = [
+    let beach_patch: [PatchCase; 7] = [
         (
             "scale",
             "scale = 0.5",
             |t| set(t, "beach_tow.dem_patch.scale", f(0.5)),
             &["scale", "1 ..= 20"],
+        ),
+        (
+            "seed",
+            "seed = -3",
+            |t| set(t, "beach_tow.dem_patch.seed", Value::Integer(-3)),
+            &["seed", "0 ..= 9223372036854775807"],
         ),
         (
             "track",

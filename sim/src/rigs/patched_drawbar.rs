@@ -24,6 +24,8 @@ pub struct PatchedDrawbarPoint {
     pub track: Track,
     /// Coarse-graining scale of the patch: particle radius over Table 1's 3 mm.
     pub scale: f64,
+    /// Fill seed of the patch.
+    pub seed: u64,
     /// Mean tractive force of the patched track, N.
     pub patch_tractive_n: f64,
     /// The analytic track compared: its side partner ([`Track::side_partner`]).
@@ -89,6 +91,7 @@ pub fn drawbar_point_with(
         slip,
         track,
         scale: o.scale,
+        seed: o.seed,
         patch_tractive_n: p.tractive_n,
         analytic_track: analytic,
         analytic_tractive_n: a.tractive_n,

@@ -41,16 +41,19 @@ impl DemPatchSoil {
 
     /// A patch of `scale` × 3 mm particles (Table 1 sand) under a track of `geometry` whose
     /// belt wraps idlers of `idler_radius_m`, m (the sidecar's sprocket radius), and whose
-    /// ground-run centre starts at `centre_m`, m (world, heading +x).
+    /// ground-run centre starts at `centre_m`, m (world, heading +x), its sand packed from
+    /// fill seed `seed`.
     pub fn new(
         geometry: &TrackGeometry,
         idler_radius_m: f64,
         scale: f64,
+        seed: u64,
         centre_m: [f64; 3],
     ) -> Result<Self, ParamError> {
         let belt = belt_of(geometry);
         let spec = PatchSpec {
             idler_radius_m,
+            seed,
             ..PatchSpec::for_belt(&belt, scale)?
         };
         Ok(Self {
@@ -150,6 +153,10 @@ pub struct DemPatchOptions {
     /// Particle radius over Table 1's 3 mm (coarse graining), ≥ 1.
     #[serde(default = "default_scale")]
     pub scale: f64,
+    /// Seed of the patch's fill (its packing), any non-negative integer: runs that differ only
+    /// in it measure the packing's scatter.
+    #[serde(default = "default_seed", deserialize_with = "deserialize_seed")]
+    pub seed: u64,
 }
 
 impl DemPatchOptions {
@@ -163,7 +170,7 @@ impl DemPatchOptions {
         idler_radius_m: f64,
         centre_m: [f64; 3],
     ) -> Result<DemPatchSoil, SimError> {
-        DemPatchSoil::new(geometry, idler_radius_m, self.scale, centre_m).map_err(|e| {
+        DemPatchSoil::new(geometry, idler_radius_m, self.scale, self.seed, centre_m).map_err(|e| {
             SimError::Soil {
                 time_s: 0.0,
                 track: self.track,
@@ -180,4 +187,28 @@ fn default_track() -> Track {
 
 fn default_scale() -> f64 {
     5.0
+}
+
+/// A patch's fill seed when its mission file gives none.
+pub fn default_seed() -> u64 {
+    terrain::dem::rigs::patch::DEFAULT_PATCH_SEED
+}
+
+/// Reads a patch's fill seed: a TOML integer (at most `i64::MAX`) that is not negative; any
+/// other value is an error saying what is allowed.
+pub fn deserialize_seed<'de, D: serde::Deserializer<'de>>(d: D) -> Result<u64, D::Error> {
+    struct Seed;
+    impl serde::de::Visitor<'_> for Seed {
+        type Value = u64;
+        fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+            write!(f, "a seed: an integer 0 ..= {}", i64::MAX)
+        }
+        fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<u64, E> {
+            Ok(v)
+        }
+        fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<u64, E> {
+            u64::try_from(v).map_err(|_| E::invalid_value(serde::de::Unexpected::Signed(v), &self))
+        }
+    }
+    d.deserialize_u64(Seed)
 }

@@ -42,6 +42,8 @@ pub struct StretchSpec {
     pub x_m: [f64; 2],
     /// Particle radius over Table 1's 3 mm.
     pub scale: f64,
+    /// Fill seed of each patch laid.
+    pub seed: u64,
     /// Radius of the belt's idlers, m (the sidecar's sprocket radius).
     pub idler_radius_m: f64,
 }
@@ -115,6 +117,8 @@ pub struct PatchVisit {
     pub stretch_x_m: [f64; 2],
     /// Particle radius over Table 1's 3 mm.
     pub scale: f64,
+    /// Fill seed of the patch.
+    pub seed: u64,
     /// Particle radius, m.
     pub particle_radius_m: f64,
     /// Ground-run centre x at entry, m.
@@ -276,6 +280,7 @@ impl PatchStretch {
             geometry,
             self.spec.idler_radius_m,
             self.spec.scale,
+            self.spec.seed,
             lane.centre_lane(),
         )?;
         let width = PatchSpec::for_belt(&belt_of(geometry), self.spec.scale)?.width_m;
@@ -283,6 +288,7 @@ impl PatchStretch {
             track: self.spec.track,
             stretch_x_m: self.spec.x_m,
             scale: self.spec.scale,
+            seed: self.spec.seed,
             particle_radius_m: terrain::dem::CoarseGraining::table1(self.spec.scale)?.radius(),
             entry_x_m: state.ground_run_centre()[0],
             exit_x_m: None,

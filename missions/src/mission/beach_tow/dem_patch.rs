@@ -63,6 +63,12 @@ pub struct BeachPatchSection {
     pub track: PatchedTracks,
     /// Particle radius over Table 1's 3 mm (coarse graining), 1–20.
     pub scale: f64,
+    /// Seed of each patch's fill (its packing), any non-negative integer.
+    #[serde(
+        default = "sim::soil::dem_patch::default_seed",
+        deserialize_with = "sim::soil::dem_patch::deserialize_seed"
+    )]
+    pub seed: u64,
     /// A beach zone by name (`[[zones]] name` of the beach file): the stretch is the zone's x
     /// range (within `x_m` if both are given).
     #[serde(default)]
@@ -168,6 +174,7 @@ impl BeachPatchSection {
                 track,
                 x_m: stretch,
                 scale: self.scale,
+                seed: self.seed,
                 idler_radius_m,
             };
             let model = PatchStretch::new(Box::new(sim.station_soil(track)), spec);

@@ -60,6 +60,10 @@ pub const IDLER_RADIUS_M: f64 = 0.2;
 /// what the rebuilds save (64–67 CPU-s per simulated second with 0.3, 0.6 and 1.0 R).
 pub const PATCH_SKIN_PER_RADIUS: f64 = 1.0;
 
+/// Fill seed of a patch unless its mission file sets one (`seed`): the one every patch
+/// figure in the README was measured with.
+pub const DEFAULT_PATCH_SEED: u64 = 11;
+
 /// The sand of a patch, SI units.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct PatchSpec {
@@ -115,7 +119,7 @@ impl PatchSpec {
             start_gap_m: 0.25 * cg.radius(),
             idler_radius_m: IDLER_RADIUS_M,
             skin_per_radius: PATCH_SKIN_PER_RADIUS,
-            seed: 11,
+            seed: DEFAULT_PATCH_SEED,
         })
     }
 
