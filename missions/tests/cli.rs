@@ -520,6 +520,19 @@ fn soil_test_json_and_written_soil() {
     }
     assert_eq!(v["tests"]["shear_box"].as_array().unwrap().len(), 4);
     assert_eq!(v["tests"]["shear_plate"].as_array().unwrap().len(), 4);
+    // The triaxial tests at the paper's three confinements, each with its curve and whether its
+    // peak was reached, and their envelope.
+    let triaxial = v["tests"]["triaxial"].as_array().unwrap();
+    let confining: Vec<f64> = triaxial
+        .iter()
+        .map(|c| c["confining_pa"].as_f64().unwrap())
+        .collect();
+    assert_eq!(confining, [100e3, 200e3, 300e3]);
+    for c in triaxial {
+        assert!(floats(&c["deviator_pa"]).len() > 10);
+        assert!(c["peak_reached"].is_boolean());
+    }
+    assert!(v["fits"]["triaxial"]["fit"]["friction_angle_rad"].is_f64());
     assert_eq!(
         v["fits"]["shear_plate"]["janosi_by_test"]
             .as_array()

@@ -156,6 +156,35 @@ fn summary(r: &SoilTestReport) -> Result<(), Error> {
         fb.hump.rms,
         if fb.hump.on_bound { ", on a bound" } else { "" }
     );
+    let t = &f.triaxial;
+    crate::say!(
+        "  triaxial (not in the soil; {:.2} × {:.2} m prism, servo walls): envelope c {:.0} Pa, φ {:.1}°{}",
+        r.tests.triaxial_spec.side_m,
+        r.tests.triaxial_spec.height_m,
+        t.fit.cohesion_pa,
+        t.fit.friction_angle_rad.to_degrees(),
+        if t.lower_bound {
+            " (a lower bound: some test ended before its peak)"
+        } else {
+            ""
+        }
+    );
+    for c in &r.tests.triaxial {
+        crate::say!(
+            "    σ3 {:6.0} Pa: consolidated ε_v {:.3}; peak q {:7.0} Pa at ε_a {:.3}{}, φ {:.1}° (last quarter {:.1}°)",
+            c.confining_pa,
+            c.consolidation_volumetric_strain,
+            c.peak_deviator_pa,
+            c.peak_axial_strain,
+            if c.peak_reached {
+                ""
+            } else {
+                " (the end: no peak)"
+            },
+            c.peak_friction_angle_deg,
+            c.residual_friction_angle_deg
+        );
+    }
     crate::say!(
         "  kc = {:.4e} N/m^(n+1), kφ = {:.4e} N/m^(n+2), n = {:.3} (rms {:.0} Pa, {:.1} %{})",
         d.kc,
@@ -177,12 +206,14 @@ fn summary(r: &SoilTestReport) -> Result<(), Error> {
     let w = &r.wall_by_test;
     crate::say!(
         "  wall: plates {} s, shear-plate fill {:.1} s, shear plate {} s, box fill {:.1} s, box {} s, \
-         repose {:.1} s",
+         triaxial fill {:.1} s, triaxial {} s, repose {:.1} s",
         seconds(&w.plates_s),
         w.shear_plate_fill_s,
         seconds(&w.shear_plate_s),
         w.shear_fill_s,
         seconds(&w.shear_s),
+        w.triaxial_fill_s,
+        seconds(&w.triaxial_s),
         w.repose_s
     );
     Ok(())

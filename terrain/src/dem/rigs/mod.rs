@@ -1,5 +1,6 @@
 //! Rigs built on the DEM engine: soil bin, shoe drag test, patch under a track, bench, and
-//! the virtual soil tests (plate sinkage, shear box, shear plate) that derive a soil from the sand.
+//! the virtual soil tests (plate sinkage, shear box, shear plate, triaxial) that derive a soil from
+//! the sand.
 
 pub mod belt;
 pub mod bench;
@@ -13,3 +14,4 @@ pub mod shear_plate;
 pub mod shoe;
 pub mod shoe_drag;
 pub mod soil_test;
+pub mod triaxial;

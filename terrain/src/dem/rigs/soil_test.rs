@@ -1,7 +1,8 @@
 //! The virtual soil tests of the DEM sand at one particle scale: plate sinkage at two
 //! widths (Bekker kc, kφ, n), the grousered shear plate at four normal pressures (Mohr–Coulomb
 //! c, φ; Janosi–Hanamoto K: the shear a track's grousers mobilise, Wong §2.4), the direct shear
-//! box at the same four (the soil-mechanics strength, peak and residual, beside it), bulk
+//! box at the same four (the soil-mechanics strength, peak and residual, beside it), the
+//! triaxial test at the paper's 100, 200 and 300 kPa (its calibration test, beside them), bulk
 //! density and angle of repose; the soil they define.
 
 use std::time::Instant;
@@ -14,6 +15,7 @@ use super::plate_sinkage::{
 };
 use super::shear_box::{self, ShearBox, ShearCurve};
 use super::shear_plate::{self, ShearPlate};
+use super::triaxial::{self, Envelope, Triaxial, TriaxialCurve};
 use crate::dem::{CoarseGraining, DemParams, Interaction};
 use crate::error::{ParamError, check_range};
 use crate::fit::{self, BekkerFit, HumpFit, JanosiFit, MohrCoulombFit, PlateData};
@@ -24,6 +26,8 @@ pub const PLATE_WIDTHS_M: [f64; 2] = [0.1, 0.2];
 /// Normal pressures of the shear tests (plate and box), Pa: the track's range (Table 6: 34–57 kPa under
 /// the tracks, a few kPa under a lightly loaded shoe).
 pub const SHEAR_PRESSURES_PA: [f64; 4] = [5e3, 15e3, 30e3, 50e3];
+/// Confining pressures of the triaxial tests, Pa: the paper's (§3.1).
+pub const TRIAXIAL_PRESSURES_PA: [f64; 3] = [100e3, 200e3, 300e3];
 /// Side of the cubic angle-of-repose column in mean particle diameters: the same grain
 /// count at every scale (about 1.2 k), enough strips on the slope.
 const REPOSE_COLUMN_DIAMETERS: f64 = 10.0;
@@ -43,6 +47,10 @@ pub struct SoilTest {
     pub shear_box: ShearBox,
     /// Normal pressures of the shear tests, Pa.
     pub shear_pressures_pa: Vec<f64>,
+    /// The triaxial sample.
+    pub triaxial: Triaxial,
+    /// Confining pressures of the triaxial tests, Pa.
+    pub triaxial_pressures_pa: Vec<f64>,
     /// Plate–sand coefficients of the sinkage and shear plates (Table 1 particle–rubber: the
     /// plates stand for the track).
     pub plate_interaction: Interaction,
@@ -70,6 +78,13 @@ pub enum Stage {
         /// Platen pressure, Pa.
         pressure_pa: f64,
     },
+    /// Filling the triaxial sample.
+    TriaxialFill,
+    /// Compressing the triaxial sample at one confining pressure.
+    Triaxial {
+        /// Confining pressure, Pa.
+        pressure_pa: f64,
+    },
     /// The angle-of-repose column.
     Repose,
 }
@@ -84,6 +99,8 @@ impl std::fmt::Display for Stage {
             }
             Stage::ShearFill => write!(f, "filling the shear box"),
             Stage::Shear { pressure_pa } => write!(f, "shear box, {} kPa", pressure_pa * 1e-3),
+            Stage::TriaxialFill => write!(f, "filling the triaxial sample"),
+            Stage::Triaxial { pressure_pa } => write!(f, "triaxial, {} kPa", pressure_pa * 1e-3),
             Stage::Repose => write!(f, "angle of repose"),
         }
     }
@@ -119,6 +136,8 @@ pub struct Fits {
     pub shear_plate: PlateShearFits,
     /// The shear box's curves: the sand's peak and residual strength, beside the plate's.
     pub shear_box: BoxShearFits,
+    /// The triaxial peaks' envelope, beside both (not in the soil).
+    pub triaxial: Envelope,
 }
 
 /// The fits of the shear plate's curves. Its τ(j) shows stick–slip of ±30–50 % about a level
@@ -185,6 +204,10 @@ pub struct Curves {
     pub box_spec: ShearBox,
     /// Shear stress–displacement, one per normal stress.
     pub shear_box: Vec<ShearCurve>,
+    /// The triaxial sample the triaxial curves were measured on.
+    pub triaxial_spec: Triaxial,
+    /// Deviator stress and volumetric strain against axial strain, one per confinement.
+    pub triaxial: Vec<TriaxialCurve>,
     /// The repose test's surface profile and angle.
     pub repose: Repose,
 }
@@ -202,6 +225,10 @@ pub struct WallTimes {
     pub shear_fill_s: f64,
     /// Each shear test.
     pub shear_s: Vec<f64>,
+    /// Filling the triaxial sample.
+    pub triaxial_fill_s: f64,
+    /// Each triaxial test.
+    pub triaxial_s: Vec<f64>,
     /// The repose column: fill and collapse.
     pub repose_s: f64,
 }
@@ -219,7 +246,8 @@ pub struct SoilTestReport {
     pub scale: f64,
     /// Mean particle radius, m.
     pub particle_radius_m: f64,
-    /// Particles in each plate's bin, the shear box and the repose column.
+    /// Particles in each plate's bin, the shear plate's bin, the shear box, the triaxial sample
+    /// and the repose column.
     pub particles: Vec<usize>,
     /// Wall-clock time of the whole run, s.
     pub wall_s: f64,
@@ -230,8 +258,9 @@ pub struct SoilTestReport {
 impl SoilTest {
     /// The tests with particles `scale` times Table 1's 3 mm radius.
     pub fn at_scale(scale: f64) -> Result<Self, ParamError> {
+        let coarse_graining = CoarseGraining::table1(scale)?;
         Ok(Self {
-            coarse_graining: CoarseGraining::table1(scale)?,
+            coarse_graining,
             plates: PLATE_WIDTHS_M
                 .iter()
                 .map(|&b| PlateTest::for_width(b))
@@ -239,6 +268,8 @@ impl SoilTest {
             shear_plate: ShearPlate::STANDARD,
             shear_box: ShearBox::STANDARD,
             shear_pressures_pa: SHEAR_PRESSURES_PA.to_vec(),
+            triaxial: Triaxial::for_grains(coarse_graining.radius(), TRIAXIAL_PRESSURES_PA[0])?,
+            triaxial_pressures_pa: TRIAXIAL_PRESSURES_PA.to_vec(),
             plate_interaction: Interaction::TABLE1_PARTICLE_RUBBER,
         })
     }
@@ -277,6 +308,12 @@ impl SoilTest {
                 .iter()
                 .map(|&p| Stage::Shear { pressure_pa: p }),
         );
+        s.push(Stage::TriaxialFill);
+        s.extend(
+            self.triaxial_pressures_pa
+                .iter()
+                .map(|&p| Stage::Triaxial { pressure_pa: p }),
+        );
         s.push(Stage::Repose);
         s
     }
@@ -305,21 +342,31 @@ impl SoilTest {
                 density = bulk_density(&bed);
             }
         }
-        let plate = self.shear_series(
+        let plate = series(
             &self.shear_plate.bin(radius, 31),
+            &self.shear_pressures_pa,
             Stage::ShearPlateFill,
             |p| Stage::ShearPlate { pressure_pa: p },
             &|bed, p| shear_plate::shear(bed, &self.shear_plate, p, &self.plate_interaction),
             progress,
         )?;
-        let shear_box = self.shear_series(
+        let shear_box = series(
             &self.shear_box.bin(radius, 11),
+            &self.shear_pressures_pa,
             Stage::ShearFill,
             |p| Stage::Shear { pressure_pa: p },
             &|bed, p| shear_box::shear(bed, &self.shear_box, p),
             progress,
         )?;
-        particles.extend([plate.particles, shear_box.particles]);
+        let triaxial = series(
+            &self.triaxial.bin(radius, 41),
+            &self.triaxial_pressures_pa,
+            Stage::TriaxialFill,
+            |p| Stage::Triaxial { pressure_pa: p },
+            &|bed, p| triaxial::compress(bed, &self.triaxial, p),
+            progress,
+        )?;
+        particles.extend([plate.particles, shear_box.particles, triaxial.particles]);
         progress(Stage::Repose);
         let t = Instant::now();
         let side = REPOSE_COLUMN_DIAMETERS * 2.0 * radius;
@@ -338,6 +385,8 @@ impl SoilTest {
             shear_plate: plate.curves,
             box_spec: self.shear_box,
             shear_box: shear_box.curves,
+            triaxial_spec: self.triaxial,
+            triaxial: triaxial.curves,
             repose,
         };
         let fits = fit_all(&tests)?;
@@ -368,6 +417,8 @@ impl SoilTest {
                 shear_plate_s: plate.test_s,
                 shear_fill_s: shear_box.fill_s,
                 shear_s: shear_box.test_s,
+                triaxial_fill_s: triaxial.fill_s,
+                triaxial_s: triaxial.test_s,
                 repose_s,
             },
         })
@@ -379,10 +430,10 @@ fn sand(bin: &BinSpec) -> Result<DemParams, ParamError> {
     DemParams::table1(bin.min_radius())
 }
 
-/// One shear test at every normal pressure on copies of one bed.
-struct ShearSeries {
+/// One test at every pressure on copies of one bed.
+struct Series<T> {
     /// One curve per pressure.
-    curves: Vec<ShearCurve>,
+    curves: Vec<T>,
     /// Particles in the bed.
     particles: usize,
     /// Wall-clock time of the fill, s.
@@ -391,35 +442,33 @@ struct ShearSeries {
     test_s: Vec<f64>,
 }
 
-impl SoilTest {
-    /// Fills `bin` and runs `test` on copies of it at each shear pressure, telling `progress`
-    /// `fill` and then `stage(p)` as each starts.
-    fn shear_series(
-        &self,
-        bin: &BinSpec,
-        fill_stage: Stage,
-        stage: fn(f64) -> Stage,
-        test: &dyn Fn(&SoilBed, f64) -> Result<ShearCurve, ParamError>,
-        progress: &mut dyn FnMut(Stage),
-    ) -> Result<ShearSeries, ParamError> {
-        progress(fill_stage);
+/// Fills `bin` and runs `test` on copies of it at each of `pressures` (Pa), telling `progress`
+/// `fill` and then `stage(p)` as each starts.
+fn series<T>(
+    bin: &BinSpec,
+    pressures: &[f64],
+    fill_stage: Stage,
+    stage: fn(f64) -> Stage,
+    test: &dyn Fn(&SoilBed, f64) -> Result<T, ParamError>,
+    progress: &mut dyn FnMut(Stage),
+) -> Result<Series<T>, ParamError> {
+    progress(fill_stage);
+    let t = Instant::now();
+    let bed = fill(bin, sand(bin)?)?;
+    let fill_s = t.elapsed().as_secs_f64();
+    let (mut curves, mut test_s) = (Vec::new(), Vec::new());
+    for &p in pressures {
+        progress(stage(p));
         let t = Instant::now();
-        let bed = fill(bin, sand(bin)?)?;
-        let fill_s = t.elapsed().as_secs_f64();
-        let (mut curves, mut test_s) = (Vec::new(), Vec::new());
-        for &p in &self.shear_pressures_pa {
-            progress(stage(p));
-            let t = Instant::now();
-            curves.push(test(&bed, p)?);
-            test_s.push(t.elapsed().as_secs_f64());
-        }
-        Ok(ShearSeries {
-            curves,
-            particles: bed.world.particles.len(),
-            fill_s,
-            test_s,
-        })
+        curves.push(test(&bed, p)?);
+        test_s.push(t.elapsed().as_secs_f64());
     }
+    Ok(Series {
+        curves,
+        particles: bed.world.particles.len(),
+        fill_s,
+        test_s,
+    })
 }
 
 /// The fits of every curve (see [`Fits`]).
@@ -436,6 +485,7 @@ pub fn fit_all(tests: &Curves) -> Result<Fits, ParamError> {
         bekker: fit::bekker(&plates)?,
         shear_plate: fit_plate_shear(&tests.shear_plate)?,
         shear_box: fit_box_shear(&tests.shear_box)?,
+        triaxial: triaxial::envelope(&tests.triaxial)?,
     })
 }
 
@@ -593,6 +643,9 @@ impl SoilTestReport {
              #   phi {bphi:.1} deg (rms {mc_rms:.0} Pa{c_bound}); residual c {brc:.0} Pa, phi {brphi:.1} deg; Wong's hump\n\
              #   K_r {kr:.2}, K_w {kw:.1} mm. The box measures the dense sand's dilatant peak, which a dragged\n\
              #   grouser plate does not mobilise.\n\
+             # Beside them, the triaxial test ({tside:.2} x {theight:.2} m prism, frictionless servo walls) at\n\
+             #   {tconf} kPa: mobilised phi {tphi} deg ({treached}); envelope c {tc:.0} Pa,\n\
+             #   phi {tenv:.1} deg{tlower}. Its strain is mostly the soft grains' Hertzian compression.\n\
              # kc, kphi, n: plate sinkage, plates {plates},\n\
              #   sinkage from first contact, least squares in pressure on both plates: rms residual {b_rms:.0} Pa\n\
              #   ({b_rel:.1} % of the mean pressure){b_bound}.\n\
@@ -630,6 +683,34 @@ impl SoilTestReport {
             brphi = deg(&fb.residual_mohr_coulomb),
             kr = fb.residual_ratio,
             kw = fb.peak_shear_displacement_m * 1e3,
+            tside = self.tests.triaxial_spec.side_m,
+            theight = self.tests.triaxial_spec.height_m,
+            tconf = kpa(&mut self.tests.triaxial.iter().map(|c| c.confining_pa)),
+            tphi = self
+                .tests
+                .triaxial
+                .iter()
+                .map(|c| format!("{:.1}", c.peak_friction_angle_deg))
+                .collect::<Vec<_>>()
+                .join(", "),
+            treached = self
+                .tests
+                .triaxial
+                .iter()
+                .map(|c| if c.peak_reached {
+                    "peak"
+                } else {
+                    "no peak by the end"
+                })
+                .collect::<Vec<_>>()
+                .join(", "),
+            tc = f.triaxial.fit.cohesion_pa,
+            tenv = f.triaxial.fit.friction_angle_rad.to_degrees(),
+            tlower = if f.triaxial.lower_bound {
+                ", a lower bound"
+            } else {
+                ""
+            },
             plates = widths.join(" and "),
             b_rms = f.bekker.rms_pa,
             b_rel = f.bekker.relative_rms * 100.0,
