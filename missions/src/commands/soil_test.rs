@@ -31,6 +31,10 @@ pub struct SoilTestArgs {
     /// widths of sand wider on each side, room for the sand to fail (about 3× the plate time).
     #[arg(long, default_value_t = 60.0, value_parser = super::range(10.0, 1000.0, "kPa"))]
     pub plate_max_kpa: f64,
+    /// Shear modulus of the grains, MPa (default Table 1's 11.5): a sensitivity study of how
+    /// much of each test is the grains' own compression; the cost grows as √G.
+    #[arg(long, default_value_t = 11.5, value_parser = super::range(1.0, 100_000.0, "MPa"))]
+    pub grain_shear_modulus_mpa: f64,
     /// Print JSON (`derived`, `fits`, `tests` with the raw curves, `scale`, `wall_s`).
     #[arg(long)]
     pub json: bool,
@@ -57,7 +61,9 @@ pub fn run(args: &SoilTestArgs) -> Result<(), Error> {
             .unwrap_or(std::path::Path::new("."));
         crate::output::prepare_dir("--write", dir)?;
     }
-    let test = SoilTest::at_scale(args.scale)?.with_plate_max_pressure(args.plate_max_kpa * 1e3)?;
+    let test = SoilTest::at_scale(args.scale)?
+        .with_plate_max_pressure(args.plate_max_kpa * 1e3)?
+        .with_grain_shear_modulus(args.grain_shear_modulus_mpa * 1e6)?;
     let stages = test.stages();
     let bar = ProgressBar::new(stages.len() as u64);
     bar.set_style(
@@ -89,9 +95,10 @@ pub fn run(args: &SoilTestArgs) -> Result<(), Error> {
 fn summary(r: &SoilTestReport) -> Result<(), Error> {
     let (d, f) = (&r.derived, &r.fits);
     crate::say!(
-        "DEM soil tests at scale {} ({:.1} mm particles; bins of {:?} particles), {:.0} s wall",
+        "DEM soil tests at scale {} ({:.1} mm particles of G = {} MPa; bins of {:?} particles), {:.0} s wall",
         r.scale,
         r.particle_radius_m * 1e3,
+        r.grain_shear_modulus_pa * 1e-6,
         r.particles,
         r.wall_s
     );

@@ -93,6 +93,12 @@ const FLAGS: &[Flag] = &[
         "10 ..= 1000",
         &["nan", "-60", "0", "5000"],
     ),
+    (
+        &["soil-test", "--dem"],
+        "--grain-shear-modulus-mpa",
+        "1 ..= 100000",
+        &["nan", "-11.5", "0", "1e6"],
+    ),
     (QUICK_BIN, "--width-mm", "1 ..= 5000", &["nan", "-280", "0"]),
     (
         QUICK_BIN,

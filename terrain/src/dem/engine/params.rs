@@ -234,6 +234,12 @@ impl DemParams {
     /// dense sand; the Ansys Rocky DEM technical manual (§2.3) recommends it for most
     /// simulations and model A only where a high angle of repose is wanted.
     pub fn table1(min_radius_m: f64) -> Result<Self, ParamError> {
+        Self::table1_of(Material::TABLE1_SAND, min_radius_m)
+    }
+
+    /// [`Self::table1`] with grains of `material` instead of Table 1's (a sensitivity study:
+    /// the step follows the material's Rayleigh time).
+    pub fn table1_of(material: Material, min_radius_m: f64) -> Result<Self, ParamError> {
         check_range(
             "DEM parameters",
             "min_radius_m",
@@ -242,7 +248,7 @@ impl DemParams {
             1.0,
             "m",
         )?;
-        let material = Material::TABLE1_SAND;
+        material.validate("DEM parameters")?;
         Ok(Self {
             material,
             interaction: Interaction::TABLE1_PARTICLE_PARTICLE,

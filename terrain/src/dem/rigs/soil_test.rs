@@ -16,7 +16,7 @@ use super::plate_sinkage::{
 use super::shear_box::{self, ShearBox, ShearCurve};
 use super::shear_plate::{self, ShearPlate};
 use super::triaxial::{self, Envelope, Triaxial, TriaxialCurve};
-use crate::dem::{CoarseGraining, DemParams, Interaction};
+use crate::dem::{CoarseGraining, DemParams, Interaction, Material};
 use crate::error::{ParamError, check_range};
 use crate::fit::{self, BekkerFit, HumpFit, JanosiFit, MohrCoulombFit, PlateData};
 use crate::soil::{Soil, SoilSpec};
@@ -39,6 +39,8 @@ const REPOSE_COLLAPSE_S: f64 = 0.8;
 pub struct SoilTest {
     /// Particle size: Table 1's 3 mm times the scale.
     pub coarse_graining: CoarseGraining,
+    /// The grains' material (Table 1's unless [`Self::with_grain_shear_modulus`]).
+    pub material: Material,
     /// The plate-sinkage tests.
     pub plates: Vec<PlateTest>,
     /// The grousered shear plate.
@@ -244,6 +246,8 @@ pub struct SoilTestReport {
     pub tests: Curves,
     /// Coarse-graining scale (particle radius over Table 1's 3 mm).
     pub scale: f64,
+    /// Shear modulus of the grains, Pa (Table 1: 1.15e7).
+    pub grain_shear_modulus_pa: f64,
     /// Mean particle radius, m.
     pub particle_radius_m: f64,
     /// Particles in each plate's bin, the shear plate's bin, the shear box, the triaxial sample
@@ -261,6 +265,7 @@ impl SoilTest {
         let coarse_graining = CoarseGraining::table1(scale)?;
         Ok(Self {
             coarse_graining,
+            material: Material::TABLE1_SAND,
             plates: PLATE_WIDTHS_M
                 .iter()
                 .map(|&b| PlateTest::for_width(b))
@@ -286,6 +291,15 @@ impl SoilTest {
             }
             p.validate()?;
         }
+        Ok(self)
+    }
+
+    /// The tests on grains of shear modulus `pa` instead of Table 1's 11.5 MPa, Pa (the grains'
+    /// stiffness sets how much of a test's strain is their Hertzian compression; the step
+    /// shrinks as 1/√G, so the cost grows as √G).
+    pub fn with_grain_shear_modulus(mut self, pa: f64) -> Result<Self, ParamError> {
+        check_range("soil test", "grain_shear_modulus_pa", pa, 1e6, 1e11, "Pa")?;
+        self.material.shear_modulus_pa = pa;
         Ok(self)
     }
 
@@ -332,7 +346,7 @@ impl SoilTest {
             });
             let t = Instant::now();
             let bin = test.bin(radius, 1 + k as u64);
-            let bed = fill(&bin, sand(&bin)?)?;
+            let bed = fill(&bin, sand(&bin, self.material)?)?;
             particles.push(bed.world.particles.len());
             plates.push(press(&bed, test, &self.plate_interaction)?);
             plates_s.push(t.elapsed().as_secs_f64());
@@ -344,6 +358,7 @@ impl SoilTest {
         }
         let plate = series(
             &self.shear_plate.bin(radius, 31),
+            self.material,
             &self.shear_pressures_pa,
             Stage::ShearPlateFill,
             |p| Stage::ShearPlate { pressure_pa: p },
@@ -352,6 +367,7 @@ impl SoilTest {
         )?;
         let shear_box = series(
             &self.shear_box.bin(radius, 11),
+            self.material,
             &self.shear_pressures_pa,
             Stage::ShearFill,
             |p| Stage::Shear { pressure_pa: p },
@@ -360,6 +376,7 @@ impl SoilTest {
         )?;
         let triaxial = series(
             &self.triaxial.bin(radius, 41),
+            self.material,
             &self.triaxial_pressures_pa,
             Stage::TriaxialFill,
             |p| Stage::Triaxial { pressure_pa: p },
@@ -376,7 +393,7 @@ impl SoilTest {
             depth_m: side,
             ..self.shear_box.bin(radius, 21)
         };
-        let repose = angle_of_repose(&column, sand(&column)?, REPOSE_COLLAPSE_S)?;
+        let repose = angle_of_repose(&column, sand(&column, self.material)?, REPOSE_COLLAPSE_S)?;
         particles.push(repose.particles);
         let repose_s = t.elapsed().as_secs_f64();
         let tests = Curves {
@@ -408,6 +425,7 @@ impl SoilTest {
             fits,
             tests,
             scale: self.coarse_graining.scale,
+            grain_shear_modulus_pa: self.material.shear_modulus_pa,
             particle_radius_m: radius,
             particles,
             wall_s: start.elapsed().as_secs_f64(),
@@ -425,9 +443,10 @@ impl SoilTest {
     }
 }
 
-/// Table 1's sand for `bin`, its time step set by the bin's smallest grain.
-fn sand(bin: &BinSpec) -> Result<DemParams, ParamError> {
-    DemParams::table1(bin.min_radius())
+/// Table 1's sand of grains of `material` for `bin`, its time step set by the bin's smallest
+/// grain.
+fn sand(bin: &BinSpec, material: Material) -> Result<DemParams, ParamError> {
+    DemParams::table1_of(material, bin.min_radius())
 }
 
 /// One test at every pressure on copies of one bed.
@@ -442,10 +461,11 @@ struct Series<T> {
     test_s: Vec<f64>,
 }
 
-/// Fills `bin` and runs `test` on copies of it at each of `pressures` (Pa), telling `progress`
+/// Fills `bin` with grains of `material` and runs `test` on copies of it at each of `pressures` (Pa), telling `progress`
 /// `fill` and then `stage(p)` as each starts.
 fn series<T>(
     bin: &BinSpec,
+    material: Material,
     pressures: &[f64],
     fill_stage: Stage,
     stage: fn(f64) -> Stage,
@@ -454,7 +474,7 @@ fn series<T>(
 ) -> Result<Series<T>, ParamError> {
     progress(fill_stage);
     let t = Instant::now();
-    let bed = fill(bin, sand(bin)?)?;
+    let bed = fill(bin, sand(bin, material)?)?;
     let fill_s = t.elapsed().as_secs_f64();
     let (mut curves, mut test_s) = (Vec::new(), Vec::new());
     for &p in pressures {
@@ -657,6 +677,13 @@ impl SoilTestReport {
                     format!(" --plate-max-kpa {}", c.test.max_pressure_pa * 1e-3)
                 }
                 _ => String::new(),
+            } + &if self.grain_shear_modulus_pa == Material::TABLE1_SAND.shear_modulus_pa {
+                String::new()
+            } else {
+                format!(
+                    " --grain-shear-modulus-mpa {}",
+                    self.grain_shear_modulus_pa * 1e-6
+                )
             },
             r = self.particle_radius_m * 1e3,
             wall = self.wall_s,

@@ -27,10 +27,10 @@ use crate::dem::{DemWorld, Interaction, RigidBody, Shape, V3};
 use crate::error::{ParamError, check_range};
 use crate::fit::{self, MohrCoulombFit};
 
-/// Speed of a wall's servo at a load error equal to the load, m/s (as the shear box's platen,
-/// `shear_box`): v = V·(F − σ3·A)/(σ3·A). Against a sample of bulk stiffness E·A/L the load
-/// relaxes with time constant σ3·L/(E·V), about 1 ms here (ten DEM steps), a few per cent of the test's
-/// strain increments.
+/// Speed of a wall's servo at a load error equal to the load, m/s: v = V·(F − σ3·A)/(σ3·A), as
+/// the shear box's platen. Against a sample of stiffness E·A/L the load relaxes with time
+/// constant σ3·L/(E·V): about 9 ms at 100 kPa on Table 1's sand (E ≈ 3 MPa, 0.26 m side), a
+/// tenth of the consolidation and 1.5 % of the shearing.
 const SERVO_SPEED_M_S: f64 = 1.0;
 /// Largest inertial number I = ε̇·d·√(ρs/σ3) of the shearing, dimensionless: below 10⁻³ a
 /// granular sample deforms quasi-statically, its stresses independent of the rate (GDR MiDi,
