@@ -252,6 +252,11 @@ fn axis(v: V3, k: usize) -> f64 {
     [v.x, v.y, v.z][k]
 }
 
+/// Area of a side wall normal to axis `k` of a sample of `size` (x, y, z lengths), m².
+fn wall_area(k: usize, [lx, ly, h]: [f64; 3]) -> f64 {
+    if k == 0 { ly * h } else { lx * h }
+}
+
 fn unit(k: usize, sign: f64) -> V3 {
     let mut a = [0.0; 3];
     a[k] = sign;
@@ -304,14 +309,11 @@ impl Cell {
 
     /// Mean normal stress on the side walls, Pa.
     fn lateral_pa(&self, world: &DemWorld) -> f64 {
-        let [lx, ly, h] = self.size(world);
+        let size = self.size(world);
         SIDES
             .iter()
             .zip(self.sides)
-            .map(|(&(k, sign), b)| {
-                let area = if k == 0 { ly * h } else { lx * h };
-                sign * axis(world.bodies[b].force, k) / area
-            })
+            .map(|(&(k, sign), b)| sign * axis(world.bodies[b].force, k) / wall_area(k, size))
             .sum::<f64>()
             / 4.0
     }
@@ -325,10 +327,10 @@ impl Cell {
     /// Sets each side wall's servo velocity for `sigma3` and, with `platen_speed` `None`, the
     /// platen's too (isotropic), else drives the platen down at that speed; then moves them.
     fn servo(&self, world: &mut DemWorld, sigma3: f64, platen_speed: Option<f64>) {
-        let [lx, ly, h] = self.size(world);
+        let size = self.size(world);
         let dt = world.dt();
         for (&(k, sign), b) in SIDES.iter().zip(self.sides) {
-            let target = sigma3 * if k == 0 { ly * h } else { lx * h };
+            let target = sigma3 * wall_area(k, size);
             let body = &mut world.bodies[b];
             let pushed = sign * axis(body.force, k);
             body.velocity = unit(k, sign) * (SERVO_SPEED_M_S * (pushed - target) / target);
@@ -338,7 +340,7 @@ impl Cell {
         let vz = match platen_speed {
             Some(v) => -v,
             None => {
-                let target = sigma3 * lx * ly;
+                let target = sigma3 * size[0] * size[1];
                 SERVO_SPEED_M_S * (body.force.z - target) / target
             }
         };
