@@ -3,10 +3,10 @@
 
 use std::sync::OnceLock;
 
-use terrain::dem::rigs::bin::{BinSpec, angle_of_repose, fill};
+use terrain::dem::rigs::bin::{BinSpec, angle_of_repose, equal_volume_surface, fill};
 use terrain::dem::rigs::shoe::ShoeSpec;
 use terrain::dem::rigs::shoe_drag::{DragCampaign, DragTest, Timeline, drag};
-use terrain::dem::{DemParams, Interaction, RollingModel};
+use terrain::dem::{DemParams, DemWorld, Interaction, RollingModel, V3};
 
 /// The shoes (mm, mm, degrees, N, grousers): height, spacing, V-angle, load and grousers on
 /// the plate — the endpoints of each Table 2 set on one-pitch, one-grouser shoes, and the
@@ -214,4 +214,42 @@ fn rolling_friction_steepens_the_angle_of_repose() {
         sand.angle_deg,
         smooth.angle_deg
     );
+}
+
+/// The equal-volume surface of a simple cubic stack of spheres (solid fraction π/6 in every
+/// whole layer) is the top of its top layer of cells, 2rN for N layers, at any grain size; a
+/// half-filled layer on top (every other cell) raises it by half a layer, r.
+#[test]
+fn the_equal_volume_surface_of_a_stack_is_its_top() {
+    for r in [0.01, 0.02] {
+        let (n, cells) = (16, 6);
+        let stack = |top_half_layer: bool| {
+            let mut w = DemWorld::new(DemParams::table1(r).unwrap()).unwrap();
+            let layers = if top_half_layer { n + 1 } else { n };
+            for k in 0..layers {
+                for i in 0..cells {
+                    for j in 0..cells {
+                        if k == n && (i + j) % 2 == 1 {
+                            continue;
+                        }
+                        let at = |m: usize| r + 2.0 * r * m as f64;
+                        w.add_particle(V3::new(at(i), at(j), at(k)), V3::ZERO, r)
+                            .unwrap();
+                    }
+                }
+            }
+            let side = 2.0 * r * cells as f64;
+            equal_volume_surface(&w, [0.0, side], [0.0, side])
+        };
+        let flat = stack(false);
+        assert!(
+            (flat - 2.0 * r * n as f64).abs() < 1e-9 * r,
+            "r {r}: {flat} m"
+        );
+        let rough = stack(true);
+        assert!(
+            (rough - flat - r).abs() < 1e-9 * r,
+            "r {r}: {rough} against {flat} m"
+        );
+    }
 }

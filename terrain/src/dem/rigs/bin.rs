@@ -225,6 +225,48 @@ fn surface_height(world: &DemWorld) -> f64 {
     tops[..n].iter().sum::<f64>() / n as f64
 }
 
+/// Volume of a sphere of radius `r` below a plane `h` above its lowest point, m³ (a
+/// spherical cap, πh²(3r − h)/3).
+fn cap_volume(r: f64, h: f64) -> f64 {
+    let h = h.clamp(0.0, 2.0 * r);
+    std::f64::consts::PI * h * h * (3.0 * r - h) / 3.0
+}
+
+/// Equal-volume surface of the sand whose centres lie over the rectangle `x` × `y` (m, keep it
+/// a few grains from walls), m: the height its solid would fill the rectangle to at the solid
+/// fraction of its own interior (from two mean diameters above its floor to four below its
+/// highest top). This is the continuum's surface, Gibbs's dividing surface for the grains:
+/// half the rough top layer's grains stand above it, and its offset from the grains' envelope
+/// shrinks with the grain size (1.2–1.4 R in the patch at scales 8–2.5), while the mean top
+/// of the highest tenth sits a tenth of the bed's depth down whatever the grains.
+pub fn equal_volume_surface(world: &DemWorld, x: [f64; 2], y: [f64; 2]) -> f64 {
+    let p = &world.particles;
+    let over: Vec<usize> = (0..p.len())
+        .filter(|&i| (x[0]..x[1]).contains(&p.pos[i].x) && (y[0]..y[1]).contains(&p.pos[i].y))
+        .collect();
+    let solid_between = |a: f64, b: f64| -> f64 {
+        over.iter()
+            .map(|&i| {
+                let (r, bottom) = (p.radius[i], p.pos[i].z - p.radius[i]);
+                cap_volume(r, b - bottom) - cap_volume(r, a - bottom)
+            })
+            .sum()
+    };
+    let floor = over
+        .iter()
+        .map(|&i| p.pos[i].z - p.radius[i])
+        .fold(f64::INFINITY, f64::min);
+    let top = over
+        .iter()
+        .map(|&i| p.pos[i].z + p.radius[i])
+        .fold(f64::NEG_INFINITY, f64::max);
+    let d = 4.0 * over.iter().map(|&i| p.radius[i]).sum::<f64>() / over.len().max(1) as f64;
+    let area = (x[1] - x[0]) * (y[1] - y[0]);
+    let (lo, hi) = (floor + 2.0 * d, (top - 4.0 * d).max(floor + 3.0 * d));
+    let fraction = solid_between(lo, hi) / (area * (hi - lo));
+    lo + solid_between(lo, f64::INFINITY) / (area * fraction)
+}
+
 /// Highest particle top (z + R) of the bed, m: where a body lowered onto it first touches.
 pub fn highest_top(world: &DemWorld) -> f64 {
     let p = &world.particles;

@@ -39,7 +39,7 @@ use serde::Serialize;
 
 use super::belt::{BeltLoop, BeltSpec, Stretch};
 use super::bench::tiled;
-use super::bin::{BinSpec, FILL_FRICTION, SoilBed, fill};
+use super::bin::{BinSpec, FILL_FRICTION, SoilBed, equal_volume_surface, fill};
 use crate::dem::{CoarseGraining, DemParams, DemWorld, Interaction, RigidBody, Rot3, Shape, V3};
 use crate::error::{ParamError, check_range};
 
@@ -83,8 +83,8 @@ pub struct PatchSpec {
     pub settle_s: f64,
     /// Particle–belt coefficients (Table 1 particle–rubber by default).
     pub belt_interaction: Interaction,
-    /// Gap between the grouser tips and the sand surface at the start, m (the vehicle is
-    /// lowered onto the soil by its settling).
+    /// Gap between the grouser tips and the mean top of the highest tenth of the grains at
+    /// the start, m (the vehicle is lowered onto the soil by its settling).
     pub start_gap_m: f64,
     /// Radius of the idlers the belt wraps round at both ends of the ground run, m.
     pub idler_radius_m: f64,
@@ -100,10 +100,10 @@ impl PatchSpec {
     /// A patch for `belt` with particles `scale` × 3 mm: lane = belt width plus 0.2 m (and
     /// at least 6 particle diameters) each side, 0.4 m deep (at least 8 diameters), 0.25 m
     /// lead, 0.15 m trail, slabs of 8 diameters (at least 0.2 m), idlers of
-    /// [`IDLER_RADIUS_M`], the sand surface starting 0.25 R below the grouser tips. The lane
-    /// is a compromise with cost: under the post vehicle's track a deeper or wider lane
-    /// still sinks it further (`tests/dem_patch_study.rs`, `lane`; README), so its floor and
-    /// walls still carry part of the load.
+    /// [`IDLER_RADIUS_M`], the highest tenth of the grains (its mean top) starting 0.25 R
+    /// below the grouser tips. The lane is a compromise with cost: under the post vehicle's
+    /// track a deeper or wider lane still sinks it further (`tests/dem_patch_study.rs`,
+    /// `lane`; README), so its floor and walls still carry part of the load.
     pub fn for_belt(belt: &BeltSpec, scale: f64) -> Result<Self, ParamError> {
         let cg = CoarseGraining::table1(scale)?;
         let d = 2.0 * cg.radius();
@@ -163,7 +163,7 @@ pub struct BeltLoad {
     pub tractive_n: f64,
     /// Force component along world up, N (the normal load on level ground).
     pub normal_n: f64,
-    /// Depth of the belt surface below the undisturbed sand surface, m.
+    /// Depth of the belt surface below the undisturbed sand's equal-volume surface, m.
     pub sinkage_m: f64,
     /// DEM sub-steps taken.
     pub substeps: usize,
@@ -186,7 +186,7 @@ pub struct DemPatch {
     origin: V3,
     /// The slab template: positions relative to its bin's origin, m, and radii, m.
     slab: Vec<(V3, f64)>,
-    /// Undisturbed sand surface, m (world z).
+    /// Undisturbed sand surface (its equal-volume surface), m (world z).
     surface_z: f64,
     /// Belt travel round the loop so far (grouser phase), m.
     phase_m: f64,
@@ -200,8 +200,12 @@ pub struct DemPatch {
 
 impl DemPatch {
     /// Fills a patch for `belt` whose ground run starts centred at `centre` (world, m, the
-    /// track along +x): the sand surface is placed `spec.start_gap_m` below the grouser
-    /// tips. Fills one slab and lays it along the lane.
+    /// track along +x): the mean top of the sand's highest tenth of grains is placed
+    /// `spec.start_gap_m` below the grouser tips (the placement of every measured run; the
+    /// highest grains stand about a grain radius above it, so the belt lands on them). Its
+    /// surface, the datum of sinkage, is the sand's equal-volume surface
+    /// ([`equal_volume_surface`] over the lane two mean diameters from its walls). Fills one
+    /// slab and lays it along the lane.
     pub fn new(spec: &PatchSpec, belt: BeltSpec, centre: V3) -> Result<Self, ParamError> {
         let belt = BeltLoop::new(belt, spec.idler_radius_m)?;
         let b = &belt.belt;
@@ -243,6 +247,12 @@ impl DemPatch {
             centre.y - 0.5 * spec.width_m,
             target_surface - bed.surface_z,
         );
+        let d = 4.0 * r;
+        let sand_surface = equal_volume_surface(
+            &bed.world,
+            [2.0 * d, bed.spec.length_m - 2.0 * d],
+            [2.0 * d, spec.width_m - 2.0 * d],
+        );
         let mut world = bed.world;
         for p in &mut world.particles.pos {
             *p += origin;
@@ -279,7 +289,7 @@ impl DemPatch {
             front_x: origin.x + slabs as f64 * spec.slab_m,
             origin,
             slab,
-            surface_z: target_surface,
+            surface_z: origin.z + sand_surface,
             phase_m: 0.0,
             debt_s: 0.0,
             recycled: (0, 0),
@@ -292,7 +302,7 @@ impl DemPatch {
         &self.world
     }
 
-    /// Undisturbed sand surface height, m.
+    /// Undisturbed sand surface height (the equal-volume surface of the laid sand), m.
     pub fn surface_z(&self) -> f64 {
         self.surface_z
     }
