@@ -260,7 +260,7 @@ pub fn equal_volume_surface(world: &DemWorld, x: [f64; 2], y: [f64; 2]) -> f64 {
         .iter()
         .map(|&i| p.pos[i].z + p.radius[i])
         .fold(f64::NEG_INFINITY, f64::max);
-    let d = 4.0 * over.iter().map(|&i| p.radius[i]).sum::<f64>() / over.len().max(1) as f64;
+    let d = 2.0 * over.iter().map(|&i| p.radius[i]).sum::<f64>() / over.len().max(1) as f64;
     let area = (x[1] - x[0]) * (y[1] - y[0]);
     let (lo, hi) = (floor + 2.0 * d, (top - 4.0 * d).max(floor + 3.0 * d));
     let fraction = solid_between(lo, hi) / (area * (hi - lo));

@@ -247,7 +247,7 @@ impl DemPatch {
             centre.y - 0.5 * spec.width_m,
             target_surface - bed.surface_z,
         );
-        let d = 4.0 * r;
+        let d = 2.0 * r;
         let sand_surface = equal_volume_surface(
             &bed.world,
             [2.0 * d, bed.spec.length_m - 2.0 * d],
