@@ -236,9 +236,9 @@ fn cap_volume(r: f64, h: f64) -> f64 {
 /// a few grains from walls), m: the height its solid would fill the rectangle to at the solid
 /// fraction of its own interior (from two mean diameters above its floor to four below its
 /// highest top). This is the continuum's surface, Gibbs's dividing surface for the grains:
-/// half the rough top layer's grains stand above it, and its offset from the grains' envelope
-/// shrinks with the grain size (1.2–1.4 R in the patch at scales 8–2.5), while the mean top
-/// of the highest tenth sits a tenth of the bed's depth down whatever the grains.
+/// the rough top layer stands partly above it, the highest grains 1.1–1.2 R in the patch at
+/// scales 8–3, an offset that shrinks with the grains, while the mean top of the highest
+/// tenth lies a tenth of the bed's depth down whatever the grains.
 pub fn equal_volume_surface(world: &DemWorld, x: [f64; 2], y: [f64; 2]) -> f64 {
     let p = &world.particles;
     let over: Vec<usize> = (0..p.len())
