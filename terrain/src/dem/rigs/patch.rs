@@ -202,8 +202,8 @@ impl DemPatch {
     /// Fills a patch for `belt` whose ground run starts centred at `centre` (world, m, the
     /// track along +x): the mean top of the sand's highest tenth of grains is placed
     /// `spec.start_gap_m` below the grouser tips (the placement of every measured run; the
-    /// highest grains stand 0.9–2.3 grain radii above it at scales 8–3, so the belt lands on them). Its
-    /// surface, the datum of sinkage, is the sand's equal-volume surface
+    /// highest grains stand 0.9–2.3 grain radii above it at scales 8–3, so the belt lands on
+    /// them). Its surface, the datum of sinkage, is the sand's equal-volume surface
     /// ([`equal_volume_surface`] over the lane two mean diameters from its walls). Fills one
     /// slab and lays it along the lane.
     pub fn new(spec: &PatchSpec, belt: BeltSpec, centre: V3) -> Result<Self, ParamError> {
