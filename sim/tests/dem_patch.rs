@@ -67,6 +67,8 @@ fn patched_track_against_analytic_experiment() {
         track: Track::Fl,
         scale,
         seed: 11,
+        depth_m: None,
+        wall_gap_m: None,
     };
     let (_, p) =
         drawbar_point_with(&s, slip, 1.0, settle, measure, Some(&patch), &mut Discard).unwrap();
@@ -215,6 +217,8 @@ fn a_patch_that_cannot_be_set_up_names_the_track() {
         track: Track::Rr,
         scale: 0.5,
         seed: 11,
+        depth_m: None,
+        wall_gap_m: None,
     };
     let err = patch
         .model(&s.geometry, sprocket(&s), s.ground_run_start(Track::Rr))
@@ -235,4 +239,44 @@ fn a_patch_that_cannot_be_set_up_names_the_track() {
         "{err}"
     );
     assert!(reason.contains("scale"), "{err}");
+}
+
+/// `depth_m` and `wall_gap_m` of `[drawbar_pull.dem_patch]` size the lane: a lane 1.5 times as
+/// deep and 0.4 m from each belt edge to its wall (the default at 24 mm particles: 6 diameters,
+/// 0.288 m) holds as many more grains as its volume says (the same slab
+/// packing), and its sand surface stays where the belt is placed (within a grain radius).
+#[test]
+fn the_lane_keys_size_the_patch() {
+    let s = setup();
+    let lay = |keys: &str| {
+        let o: DemPatchOptions = toml::from_str(&format!("scale = 8.0\n{keys}")).unwrap();
+        let soil = o
+            .model(&s.geometry, sprocket(&s), s.ground_run_start(Track::Fl))
+            .unwrap();
+        let spec = *soil.patch.spec();
+        let n = soil.patch.world().particles.len() as f64;
+        (spec, n, soil.patch.surface_z())
+    };
+    let (a, na, za) = lay("");
+    let (b, nb, zb) = lay("depth_m = 0.6\nwall_gap_m = 0.4");
+    assert_eq!((a.depth_m, b.depth_m), (0.4, 0.6));
+    let belt = s.geometry.width_m;
+    assert!(
+        (a.width_m - belt - 2.0 * 6.0 * 0.048).abs() < 1e-9,
+        "{}",
+        a.width_m
+    );
+    assert!((b.width_m - belt - 0.8).abs() < 1e-12, "{}", b.width_m);
+    let volume_ratio = (b.depth_m * b.width_m) / (a.depth_m * a.width_m);
+    eprintln!(
+        "default lane: {na} particles, surface {za:.4} m; 0.6 m deep, 0.4 m gap: {nb}, {zb:.4} m \
+         (volume ratio {volume_ratio:.3}, count ratio {:.3})",
+        nb / na
+    );
+    assert!(
+        (nb / na / volume_ratio - 1.0).abs() < 0.05,
+        "count ratio {} against volume ratio {volume_ratio}",
+        nb / na
+    );
+    assert!((za - zb).abs() < 8.0 * 3e-3, "surface {za} against {zb} m");
 }

@@ -5,7 +5,7 @@
 
 use terrain::dem::V3;
 use terrain::dem::rigs::belt::BeltSpec;
-use terrain::dem::rigs::patch::{DemPatch, PatchSpec};
+use terrain::dem::rigs::patch::{DemPatch, LaneSize, PatchSpec};
 use terrain::dem::rigs::patch_rig::{DeadLoadRig, RigRun};
 
 const LOAD_N: f64 = 1500.0;
@@ -53,7 +53,7 @@ fn patch_carries_the_belt_recycles_and_grips_harder_with_slip() {
         trail_m: 0.1,
         slab_m: 0.15,
         idler_radius_m: 0.05,
-        ..PatchSpec::for_belt(&b, 5.0).unwrap()
+        ..PatchSpec::for_belt(&b, 5.0, LaneSize::default()).unwrap()
     };
     let patch = DemPatch::new(&spec, b, V3::new(0.0, 0.0, 0.0)).unwrap();
     let rolling = run(&patch, 0.0, 0.15, 0.6, 0.3);
@@ -213,7 +213,7 @@ fn skin_does_not_change_a_moving_belt() {
             slab_m: 0.2,
             idler_radius_m: 0.05,
             skin_per_radius: skin,
-            ..PatchSpec::for_belt(&b, 8.0).unwrap()
+            ..PatchSpec::for_belt(&b, 8.0, LaneSize::default()).unwrap()
         };
         let mut patch = DemPatch::new(&spec, b, V3::ZERO).unwrap();
         let r = DeadLoadRig {
@@ -245,4 +245,56 @@ fn skin_does_not_change_a_moving_belt() {
         b.2
     );
     assert!(a.0 == b.0 && a.1 == b.1, "the run differs with the skin");
+}
+
+#[test]
+fn a_set_lane_sizes_the_patch_and_a_bad_one_is_refused_with_its_range() {
+    let b = belt();
+    let lane = LaneSize {
+        depth_m: Some(0.55),
+        wall_gap_m: Some(0.3),
+    };
+    let spec = PatchSpec::for_belt(&b, 5.0, lane).unwrap();
+    assert_eq!(spec.depth_m, 0.55);
+    assert!((spec.width_m - (b.width_m + 0.6)).abs() < 1e-12);
+    let default = PatchSpec::for_belt(&b, 5.0, LaneSize::default()).unwrap();
+    assert_eq!(default.depth_m, 0.4);
+    assert!((default.width_m - (b.width_m + 0.4)).abs() < 1e-12);
+    // 15 mm particles: 8 diameters are 0.24 m of depth, 2 are 0.06 m of wall gap.
+    let shallow = LaneSize {
+        depth_m: Some(0.2),
+        ..LaneSize::default()
+    };
+    let e = PatchSpec::for_belt(&b, 5.0, shallow)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("depth_m") && e.contains("0.24 ..= 3 m"), "{e}");
+    for gap in [f64::NAN, -0.1, 0.05, 3.5] {
+        let lane = LaneSize {
+            wall_gap_m: Some(gap),
+            ..LaneSize::default()
+        };
+        let e = lane.validate("lane", 5.0).unwrap_err().to_string();
+        assert!(
+            e.contains("wall_gap_m") && e.contains("0.06 ..= 3 m"),
+            "{gap}: {e}"
+        );
+    }
+}
+
+#[test]
+fn a_patch_too_large_to_hold_is_refused_before_it_is_filled() {
+    // 3 mm particles in a 3 m deep lane: some 10^8 grains.
+    let lane = LaneSize {
+        depth_m: Some(3.0),
+        wall_gap_m: Some(1.0),
+    };
+    let spec = PatchSpec::for_belt(&belt(), 1.0, lane).unwrap();
+    let e = DemPatch::new(&spec, belt(), V3::ZERO)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("particle count") && e.contains("at most 5000000"),
+        "{e}"
+    );
 }

@@ -14,7 +14,7 @@ use std::time::Instant;
 use terrain::dem::V3;
 use terrain::dem::rigs::belt::BeltSpec;
 use terrain::dem::rigs::bench::{POST_TRACK_LOAD_N, post_track_belt, post_track_rig};
-use terrain::dem::rigs::patch::{DemPatch, PatchSpec};
+use terrain::dem::rigs::patch::{DemPatch, LaneSize, PatchSpec};
 use terrain::dem::rigs::patch_rig::{DeadLoadRig, RigRun};
 
 fn env_f64(name: &str, default: f64) -> f64 {
@@ -71,7 +71,7 @@ fn print_run(label: &str, r: &RigRun) {
 fn profile() {
     let scale = env_f64("DEM_PATCH_SCALE", 5.0);
     let belt = post_track_belt();
-    let default = PatchSpec::for_belt(&belt, scale).unwrap();
+    let default = PatchSpec::for_belt(&belt, scale, LaneSize::default()).unwrap();
     // `DEM_PATCH_SKIN` (minimum radii) times other skins.
     let spec = PatchSpec {
         skin_per_radius: env_f64("DEM_PATCH_SKIN", default.skin_per_radius),
@@ -123,7 +123,7 @@ fn rig(load_n: f64, slip: f64, travel_s: f64) -> DeadLoadRig {
 fn lane() {
     let belt = post_track_belt();
     let scale = env_f64("DEM_PATCH_SCALE", 5.0);
-    let base = PatchSpec::for_belt(&belt, scale).unwrap();
+    let base = PatchSpec::for_belt(&belt, scale, LaneSize::default()).unwrap();
     let travel = env_f64("DEM_PATCH_TRAVEL_S", 0.4);
     let gap = 0.5 * (base.width_m - belt.width_m);
     let mut cases: Vec<(f64, f64)> = env_list("DEM_PATCH_DEPTHS", "0.25,0.4,0.55")
@@ -182,7 +182,7 @@ fn study_patch(scale: f64) -> (BeltSpec, PatchSpec) {
         trail_m: 0.1,
         slab_m: 0.2,
         idler_radius_m: 0.06,
-        ..PatchSpec::for_belt(&belt, scale).unwrap()
+        ..PatchSpec::for_belt(&belt, scale, LaneSize::default()).unwrap()
     };
     (belt, spec)
 }
@@ -260,7 +260,7 @@ fn long_advance() {
     let speed = env_f64("DEM_PATCH_SPEED", 4.0);
     let distance = env_f64("DEM_PATCH_DISTANCE_M", 100.0);
     let belt = post_track_belt();
-    let spec = PatchSpec::for_belt(&belt, scale).unwrap();
+    let spec = PatchSpec::for_belt(&belt, scale, LaneSize::default()).unwrap();
     let mut patch = DemPatch::new(&spec, belt, V3::ZERO).unwrap();
     let leg = 10.0;
     let legs = (distance / leg).ceil() as usize;

@@ -403,6 +403,9 @@ impl MissionFile {
                         "(× Table 1's 3 mm particle)",
                     )
                     .map_err(w)?;
+                    p.lane()
+                        .validate("drawbar_pull.dem_patch", p.scale)
+                        .map_err(w)?;
                 }
             }
             Mission::GradeClimb(g) => {

@@ -706,6 +706,11 @@ fn reference_cases() -> Vec<Case> {
         ("scale", f(1000.0), "1 ..= 20"),
         ("seed", Value::Integer(-1), "0 ..= 9223372036854775807"),
         ("seed", f(2.5), "0 ..= 9223372036854775807"),
+        // The lane's bounds at the default 15 mm particles: 8 diameters deep, 2 clear.
+        ("depth_m", f(0.1), "0.24 ..= 3 m"),
+        ("depth_m", f(NAN), "0.24 ..= 3 m"),
+        ("depth_m", f(5.0), "0.24 ..= 3 m"),
+        ("wall_gap_m", f(-0.2), "0.06 ..= 3 m"),
     ];
     for (k, (key, v, range)) in patch.into_iter().enumerate() {
         let input = format!("[drawbar_pull.dem_patch] {key} = {v}");
@@ -722,7 +727,11 @@ fn reference_cases() -> Vec<Case> {
                 2,
                 &[
                     "mission.toml",
-                    if key == "scale" { "dem_patch" } else { key },
+                    if key == "scale" || key.ends_with("_m") {
+                        "dem_patch"
+                    } else {
+                        key
+                    },
                     key,
                     range,
                 ],
@@ -740,7 +749,7 @@ fn reference_cases() -> Vec<Case> {
     );
     // `[beach_tow.dem_patch]`: each case a valid patch (fl, scale 12, x 32–38 m) with one
     // field made bad.
-    let beach_patch: [PatchCase; 7] = [
+    let beach_patch: [PatchCase; 8] = [
         (
             "scale",
             "scale = 0.5",
@@ -752,6 +761,12 @@ fn reference_cases() -> Vec<Case> {
             "seed = -3",
             |t| set(t, "beach_tow.dem_patch.seed", Value::Integer(-3)),
             &["seed", "0 ..= 9223372036854775807"],
+        ),
+        (
+            "depth",
+            "depth_m = 0.5 (36 mm particles: at least 0.576 m)",
+            |t| set(t, "beach_tow.dem_patch.depth_m", f(0.5)),
+            &["beach_tow.dem_patch", "depth_m", "0.576 ..= 3 m"],
         ),
         (
             "track",

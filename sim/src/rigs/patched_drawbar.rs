@@ -40,6 +40,10 @@ pub struct PatchedDrawbarPoint {
     pub patch_sinkage_m: f64,
     /// Mean sinkage of the compared analytic track, m.
     pub analytic_sinkage_m: f64,
+    /// Sand depth of the patch's lane, m.
+    pub lane_depth_m: f64,
+    /// Width of the patch's lane, wall to wall, m.
+    pub lane_width_m: f64,
     /// Particles in the patch at the end.
     pub particles: usize,
     /// DEM sub-steps per vehicle step.
@@ -83,7 +87,14 @@ pub fn drawbar_point_with(
     let point = drawbar_point(
         setup, soils, slip, belt_speed, settle_s, measure_s, observer,
     )?;
-    let (particles, substeps) = shared.with(|s| (s.patch.world().particles.len(), s.substeps));
+    let (particles, substeps, lane) = shared.with(|s| {
+        let spec = s.patch.spec();
+        (
+            s.patch.world().particles.len(),
+            s.substeps,
+            [spec.depth_m, spec.width_m],
+        )
+    });
     let analytic = track.side_partner();
     let (p, a) = (point.tracks[track], point.tracks[analytic]);
     let patched = PatchedDrawbarPoint {
@@ -99,18 +110,22 @@ pub fn drawbar_point_with(
         analytic_normal_n: a.normal_n,
         patch_sinkage_m: p.sinkage_m,
         analytic_sinkage_m: a.sinkage_m,
+        lane_depth_m: lane[0],
+        lane_width_m: lane[1],
         particles,
         substeps,
     };
     let text = format!(
         "slip {slip}: DEM-patched track {track} tractive {:.0} N (normal {:.0} N, sinkage \
-         {:.1} mm), analytic track {analytic} tractive {:.0} N (normal {:.0} N); {particles} \
-         particles, {substeps} DEM sub-steps per step, {:.1} s wall",
+         {:.1} mm), analytic track {analytic} tractive {:.0} N (normal {:.0} N); lane {:.2} m \
+         deep, {:.2} m wide, {particles} particles, {substeps} DEM sub-steps per step, {:.1} s wall",
         p.tractive_n,
         p.normal_n,
         p.sinkage_m * 1e3,
         a.tractive_n,
         a.normal_n,
+        lane[0],
+        lane[1],
         t0.elapsed().as_secs_f64()
     );
     observer.event(settle_s + measure_s, &text);

@@ -8,7 +8,7 @@
 
 use glam::{Mat3, Vec3};
 use terrain::dem::rigs::belt::BeltSpec;
-use terrain::dem::rigs::patch::{BeltState, DemPatch, PatchSpec};
+use terrain::dem::rigs::patch::{BeltState, DemPatch, LaneSize, PatchSpec};
 use terrain::dem::{Rot3, V3};
 use terrain::heightfield::Heightfield;
 use terrain::{ParamError, TrackGeometry};
@@ -42,19 +42,20 @@ impl DemPatchSoil {
     /// A patch of `scale` × 3 mm particles (Table 1 sand) under a track of `geometry` whose
     /// belt wraps idlers of `idler_radius_m`, m (the sidecar's sprocket radius), and whose
     /// ground-run centre starts at `centre_m`, m (world, heading +x), its sand packed from
-    /// fill seed `seed`.
+    /// fill seed `seed`, in a lane of `lane`'s size.
     pub fn new(
         geometry: &TrackGeometry,
         idler_radius_m: f64,
         scale: f64,
         seed: u64,
+        lane: LaneSize,
         centre_m: [f64; 3],
     ) -> Result<Self, ParamError> {
         let belt = belt_of(geometry);
         let spec = PatchSpec {
             idler_radius_m,
             seed,
-            ..PatchSpec::for_belt(&belt, scale)?
+            ..PatchSpec::for_belt(&belt, scale, lane)?
         };
         Ok(Self {
             patch: DemPatch::new(&spec, belt, v3(centre_m))?,
@@ -65,7 +66,7 @@ impl DemPatchSoil {
 
 /// The belt of a track: its contact length and width, its grousers (the grouser base d as
 /// their thickness), and a 50 mm plate.
-pub fn belt_of(g: &TrackGeometry) -> BeltSpec {
+fn belt_of(g: &TrackGeometry) -> BeltSpec {
     BeltSpec {
         length_m: g.length_m,
         width_m: g.width_m,
@@ -157,6 +158,13 @@ pub struct DemPatchOptions {
     /// in it measure the packing's scatter.
     #[serde(default = "default_seed", deserialize_with = "deserialize_seed")]
     pub seed: u64,
+    /// Sand depth of the lane, m (8 particle diameters ..= 3 m; default 0.4 m).
+    #[serde(default)]
+    pub depth_m: Option<f64>,
+    /// Gap between each belt edge and its lane wall, m (2 particle diameters ..= 3 m;
+    /// default 0.2 m).
+    #[serde(default)]
+    pub wall_gap_m: Option<f64>,
 }
 
 impl DemPatchOptions {
@@ -170,14 +178,28 @@ impl DemPatchOptions {
         idler_radius_m: f64,
         centre_m: [f64; 3],
     ) -> Result<DemPatchSoil, SimError> {
-        DemPatchSoil::new(geometry, idler_radius_m, self.scale, self.seed, centre_m).map_err(|e| {
-            SimError::Soil {
-                time_s: 0.0,
-                track: self.track,
-                model: DemPatchSoil::NAME,
-                reason: e.to_string(),
-            }
+        DemPatchSoil::new(
+            geometry,
+            idler_radius_m,
+            self.scale,
+            self.seed,
+            self.lane(),
+            centre_m,
+        )
+        .map_err(|e| SimError::Soil {
+            time_s: 0.0,
+            track: self.track,
+            model: DemPatchSoil::NAME,
+            reason: e.to_string(),
         })
+    }
+
+    /// The lane size these options set.
+    pub fn lane(&self) -> LaneSize {
+        LaneSize {
+            depth_m: self.depth_m,
+            wall_gap_m: self.wall_gap_m,
+        }
     }
 }
 

@@ -19,11 +19,11 @@ use std::time::Instant;
 
 use serde::Serialize;
 use terrain::dem::ParticleSnapshot;
-use terrain::dem::rigs::patch::PatchSpec;
+use terrain::dem::rigs::patch::LaneSize;
 use terrain::heightfield::Heightfield;
 use vehicle_models::Track;
 
-use super::dem_patch::{DemPatchSoil, belt_of};
+use super::dem_patch::DemPatchSoil;
 use super::lane::LaneFrame;
 use super::{SoilError, SoilModel, TrackLoad, TrackState};
 use crate::scene::StationForce;
@@ -44,6 +44,8 @@ pub struct StretchSpec {
     pub scale: f64,
     /// Fill seed of each patch laid.
     pub seed: u64,
+    /// Size of each patch's lane.
+    pub lane: LaneSize,
     /// Radius of the belt's idlers, m (the sidecar's sprocket radius).
     pub idler_radius_m: f64,
 }
@@ -281,9 +283,10 @@ impl PatchStretch {
             self.spec.idler_radius_m,
             self.spec.scale,
             self.spec.seed,
+            self.spec.lane,
             lane.centre_lane(),
         )?;
-        let width = PatchSpec::for_belt(&belt_of(geometry), self.spec.scale)?.width_m;
+        let width = soil.patch.spec().width_m;
         let visit = PatchVisit {
             track: self.spec.track,
             stretch_x_m: self.spec.x_m,

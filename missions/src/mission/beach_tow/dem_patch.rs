@@ -8,6 +8,7 @@ use sim::Sim;
 use sim::soil::lane::LEVEL_LANE_SLOPE_LIMIT_DEG;
 use sim::soil::patch_stretch::{PatchStretch, PatchVisit, StretchSpec, VisitLog};
 use terrain::beach::Beach;
+use terrain::dem::rigs::patch::LaneSize;
 use terrain::error::check_range;
 use vehicle_models::Track;
 
@@ -69,6 +70,13 @@ pub struct BeachPatchSection {
         deserialize_with = "sim::soil::dem_patch::deserialize_seed"
     )]
     pub seed: u64,
+    /// Sand depth of each patch's lane, m (8 particle diameters ..= 3 m; default 0.4 m).
+    #[serde(default)]
+    pub depth_m: Option<f64>,
+    /// Gap between each belt edge and its lane wall, m (2 particle diameters ..= 3 m;
+    /// default 0.2 m).
+    #[serde(default)]
+    pub wall_gap_m: Option<f64>,
     /// A beach zone by name (`[[zones]] name` of the beach file): the stretch is the zone's x
     /// range (within `x_m` if both are given).
     #[serde(default)]
@@ -157,7 +165,18 @@ impl BeachPatchSection {
             "(× Table 1's 3 mm particle)",
         )
         .map_err(|e| Error::value(path, e))?;
+        self.lane()
+            .validate("beach_tow.dem_patch", self.scale)
+            .map_err(|e| Error::value(path, e))?;
         self.stretch(path, beach).map(|_| ())
+    }
+
+    /// The lane size this section sets.
+    fn lane(&self) -> LaneSize {
+        LaneSize {
+            depth_m: self.depth_m,
+            wall_gap_m: self.wall_gap_m,
+        }
     }
 
     /// Puts the patched tracks of `sim` on their patches over `stretch`, returning the logs
@@ -175,6 +194,7 @@ impl BeachPatchSection {
                 x_m: stretch,
                 scale: self.scale,
                 seed: self.seed,
+                lane: self.lane(),
                 idler_radius_m,
             };
             let model = PatchStretch::new(Box::new(sim.station_soil(track)), spec);

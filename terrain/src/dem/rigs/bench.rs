@@ -7,7 +7,7 @@ use serde::Serialize;
 
 use super::belt::BeltSpec;
 use super::bin::{BinSpec, FILL_FRICTION, SoilBed, fill};
-use super::patch::{DemPatch, PatchSpec};
+use super::patch::{DemPatch, LaneSize, PatchSpec};
 use super::patch_rig::{DeadLoadRig, RigRun};
 use crate::dem::{DemParams, DemWorld, Shape, V3};
 use crate::error::ParamError;
@@ -129,7 +129,11 @@ pub const POST_TRACK_LOAD_N: f64 = 10_000.0;
 /// centred at the origin.
 pub fn post_track_patch(scale: f64) -> Result<DemPatch, ParamError> {
     let belt = post_track_belt();
-    DemPatch::new(&PatchSpec::for_belt(&belt, scale)?, belt, V3::ZERO)
+    DemPatch::new(
+        &PatchSpec::for_belt(&belt, scale, LaneSize::default())?,
+        belt,
+        V3::ZERO,
+    )
 }
 
 /// The dead-load rig of the patch bench: [`POST_TRACK_LOAD_N`], belts at 1 m/s, slip 0.1,

@@ -96,20 +96,91 @@ pub struct PatchSpec {
     pub seed: u64,
 }
 
+/// The size of a patch's lane where a user sets it, m; `None` keeps [`PatchSpec::for_belt`]'s
+/// default (0.4 m deep, 0.2 m from each belt edge to its wall, and at least 8 and 6 particle
+/// diameters).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct LaneSize {
+    /// Sand depth, m: 8 particle diameters ..= 3 m.
+    pub depth_m: Option<f64>,
+    /// Gap between each belt edge and its side wall, m: 2 particle diameters ..= 3 m.
+    pub wall_gap_m: Option<f64>,
+}
+
+/// Largest lane depth and wall gap a user may set, m.
+const LANE_LIMIT_M: f64 = 3.0;
+
+/// Most particles a patch may hold: about 3 GB of particle state and neighbour lists, and
+/// hours per simulated second at the measured 0.3 µs per particle-step.
+pub const MAX_PATCH_PARTICLES: f64 = 5.0e6;
+
+/// Refuses a patch of `spec` over `length_m` of lane with particles of mean radius `r`, m,
+/// whose sand would hold more than [`MAX_PATCH_PARTICLES`] (at a solid fraction of 0.6, about
+/// the settled Table 1 sand's), before anything is filled.
+fn check_particle_count(spec: &PatchSpec, length_m: f64, r: f64) -> Result<(), ParamError> {
+    let grain_m3 = 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
+    let count = 0.6 * length_m * spec.width_m * spec.depth_m / grain_m3;
+    if count <= MAX_PATCH_PARTICLES {
+        return Ok(());
+    }
+    Err(ParamError {
+        owner: "DEM patch".to_string(),
+        field: "particle count",
+        value: count.round(),
+        allowed: format!(
+            "at most {MAX_PATCH_PARTICLES} (a coarser scale, or a shallower or narrower lane)"
+        ),
+    })
+}
+
+impl LaneSize {
+    /// Checks the set sizes against particles `scale` × 3 mm; the error names `owner`, the
+    /// field and its range (the interior fraction of [`equal_volume_surface`] needs 8
+    /// diameters of depth, a wall two diameters clear of the belt's edge).
+    pub fn validate(&self, owner: &str, scale: f64) -> Result<(), ParamError> {
+        let d = 2.0 * CoarseGraining::table1(scale)?.radius();
+        // To 0.1 mm, upward past float noise, so that the range reads "0.24", not
+        // "0.24000000000000002".
+        let diameters = |k: f64| (k * d * 1e4 - 1e-6).ceil() / 1e4;
+        if let Some(v) = self.depth_m {
+            check_range(
+                owner,
+                "depth_m",
+                v,
+                diameters(8.0),
+                LANE_LIMIT_M,
+                "m (8 diameters up)",
+            )?;
+        }
+        if let Some(v) = self.wall_gap_m {
+            check_range(
+                owner,
+                "wall_gap_m",
+                v,
+                diameters(2.0),
+                LANE_LIMIT_M,
+                "m (2 diameters up)",
+            )?;
+        }
+        Ok(())
+    }
+}
+
 impl PatchSpec {
-    /// A patch for `belt` with particles `scale` × 3 mm: lane = belt width plus 0.2 m (and
-    /// at least 6 particle diameters) each side, 0.4 m deep (at least 8 diameters), 0.25 m
-    /// lead, 0.15 m trail, slabs of 8 diameters (at least 0.2 m), idlers of
-    /// [`IDLER_RADIUS_M`], the highest tenth of the grains (its mean top) starting 0.25 R
-    /// below the grouser tips. The lane is a compromise with cost: under the post vehicle's
-    /// track a deeper or wider lane still sinks it further (`tests/dem_patch_study.rs`,
-    /// `lane`; README), so its floor and walls still carry part of the load.
-    pub fn for_belt(belt: &BeltSpec, scale: f64) -> Result<Self, ParamError> {
+    /// A patch for `belt` with particles `scale` × 3 mm in a lane of `lane`'s size, by
+    /// default belt width plus 0.2 m (and at least 6 particle diameters) each side and 0.4 m
+    /// deep (at least 8 diameters); 0.25 m lead, 0.15 m trail, slabs of 8 diameters (at least
+    /// 0.2 m), idlers of [`IDLER_RADIUS_M`], the highest tenth of the grains (its mean top)
+    /// starting 0.25 R below the grouser tips. The default lane is a compromise with cost
+    /// (README: the lane study on the drawbar rig).
+    pub fn for_belt(belt: &BeltSpec, scale: f64, lane: LaneSize) -> Result<Self, ParamError> {
+        lane.validate("DEM patch lane", scale)?;
         let cg = CoarseGraining::table1(scale)?;
         let d = 2.0 * cg.radius();
+        let gap = lane.wall_gap_m.unwrap_or((6.0 * d).max(0.2));
         Ok(Self {
-            width_m: belt.width_m + 2.0 * (6.0 * d).max(0.2),
-            depth_m: (8.0 * d).max(0.4),
+            width_m: belt.width_m + 2.0 * gap,
+            depth_m: lane.depth_m.unwrap_or((8.0 * d).max(0.4)),
             lead_m: 0.25,
             trail_m: 0.15,
             slab_m: (8.0 * d).max(0.2),
@@ -230,6 +301,9 @@ impl DemPatch {
         let r = spec.coarse_graining.radius();
         check_range("DEM patch", "particle radius", r, 1e-4, 0.1, "m")?;
         let reach = 0.5 * b.length_m + spec.idler_radius_m;
+        let needed = spec.trail_m + 2.0 * reach + spec.lead_m;
+        let slabs = (needed / spec.slab_m).ceil().max(1.0) as usize;
+        check_particle_count(spec, slabs as f64 * spec.slab_m, r)?;
         let slab_bin = spec.bin();
         let r_min = slab_bin.min_radius();
         let params = DemParams {
@@ -238,8 +312,6 @@ impl DemPatch {
         };
         let slab_bed = fill(&slab_bin, params)?;
         let slab = slab_particles(&slab_bed);
-        let needed = spec.trail_m + 2.0 * reach + spec.lead_m;
-        let slabs = (needed / spec.slab_m).ceil().max(1.0) as usize;
         let bed = tiled(&slab_bed, slabs, 1)?;
         let target_surface = centre.z - b.grouser_height_m - spec.start_gap_m;
         let origin = V3::new(
@@ -300,6 +372,11 @@ impl DemPatch {
     /// The DEM world (particles in world coordinates; `snapshot` for recorders).
     pub fn world(&self) -> &DemWorld {
         &self.world
+    }
+
+    /// The patch's sand and lane.
+    pub fn spec(&self) -> &PatchSpec {
+        &self.spec
     }
 
     /// Undisturbed sand surface height (the equal-volume surface of the laid sand), m.
