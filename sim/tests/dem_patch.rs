@@ -5,6 +5,7 @@ use sim::rigs::{Setup, climb_point, drawbar_point, drawbar_point_with};
 use sim::soil::dem_patch::{DemPatchOptions, DemPatchSoil};
 use sim::soil::shared::SharedSoil;
 use sim::{Discard, Recorder, Sim, SimConfig, SimError, TrackSoils};
+use terrain::dem::rigs::bin::highest_top;
 use vehicle_models::{TRACKS, Track};
 
 mod fixtures;
@@ -175,8 +176,9 @@ fn a_patch_under_tilted_gravity_is_an_error_not_a_climb() {
 }
 
 /// The fill seed of `[drawbar_pull.dem_patch]` is the packing: the same seed lays the same
-/// sand to the bit, another seed other sand of the same bulk (particle count and surface
-/// within a grain radius), and a mission file without one gets the README's seed.
+/// sand to the bit, another seed other sand of the same bulk (particle count, and the highest
+/// grain's height above the surface within a grain radius), and a mission file without one
+/// gets the README's seed.
 #[test]
 fn the_fill_seed_is_the_packing() {
     let s = setup();
@@ -188,7 +190,7 @@ fn the_fill_seed_is_the_packing() {
         (
             o.seed,
             soil.patch.world().snapshot(),
-            soil.patch.surface_z(),
+            highest_top(soil.patch.world()) - soil.patch.surface_z(),
         )
     };
     let (default_seed, a, za) = lay("");
@@ -203,9 +205,14 @@ fn the_fill_seed_is_the_packing() {
     );
     let (na, nb) = (a.radii_m.len() as f64, b.radii_m.len() as f64);
     let radius = 8.0 * 3e-3;
-    eprintln!("seed 11: {na} particles, surface {za:.4} m; seed 12: {nb}, {zb:.4} m");
+    eprintln!(
+        "seed 11: {na} particles, highest grain {za:.4} m above the surface; seed 12: {nb}, {zb:.4} m"
+    );
     assert!((na - nb).abs() < 0.02 * na, "{na} against {nb} particles");
-    assert!((za - zb).abs() < radius, "surface {za} against {zb} m");
+    assert!(
+        (za - zb).abs() < radius,
+        "highest grain {za} against {zb} m"
+    );
 }
 
 /// A patch that cannot be set up (particles below Table 1's size) is an error naming the
@@ -244,7 +251,9 @@ fn a_patch_that_cannot_be_set_up_names_the_track() {
 /// `depth_m` and `wall_gap_m` of `[drawbar_pull.dem_patch]` size the lane: a lane 1.5 times as
 /// deep and 0.4 m from each belt edge to its wall (the default at 24 mm particles: 6 diameters,
 /// 0.288 m) holds as many more grains as its volume says (the same slab
-/// packing), and its sand surface stays where the belt is placed (within a grain radius).
+/// packing), and its sand surface starts at the same height under the belt (the placement is
+/// on the equal-volume surface; placed by its highest tenth of grains, the deeper lane's
+/// surface started 10.8 mm higher).
 #[test]
 fn the_lane_keys_size_the_patch() {
     let s = setup();
@@ -278,5 +287,5 @@ fn the_lane_keys_size_the_patch() {
         "count ratio {} against volume ratio {volume_ratio}",
         nb / na
     );
-    assert!((za - zb).abs() < 8.0 * 3e-3, "surface {za} against {zb} m");
+    assert!((za - zb).abs() < 1e-9, "surface {za} against {zb} m");
 }

@@ -83,8 +83,8 @@ pub struct PatchSpec {
     pub settle_s: f64,
     /// Particle–belt coefficients (Table 1 particle–rubber by default).
     pub belt_interaction: Interaction,
-    /// Gap between the grouser tips and the mean top of the highest tenth of the grains at
-    /// the start, m (the vehicle is lowered onto the soil by its settling).
+    /// Height of the grouser tips above the sand's equal-volume surface at the start, m (the
+    /// vehicle settles onto the soil from there).
     pub start_gap_m: f64,
     /// Radius of the idlers the belt wraps round at both ends of the ground run, m.
     pub idler_radius_m: f64,
@@ -170,8 +170,8 @@ impl PatchSpec {
     /// A patch for `belt` with particles `scale` × 3 mm in a lane of `lane`'s size, by
     /// default belt width plus 0.2 m (and at least 6 particle diameters) each side and 0.4 m
     /// deep (at least 8 diameters); 0.25 m lead, 0.15 m trail, slabs of 8 diameters (at least
-    /// 0.2 m), idlers of [`IDLER_RADIUS_M`], the highest tenth of the grains (its mean top)
-    /// starting 0.25 R below the grouser tips. The default lane is a compromise with cost
+    /// 0.2 m), idlers of [`IDLER_RADIUS_M`], the sand's equal-volume surface starting half a
+    /// grain radius below the grouser tips. The default lane is a compromise with cost
     /// (README: the lane study on the drawbar rig).
     pub fn for_belt(belt: &BeltSpec, scale: f64, lane: LaneSize) -> Result<Self, ParamError> {
         lane.validate("DEM patch lane", scale)?;
@@ -187,7 +187,7 @@ impl PatchSpec {
             coarse_graining: cg,
             settle_s: 0.2,
             belt_interaction: Interaction::TABLE1_PARTICLE_RUBBER,
-            start_gap_m: 0.25 * cg.radius(),
+            start_gap_m: 0.5 * cg.radius(),
             idler_radius_m: IDLER_RADIUS_M,
             skin_per_radius: PATCH_SKIN_PER_RADIUS,
             seed: DEFAULT_PATCH_SEED,
@@ -271,12 +271,16 @@ pub struct DemPatch {
 
 impl DemPatch {
     /// Fills a patch for `belt` whose ground run starts centred at `centre` (world, m, the
-    /// track along +x): the mean top of the sand's highest tenth of grains is placed
-    /// `spec.start_gap_m` below the grouser tips (the placement of every measured run; the
-    /// highest grains stand 0.9–2.3 grain radii above it at scales 8–3, so the belt lands on
-    /// them). Its surface, the datum of sinkage, is the sand's equal-volume surface
-    /// ([`equal_volume_surface`] over the lane two mean diameters from its walls). Fills one
-    /// slab and lays it along the lane.
+    /// track along +x): the sand's surface, the datum of sinkage, is its equal-volume surface
+    /// ([`equal_volume_surface`] over the lane two mean diameters from its walls), placed
+    /// `spec.start_gap_m` below the grouser tips, so that where the belt starts does not
+    /// depend on the lane's size, and in grain radii not on the grains (the highest grains
+    /// stand 1.1–1.2 R above that surface, so the default half radius starts the tips
+    /// 0.6–0.7 R into them, as the old placement did at scale 8; with the tips on the surface
+    /// the belt bounced off the scale-8 sand at its first step). Until 24 Dec the mean top of the
+    /// highest tenth of the grains was placed a quarter radius below the tips: that level
+    /// lies a tenth of the bed's depth into it, and a 0.55 m deep lane started the belt 21 mm
+    /// deeper in its sand than a 0.4 m deep one. Fills one slab and lays it along the lane.
     pub fn new(spec: &PatchSpec, belt: BeltSpec, centre: V3) -> Result<Self, ParamError> {
         let belt = BeltLoop::new(belt, spec.idler_radius_m)?;
         let b = &belt.belt;
@@ -313,17 +317,16 @@ impl DemPatch {
         let slab_bed = fill(&slab_bin, params)?;
         let slab = slab_particles(&slab_bed);
         let bed = tiled(&slab_bed, slabs, 1)?;
-        let target_surface = centre.z - b.grouser_height_m - spec.start_gap_m;
-        let origin = V3::new(
-            centre.x - reach - spec.trail_m,
-            centre.y - 0.5 * spec.width_m,
-            target_surface - bed.surface_z,
-        );
         let d = 2.0 * r;
         let sand_surface = equal_volume_surface(
             &bed.world,
             [2.0 * d, bed.spec.length_m - 2.0 * d],
             [2.0 * d, spec.width_m - 2.0 * d],
+        );
+        let origin = V3::new(
+            centre.x - reach - spec.trail_m,
+            centre.y - 0.5 * spec.width_m,
+            centre.z - b.grouser_height_m - spec.start_gap_m - sand_surface,
         );
         let mut world = bed.world;
         for p in &mut world.particles.pos {
