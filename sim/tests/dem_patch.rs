@@ -6,6 +6,7 @@ use sim::soil::dem_patch::{DemPatchOptions, DemPatchSoil};
 use sim::soil::shared::SharedSoil;
 use sim::{Discard, Recorder, Sim, SimConfig, SimError, TrackSoils};
 use terrain::dem::rigs::bin::highest_top;
+use terrain::dem::rigs::patch::trail_for_depth;
 use vehicle_models::{TRACKS, Track};
 
 mod fixtures;
@@ -250,7 +251,8 @@ fn a_patch_that_cannot_be_set_up_names_the_track() {
 
 /// `depth_m` and `wall_gap_m` of `[drawbar_pull.dem_patch]` size the lane: a lane 1.5 times as
 /// deep and 0.4 m from each belt edge to its wall (the default at 24 mm particles: 6 diameters,
-/// 0.288 m) holds as many more grains as its volume says (the same slab
+/// 0.288 m), with the longer trail its depth asks for, holds as many more grains as its volume
+/// says (the same slab
 /// packing), and its sand surface starts at the same height under the belt (the placement is
 /// on the equal-volume surface; placed by its highest tenth of grains, the deeper lane's
 /// surface started 10.8 mm higher).
@@ -276,7 +278,14 @@ fn the_lane_keys_size_the_patch() {
         a.width_m
     );
     assert!((b.width_m - belt - 0.8).abs() < 1e-12, "{}", b.width_m);
-    let volume_ratio = (b.depth_m * b.width_m) / (a.depth_m * a.width_m);
+    // The laid length: whole slabs over the trail (longer behind a deeper lane, whose free
+    // rear face slumps further), the belt's reach and the lead.
+    let reach = 0.5 * s.geometry.length_m + sprocket(&s);
+    let laid = |p: &terrain::dem::rigs::patch::PatchSpec| {
+        assert_eq!(p.trail_m, trail_for_depth(p.depth_m));
+        ((p.trail_m + 2.0 * reach + p.lead_m) / p.slab_m).ceil() * p.slab_m
+    };
+    let volume_ratio = (b.depth_m * b.width_m * laid(&b)) / (a.depth_m * a.width_m * laid(&a));
     eprintln!(
         "default lane: {na} particles, surface {za:.4} m; 0.6 m deep, 0.4 m gap: {nb}, {zb:.4} m \
          (volume ratio {volume_ratio:.3}, count ratio {:.3})",

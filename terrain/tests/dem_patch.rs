@@ -3,10 +3,12 @@
 //! mass W/g, moving forward at v with its surface running backward at u, so the slip is
 //! i = 1 − v/u).
 
-use terrain::dem::V3;
 use terrain::dem::rigs::belt::BeltSpec;
-use terrain::dem::rigs::patch::{DemPatch, LaneSize, PatchSpec};
+use terrain::dem::rigs::bench::post_track_belt;
+use terrain::dem::rigs::bin::equal_volume_surface;
+use terrain::dem::rigs::patch::{BeltState, DemPatch, LaneSize, PatchSpec};
 use terrain::dem::rigs::patch_rig::{DeadLoadRig, RigRun};
+use terrain::dem::{Rot3, V3};
 
 const LOAD_N: f64 = 1500.0;
 /// Forward speed, m/s.
@@ -297,4 +299,60 @@ fn a_patch_too_large_to_hold_is_refused_before_it_is_filled() {
         e.contains("particle count") && e.contains("at most 5000000"),
         "{e}"
     );
+}
+
+fn env_f64(name: &str, default: f64) -> f64 {
+    std::env::var(name)
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(default)
+}
+
+/// The laid sand stays where it was laid: with the belt 1 m above it, the equal-volume surface
+/// under the post track's footprint falls by less than a tenth of a grain radius in 0.5 s in
+/// a 0.7 m deep lane of 24 mm grains. The lane's rear end is a free face; with the old 0.15 m
+/// trail its slump reached under the belt (at 15 mm grains the footprint fell 0.9, 7.3 and
+/// 18.9 mm in 0.75 s in lanes 0.4, 0.55 and 0.7 m deep). As a study: `DEM_SCALE`,
+/// `DEM_DEPTH_M`, `DEM_TRAIL_M`, `DEM_SETTLE_S`, with `--nocapture`.
+#[test]
+fn the_laid_sand_does_not_slump_under_the_belt() {
+    let scale = env_f64("DEM_SCALE", 8.0);
+    let settle = env_f64("DEM_SETTLE_S", 0.5);
+    let belt = post_track_belt();
+    let lane = LaneSize {
+        depth_m: Some(env_f64("DEM_DEPTH_M", 0.7)),
+        ..LaneSize::default()
+    };
+    let base = PatchSpec::for_belt(&belt, scale, lane).unwrap();
+    let spec = PatchSpec {
+        trail_m: env_f64("DEM_TRAIL_M", base.trail_m),
+        ..base
+    };
+    let mut patch = DemPatch::new(&spec, belt, V3::ZERO).unwrap();
+    let footprint = |p: &DemPatch| {
+        let (hx, hy) = (0.5 * belt.length_m, 0.5 * belt.width_m);
+        equal_volume_surface(p.world(), [-hx, hx], [-hy, hy])
+    };
+    let before = footprint(&patch);
+    let state = BeltState {
+        centre: V3::new(0.0, 0.0, 1.0),
+        rotation: Rot3::IDENTITY,
+        velocity: V3::ZERO,
+        angular_velocity: V3::ZERO,
+        belt_speed_m_s: 0.0,
+    };
+    for _ in 0..(settle / DT).round() as usize {
+        patch.step(&state, DT).unwrap();
+    }
+    let fell = before - footprint(&patch);
+    let radius = spec.coarse_graining.radius();
+    eprintln!(
+        "scale {scale}, {} m deep, trail {} m, {} particles: the footprint's surface fell {:.1} mm \
+         in {settle} s",
+        spec.depth_m,
+        spec.trail_m,
+        patch.world().particles.len(),
+        fell * 1e3
+    );
+    assert!(fell.abs() < 0.1 * radius, "fell {fell} m");
 }

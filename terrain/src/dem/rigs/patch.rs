@@ -107,6 +107,20 @@ pub struct LaneSize {
     pub wall_gap_m: Option<f64>,
 }
 
+/// Lowest angle of repose of Table 1's sand over the scales measured (27–33°, README: the
+/// rolling resistance), deg.
+const REPOSE_MIN_DEG: f64 = 27.0;
+
+/// Sand kept behind the belt's rear idler in a lane `depth_m` deep, m: at least 0.15 m, and the
+/// run of a face slumped to the angle of repose, depth / tan 27°. The lane's rear end is a
+/// free face (no wall), which slumps; with the old 0.15 m trail the slump reached under the
+/// belt, and the sand under a module 1 m above it fell by 0.9, 7.3 and 18.9 mm in 0.75 s in
+/// lanes 0.4, 0.55 and 0.7 m deep at 15 mm grains, by 0.5 mm and −0.4 mm in 0.4 and 0.7 m
+/// lanes with a 1.2 m trail (`tests/dem_patch_study.rs`, `self_settlement`).
+pub fn trail_for_depth(depth_m: f64) -> f64 {
+    (depth_m / REPOSE_MIN_DEG.to_radians().tan()).max(0.15)
+}
+
 /// Largest lane depth and wall gap a user may set, m.
 const LANE_LIMIT_M: f64 = 3.0;
 
@@ -169,20 +183,21 @@ impl LaneSize {
 impl PatchSpec {
     /// A patch for `belt` with particles `scale` × 3 mm in a lane of `lane`'s size, by
     /// default belt width plus 0.2 m (and at least 6 particle diameters) each side and 0.4 m
-    /// deep (at least 8 diameters); 0.25 m lead, 0.15 m trail, slabs of 8 diameters (at least
-    /// 0.2 m), idlers of [`IDLER_RADIUS_M`], the sand's equal-volume surface starting half a
-    /// grain radius below the grouser tips. The default lane is a compromise with cost
-    /// (README: the lane study on the drawbar rig).
+    /// deep (at least 8 diameters); 0.25 m lead, a trail of [`trail_for_depth`], slabs of 8
+    /// diameters (at least 0.2 m), idlers of [`IDLER_RADIUS_M`], the sand's equal-volume
+    /// surface starting half a grain radius below the grouser tips. The default lane is a
+    /// compromise with cost (README: the lane study on the drawbar rig).
     pub fn for_belt(belt: &BeltSpec, scale: f64, lane: LaneSize) -> Result<Self, ParamError> {
         lane.validate("DEM patch lane", scale)?;
         let cg = CoarseGraining::table1(scale)?;
         let d = 2.0 * cg.radius();
         let gap = lane.wall_gap_m.unwrap_or((6.0 * d).max(0.2));
+        let depth_m = lane.depth_m.unwrap_or((8.0 * d).max(0.4));
         Ok(Self {
             width_m: belt.width_m + 2.0 * gap,
-            depth_m: lane.depth_m.unwrap_or((8.0 * d).max(0.4)),
+            depth_m,
             lead_m: 0.25,
-            trail_m: 0.15,
+            trail_m: trail_for_depth(depth_m),
             slab_m: (8.0 * d).max(0.2),
             coarse_graining: cg,
             settle_s: 0.2,
