@@ -11,13 +11,11 @@
 
 use std::time::Instant;
 
+use terrain::dem::V3;
 use terrain::dem::rigs::belt::BeltSpec;
 use terrain::dem::rigs::bench::{POST_TRACK_LOAD_N, post_track_belt, post_track_rig};
-use terrain::dem::rigs::bin::equal_volume_surface;
-use terrain::dem::rigs::patch::BeltState;
 use terrain::dem::rigs::patch::{DemPatch, LaneSize, PatchSpec};
 use terrain::dem::rigs::patch_rig::{DeadLoadRig, RigRun};
-use terrain::dem::{Rot3, V3};
 
 fn env_f64(name: &str, default: f64) -> f64 {
     std::env::var(name)
