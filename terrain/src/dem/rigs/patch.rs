@@ -294,8 +294,9 @@ impl DemPatch {
     /// 0.6–0.7 R into them, as the old placement did at scale 8; with the tips on the surface
     /// the belt bounced off the scale-8 sand at its first step). Until 24 Dec the mean top of the
     /// highest tenth of the grains was placed a quarter radius below the tips: that level
-    /// lies a tenth of the bed's depth into it, and a 0.55 m deep lane started the belt 21 mm
-    /// deeper in its sand than a 0.4 m deep one. Fills one slab and lays it along the lane.
+    /// lies a tenth of the bed's depth into it (after the drawbar rig's 0.75 s rest the belt
+    /// stood 33.0 mm deep in a 0.55 m lane's sand, 12.3 mm in a 0.4 m one's, about 7 mm of that
+    /// the slump of [`trail_for_depth`]). Fills one slab and lays it along the lane.
     pub fn new(spec: &PatchSpec, belt: BeltSpec, centre: V3) -> Result<Self, ParamError> {
         let belt = BeltLoop::new(belt, spec.idler_radius_m)?;
         let b = &belt.belt;
