@@ -185,8 +185,9 @@ impl PatchSpec {
     /// default belt width plus 0.2 m (and at least 6 particle diameters) each side and 0.4 m
     /// deep (at least 8 diameters); 0.25 m lead, a trail of [`trail_for_depth`], slabs of 8
     /// diameters (at least 0.2 m), idlers of [`IDLER_RADIUS_M`], the sand's equal-volume
-    /// surface starting half a grain radius below the grouser tips. The default lane is a
-    /// compromise with cost (README: the lane study on the drawbar rig).
+    /// surface starting half a grain radius below the grouser tips. Under the post track the
+    /// default lane gives the tractive force and sinkage of one 1.0 m deep to 0.5 % and 3.2 %,
+    /// of one 0.4 m from the walls to 5 % and 6.4 % (README: *The lane*).
     pub fn for_belt(belt: &BeltSpec, scale: f64, lane: LaneSize) -> Result<Self, ParamError> {
         lane.validate("DEM patch lane", scale)?;
         let cg = CoarseGraining::table1(scale)?;
