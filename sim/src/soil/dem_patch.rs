@@ -158,11 +158,12 @@ pub struct DemPatchOptions {
     /// in it measure the packing's scatter.
     #[serde(default = "default_seed", deserialize_with = "deserialize_seed")]
     pub seed: u64,
-    /// Sand depth of the lane, m (8 particle diameters ..= 3 m; default 0.4 m).
+    /// Sand depth of the lane, m (8 particle diameters ..= 3 m; default 0.4 m, or 8
+    /// diameters if more).
     #[serde(default)]
     pub depth_m: Option<f64>,
     /// Gap between each belt edge and its lane wall, m (2 particle diameters ..= 3 m;
-    /// default 0.2 m).
+    /// default 0.2 m, or 6 diameters if more).
     #[serde(default)]
     pub wall_gap_m: Option<f64>,
 }
