@@ -116,7 +116,8 @@ const REPOSE_MIN_DEG: f64 = 27.0;
 /// free face (no wall), which slumps; with the old 0.15 m trail the slump reached under the
 /// belt, and the sand under a module 1 m above it fell by 0.9, 7.3 and 18.9 mm in 0.75 s in
 /// lanes 0.4, 0.55 and 0.7 m deep at 15 mm grains, by 0.5 mm and −0.4 mm in 0.4 and 0.7 m
-/// lanes with a 1.2 m trail (`tests/dem_patch_study.rs`, `self_settlement`).
+/// lanes with a 1.2 m trail (`tests/dem_patch.rs`, `the_laid_sand_does_not_slump_under_the_belt`,
+/// with `DEM_SCALE`, `DEM_DEPTH_M`, `DEM_TRAIL_M`).
 pub fn trail_for_depth(depth_m: f64) -> f64 {
     (depth_m / REPOSE_MIN_DEG.to_radians().tan()).max(0.15)
 }
