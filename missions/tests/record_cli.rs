@@ -352,6 +352,9 @@ fn patched_tow(stretch: Option<([f64; 2], f64)>) -> serde_json::Value {
     if !reference::available() {
         return v;
     }
+    let [behind, ahead] = [0, 1].map(|k| v["lane_reach_m"][k].as_f64().unwrap());
+    let grain = 2.0 * num("particle_radius_m");
+    let floor = 1.2 - num("laid_depth_m") - num("lane_depth_m");
     let m = reader("read_mcap.py", &mcap);
     assert_eq!(
         m["channels"]["/dem/particles"]["schema"], "foxglove.PointCloud",
@@ -380,10 +383,17 @@ fn patched_tow(stretch: Option<([f64; 2], f64)>) -> serde_json::Value {
             .iter()
             .map(|x| x.as_f64().unwrap())
             .collect::<Vec<_>>();
-        // Round the front-left ground run (x of the hull plus about 1 m), within the lane's
-        // 2 m, on the berm at z = 1.2 m: the sand laid below its undisturbed surface.
-        assert!(x[0] > from - 2.5 && x[1] < to + 2.5, "{fr}");
-        assert!(z[1] < 1.2 && z[1] > 1.05 && z[0] > 0.4, "{fr}");
+        // Round the front-left ground run, within the lane's reach of it, on the berm at
+        // z = 1.2 m: the sand laid below its undisturbed surface and above the lane's floor.
+        // The lane's rear end is a free face, which slumps back at most its run-out at the
+        // sand's lowest angle of repose, 27°; a grain is left for the lane's yaw.
+        let run_out = num("lane_depth_m") / 27f64.to_radians().tan();
+        assert!(
+            x[0] > num("entry_x_m") - behind - run_out - grain
+                && x[1] < num("exit_x_m") + ahead + grain,
+            "{fr} {v}"
+        );
+        assert!(z[1] < 1.2 && z[1] > 1.05 && z[0] > floor, "{fr} {v}");
     }
     v
 }

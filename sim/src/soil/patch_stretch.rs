@@ -129,6 +129,12 @@ pub struct PatchVisit {
     pub exit_x_m: Option<f64>,
     /// Depth of the patch's sand surface below the undisturbed terrain, m.
     pub laid_depth_m: f64,
+    /// Sand depth of the patch's lane, m.
+    pub lane_depth_m: f64,
+    /// Width of the patch's lane, wall to wall, m.
+    pub lane_width_m: f64,
+    /// Sand behind and ahead of the ground run's centre ([`terrain::dem::rigs::patch::DemPatch::reach_m`]), m.
+    pub lane_reach_m: [f64; 2],
     /// The analytic track's load over the last [`BEFORE_S`] before the entry.
     pub analytic_before: LoadMeans,
     /// The patch's load after the entry blend until the exit (sinkage below its own surface).
@@ -286,7 +292,8 @@ impl PatchStretch {
             self.spec.lane,
             lane.centre_lane(),
         )?;
-        let width = soil.patch.spec().width_m;
+        let spec = soil.patch.spec();
+        let width = spec.width_m;
         let visit = PatchVisit {
             track: self.spec.track,
             stretch_x_m: self.spec.x_m,
@@ -296,6 +303,9 @@ impl PatchStretch {
             entry_x_m: state.ground_run_centre()[0],
             exit_x_m: None,
             laid_depth_m: -(lane.entry_height_m() + soil.patch.surface_z()),
+            lane_depth_m: spec.depth_m,
+            lane_width_m: width,
+            lane_reach_m: soil.patch.reach_m(),
             analytic_before: self
                 .before
                 .iter()

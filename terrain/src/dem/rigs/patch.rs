@@ -400,6 +400,17 @@ impl DemPatch {
         &self.spec
     }
 
+    /// How far the sand reaches behind and ahead of the ground run's centre, m: the belt's
+    /// half length and its idler, plus the trail behind, plus the lead and up to one slab
+    /// laid early ahead (recycling keeps it within these).
+    pub fn reach_m(&self) -> [f64; 2] {
+        let reach = 0.5 * self.belt.belt.length_m + self.belt.idler_radius_m;
+        [
+            reach + self.spec.trail_m,
+            reach + self.spec.lead_m + self.spec.slab_m,
+        ]
+    }
+
     /// Undisturbed sand surface height (the equal-volume surface of the laid sand), m.
     pub fn surface_z(&self) -> f64 {
         self.surface_z
