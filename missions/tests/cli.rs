@@ -427,6 +427,77 @@ fn run_without_a_mission_is_the_beach_tow_default_job() {
     assert!(out.join("timeseries.csv").metadata().unwrap().len() > 0);
 }
 
+/// `uatv run` of a drawbar-pull mission with a DEM patch under one track writes a
+/// `results.json` `dem_patch` row per slip with its scale, seed, lane and both tracks' loads.
+#[test]
+fn a_drawbar_pull_with_a_patch_reports_its_scale_and_lane_in_results_json() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("dp-patch.toml");
+    // 48 mm particles and a short window: a few seconds here.
+    std::fs::write(
+        &file,
+        r#"
+name = "dp-patch"
+kind = "drawbar-pull"
+vehicle = "post"
+
+[drawbar_pull]
+belt_speed_m_s = 1.0
+slips = [0.1]
+operating_slip = 0.1
+settle_s = 0.5
+measure_s = 0.25
+
+[drawbar_pull.dem_patch]
+track = "fr"
+scale = 16.0
+seed = 12
+depth_m = 0.8
+wall_gap_m = 0.3
+"#,
+    )
+    .unwrap();
+    let out = dir.path().join("out");
+    let (ok, _, err) = uatv(&[
+        "run",
+        file.to_str().unwrap(),
+        "--soil",
+        "dem-sand",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    let v: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).unwrap()).unwrap();
+    let rows = v["dem_patch"].as_array().unwrap();
+    assert_eq!(rows.len(), 1, "{rows:?}");
+    let r = &rows[0];
+    assert_eq!(r["slip"], 0.1);
+    assert_eq!(r["track"], "fr");
+    // Compared with the analytic track at the other end of the same side.
+    assert_eq!(r["analytic_track"], "rr");
+    assert_eq!(r["scale"], 16.0);
+    assert_eq!(r["seed"], 12);
+    assert_eq!(r["lane_depth_m"], 0.8);
+    let num = |k: &str| r[k].as_f64().unwrap_or_else(|| panic!("{k}: {r}"));
+    // Wall to wall: the belt and 0.3 m each side.
+    let belt = num("lane_width_m") - 0.6;
+    assert!(belt > 0.1 && belt < 1.0, "{r}");
+    for k in ["patch_normal_n", "analytic_normal_n"] {
+        assert!(num(k) > 1000.0, "{k}: {r}");
+    }
+    for k in [
+        "patch_tractive_n",
+        "analytic_tractive_n",
+        "patch_sinkage_m",
+        "analytic_sinkage_m",
+    ] {
+        assert!(num(k).is_finite(), "{k}: {r}");
+    }
+    assert!(r["particles"].as_u64().unwrap() > 1000, "{r}");
+    assert!(r["substeps"].as_u64().unwrap() >= 1, "{r}");
+}
+
 /// `uatv compare` side by side (without the capacity sweep): JSON, Markdown, plots.
 #[test]
 fn compare_writes_a_side_by_side_table_and_plots() {
