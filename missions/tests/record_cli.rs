@@ -9,6 +9,7 @@ use std::time::{Duration, Instant};
 #[path = "../../recording/tests/readers/reference.rs"]
 mod reference;
 use reference::{reader, verify_rrd};
+use terrain::dem::rigs::patch::REPOSE_MIN_DEG;
 
 fn uatv() -> Command {
     Command::new(env!("CARGO_BIN_EXE_uatv"))
@@ -386,8 +387,8 @@ fn patched_tow(stretch: Option<([f64; 2], f64)>) -> serde_json::Value {
         // Round the front-left ground run, within the lane's reach of it, on the berm at
         // z = 1.2 m: the sand laid below its undisturbed surface and above the lane's floor.
         // The lane's rear end is a free face, which slumps back at most its run-out at the
-        // sand's lowest angle of repose, 27°; a grain is left for the lane's yaw.
-        let run_out = num("lane_depth_m") / 27f64.to_radians().tan();
+        // sand's lowest angle of repose; a grain is left for the lane's yaw.
+        let run_out = num("lane_depth_m") / REPOSE_MIN_DEG.to_radians().tan();
         assert!(
             x[0] > num("entry_x_m") - behind - run_out - grain
                 && x[1] < num("exit_x_m") + ahead + grain,

@@ -133,7 +133,7 @@ pub struct PatchVisit {
     pub lane_depth_m: f64,
     /// Width of the patch's lane, wall to wall, m.
     pub lane_width_m: f64,
-    /// Sand behind and ahead of the ground run's centre ([`terrain::dem::rigs::patch::DemPatch::reach_m`]), m.
+    /// Sand behind and ahead of the ground run's centre (`DemPatch::reach_m`), m.
     pub lane_reach_m: [f64; 2],
     /// The analytic track's load over the last [`BEFORE_S`] before the entry.
     pub analytic_before: LoadMeans,

@@ -109,7 +109,7 @@ pub struct LaneSize {
 
 /// Lowest angle of repose of Table 1's sand over the scales measured (27–33°, README: the
 /// rolling resistance), deg.
-const REPOSE_MIN_DEG: f64 = 27.0;
+pub const REPOSE_MIN_DEG: f64 = 27.0;
 
 /// Sand kept behind the belt's rear idler in a lane `depth_m` deep, m: at least 0.15 m, and the
 /// run of a face slumped to the angle of repose, depth / tan 27°. The lane's rear end is a
