@@ -124,6 +124,11 @@ impl BeltLoop {
         2.0 * self.belt.length_m + 2.0 * std::f64::consts::PI * self.idler_radius_m
     }
 
+    /// Half the module's length over its idlers, L/2 + R: centre to either end, m.
+    pub fn half_reach_m(&self) -> f64 {
+        0.5 * self.belt.length_m + self.idler_radius_m
+    }
+
     /// The idler axes' points in the module frame: front, rear, m.
     pub fn axes(&self) -> [V3; 2] {
         let (l, r) = (self.belt.length_m, self.idler_radius_m);

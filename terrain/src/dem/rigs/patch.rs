@@ -322,7 +322,7 @@ impl DemPatch {
         )?;
         let r = spec.coarse_graining.radius();
         check_range("DEM patch", "particle radius", r, 1e-4, 0.1, "m")?;
-        let reach = 0.5 * b.length_m + spec.idler_radius_m;
+        let reach = belt.half_reach_m();
         let needed = spec.trail_m + 2.0 * reach + spec.lead_m;
         let slabs = (needed / spec.slab_m).ceil().max(1.0) as usize;
         check_particle_count(spec, slabs as f64 * spec.slab_m, r)?;
@@ -404,7 +404,7 @@ impl DemPatch {
     /// half length and its idler, plus the trail behind, plus the lead and up to one slab
     /// laid early ahead (recycling keeps it within these).
     pub fn reach_m(&self) -> [f64; 2] {
-        let reach = 0.5 * self.belt.belt.length_m + self.belt.idler_radius_m;
+        let reach = self.belt.half_reach_m();
         [
             reach + self.spec.trail_m,
             reach + self.spec.lead_m + self.spec.slab_m,
@@ -503,7 +503,7 @@ impl DemPatch {
     pub fn step(&mut self, state: &BeltState, dt_s: f64) -> Result<BeltLoad, ParamError> {
         check_range("DEM patch step", "dt_s", dt_s, 0.0, 1.0, "s")?;
         let ex = state.rotation.apply(V3::new(1.0, 0.0, 0.0));
-        let half = ex * (0.5 * self.belt.belt.length_m + self.belt.idler_radius_m);
+        let half = ex * self.belt.half_reach_m();
         let t0 = std::time::Instant::now();
         self.recycle((state.centre + half).x, (state.centre - half).x)?;
         self.recycle_s += t0.elapsed().as_secs_f64();
