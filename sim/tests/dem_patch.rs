@@ -71,6 +71,7 @@ fn patched_track_against_analytic_experiment() {
         seed: 11,
         depth_m: None,
         wall_gap_m: None,
+        free_m: None,
     };
     let (_, p) =
         drawbar_point_with(&s, slip, 1.0, settle, measure, Some(&patch), &mut Discard).unwrap();
@@ -227,6 +228,7 @@ fn a_patch_that_cannot_be_set_up_names_the_track() {
         seed: 11,
         depth_m: None,
         wall_gap_m: None,
+        free_m: None,
     };
     let err = patch
         .model(&s.geometry, sprocket(&s), s.ground_run_start(Track::Rr))

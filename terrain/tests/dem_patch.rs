@@ -255,6 +255,7 @@ fn a_set_lane_sizes_the_patch_and_a_bad_one_is_refused_with_its_range() {
     let lane = LaneSize {
         depth_m: Some(0.55),
         wall_gap_m: Some(0.3),
+        ..LaneSize::default()
     };
     let spec = PatchSpec::for_belt(&b, 5.0, lane).unwrap();
     assert_eq!(spec.depth_m, 0.55);
@@ -290,6 +291,7 @@ fn a_patch_too_large_to_hold_is_refused_before_it_is_filled() {
     let lane = LaneSize {
         depth_m: Some(3.0),
         wall_gap_m: Some(1.0),
+        ..LaneSize::default()
     };
     let spec = PatchSpec::for_belt(&belt(), 1.0, lane).unwrap();
     let e = DemPatch::new(&spec, belt(), V3::ZERO)
@@ -355,4 +357,60 @@ fn the_laid_sand_does_not_slump_under_the_belt() {
         fell * 1e3
     );
     assert!(fell.abs() < 0.1 * radius, "fell {fell} m");
+}
+
+/// The sand more than `free_m` ahead of the belt's front or behind its rear (the idlers' far
+/// points) is held still, and only that sand: the free zone follows the belt as it advances,
+/// and a grain held over a step has not moved.
+#[test]
+fn the_far_field_is_held_and_the_free_zone_follows_the_belt() {
+    let b = belt();
+    let spec = PatchSpec {
+        width_m: b.width_m + 0.2,
+        depth_m: 0.2,
+        trail_m: 0.4,
+        slab_m: 0.2,
+        idler_radius_m: 0.05,
+        free_m: 0.1,
+        ..PatchSpec::for_belt(&b, 8.0, LaneSize::default()).unwrap()
+    };
+    let mut patch = DemPatch::new(&spec, b, V3::ZERO).unwrap();
+    let reach = 0.5 * b.length_m + spec.idler_radius_m;
+    let (mut held_seen, mut before) = (0, None::<(Vec<bool>, Vec<V3>)>);
+    for k in 0..60 {
+        let centre = V3::new(V * k as f64 * DT, 0.0, 0.0);
+        let state = BeltState {
+            centre,
+            rotation: Rot3::IDENTITY,
+            velocity: V3::new(V, 0.0, 0.0),
+            angular_velocity: V3::ZERO,
+            belt_speed_m_s: V / 0.8,
+        };
+        let load = patch.step(&state, DT).unwrap();
+        assert!(load.tractive_n.is_finite() && load.normal_n.is_finite());
+        let p = &patch.world().particles;
+        // The window is set from the step's starting pose: a held grain has not moved since,
+        // a free one has moved less than 5 mm in the step.
+        let (lo, hi) = (centre.x - reach - 0.1, centre.x + reach + 0.1);
+        for (x, &held) in p.pos.iter().zip(&p.held) {
+            if held {
+                assert!(x.x < lo || x.x > hi, "held at x {} in {lo} ..= {hi}", x.x);
+            } else {
+                assert!(x.x > lo - 5e-3 && x.x < hi + 5e-3, "free at x {}", x.x);
+            }
+        }
+        assert_eq!(load.held, p.held.iter().filter(|h| **h).count());
+        held_seen = held_seen.max(load.held);
+        if let Some((h0, x0)) = &before
+            && h0.len() == p.len()
+        {
+            for i in 0..p.len() {
+                if h0[i] && p.held[i] {
+                    assert_eq!(x0[i], p.pos[i], "held grain {i} moved");
+                }
+            }
+        }
+        before = Some((p.held.clone(), p.pos.clone()));
+    }
+    assert!(held_seen > 0, "nothing was held");
 }

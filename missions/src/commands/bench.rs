@@ -144,5 +144,9 @@ pub fn run(args: &BenchArgs) -> Result<(), Error> {
         b.dem_patch_particles,
         b.dem_patch_wall_s_per_sim_s
     );
+    crate::say!(
+        "  the same with the whole lane free (no sand held): {:.1} s per simulated second",
+        b.dem_patch_all_free_wall_s_per_sim_s
+    );
     Ok(())
 }

@@ -7,6 +7,7 @@ use std::time::Instant;
 use serde::Serialize;
 use sim::rigs::{Setup, climb_point, drawbar_point};
 use sim::{Discard, TrackSoils};
+use terrain::dem::rigs::patch::LaneSize;
 
 use super::spec::MissionFile;
 use crate::calibration::Calibration;
@@ -54,8 +55,10 @@ pub struct Bench {
     pub dem_particle_steps_per_s_by_particles: Vec<[f64; 2]>,
     /// Wall time per simulated second of the post track on a DEM patch of 15 mm particles
     /// (`terrain::dem::rigs::bench::patch_cost` at [`PATCH_SCALE`], [`PATCH_TRAVEL_S`] of travel,
-    /// the fill excluded), s/s.
+    /// the fill excluded; the far field held still, as by default), s/s.
     pub dem_patch_wall_s_per_sim_s: f64,
+    /// The same with the whole lane free (`free_m` = 100 m: no sand held), s/s.
+    pub dem_patch_all_free_wall_s_per_sim_s: f64,
     /// Particles of that patch at the end of the run.
     pub dem_patch_particles: usize,
 }
@@ -326,7 +329,15 @@ pub fn run(
         .iter()
         .map(|&n| terrain::dem::rigs::bench::measure(n, (DEM_PARTICLE_STEPS / n).max(200), REPEATS))
         .collect::<Result<Vec<_>, _>>()?;
-    let patch = terrain::dem::rigs::bench::patch_cost(PATCH_SCALE, PATCH_TRAVEL_S)?;
+    let patch_cost = |free_m| {
+        let lane = LaneSize {
+            free_m,
+            ..LaneSize::default()
+        };
+        terrain::dem::rigs::bench::patch_cost(PATCH_SCALE, PATCH_TRAVEL_S, lane)
+    };
+    let patch = patch_cost(None)?;
+    let all_free = patch_cost(Some(100.0))?;
     Ok(Bench {
         rtf,
         rtf_recording,
@@ -348,6 +359,7 @@ pub fn run(
             .map(|d| [d.particles as f64, d.particle_steps_per_s])
             .collect(),
         dem_patch_wall_s_per_sim_s: patch.wall_s_per_sim_s(),
+        dem_patch_all_free_wall_s_per_sim_s: all_free.wall_s_per_sim_s(),
         dem_patch_particles: patch.particles.1,
     })
 }

@@ -711,6 +711,9 @@ fn reference_cases() -> Vec<Case> {
         ("depth_m", f(NAN), "0.24 ..= 3 m"),
         ("depth_m", f(5.0), "0.24 ..= 3 m"),
         ("wall_gap_m", f(-0.2), "0.06 ..= 3 m"),
+        ("free_m", f(0.01), "0.06 ..= 100 m"),
+        ("free_m", f(NAN), "0.06 ..= 100 m"),
+        ("free_m", f(1e3), "0.06 ..= 100 m"),
     ];
     for (k, (key, v, range)) in patch.into_iter().enumerate() {
         let input = format!("[drawbar_pull.dem_patch] {key} = {v}");
@@ -749,7 +752,7 @@ fn reference_cases() -> Vec<Case> {
     );
     // `[beach_tow.dem_patch]`: each case a valid patch (fl, scale 12, x 32–38 m) with one
     // field made bad.
-    let beach_patch: [PatchCase; 8] = [
+    let beach_patch: [PatchCase; 9] = [
         (
             "scale",
             "scale = 0.5",
@@ -767,6 +770,12 @@ fn reference_cases() -> Vec<Case> {
             "depth_m = 0.5 (36 mm particles: at least 0.576 m)",
             |t| set(t, "beach_tow.dem_patch.depth_m", f(0.5)),
             &["beach_tow.dem_patch", "depth_m", "0.576 ..= 3 m"],
+        ),
+        (
+            "free",
+            "free_m = 0.1 (36 mm particles: at least 0.144 m)",
+            |t| set(t, "beach_tow.dem_patch.free_m", f(0.1)),
+            &["beach_tow.dem_patch", "free_m", "0.144 ..= 100 m"],
         ),
         (
             "track",

@@ -44,8 +44,12 @@ pub struct PatchedDrawbarPoint {
     pub lane_depth_m: f64,
     /// Width of the patch's lane, wall to wall, m.
     pub lane_width_m: f64,
+    /// Sand kept free ahead of the belt's front and behind its rear, m (beyond it, held still).
+    pub free_m: f64,
     /// Particles in the patch at the end.
     pub particles: usize,
+    /// Of them, held still at the end (the far field beyond `free_m`).
+    pub held_particles: usize,
     /// DEM sub-steps per vehicle step.
     pub substeps: usize,
 }
@@ -87,12 +91,13 @@ pub fn drawbar_point_with(
     let point = drawbar_point(
         setup, soils, slip, belt_speed, settle_s, measure_s, observer,
     )?;
-    let (particles, substeps, lane) = shared.with(|s| {
+    let (particles, held_particles, substeps, lane) = shared.with(|s| {
         let spec = s.patch.spec();
         (
             s.patch.world().particles.len(),
+            s.held,
             s.substeps,
-            [spec.depth_m, spec.width_m],
+            [spec.depth_m, spec.width_m, spec.free_m],
         )
     });
     let analytic = track.side_partner();
@@ -112,13 +117,16 @@ pub fn drawbar_point_with(
         analytic_sinkage_m: a.sinkage_m,
         lane_depth_m: lane[0],
         lane_width_m: lane[1],
+        free_m: lane[2],
         particles,
+        held_particles,
         substeps,
     };
     let text = format!(
         "slip {slip}: DEM-patched track {track} tractive {:.0} N (normal {:.0} N, sinkage \
          {:.1} mm), analytic track {analytic} tractive {:.0} N (normal {:.0} N); lane {:.2} m \
-         deep, {:.2} m wide, {particles} particles, {substeps} DEM sub-steps per step, {:.1} s wall",
+         deep, {:.2} m wide, {particles} particles ({held_particles} held beyond {:.2} m), \
+         {substeps} DEM sub-steps per step, {:.1} s wall",
         p.tractive_n,
         p.normal_n,
         p.sinkage_m * 1e3,
@@ -126,6 +134,7 @@ pub fn drawbar_point_with(
         a.normal_n,
         lane[0],
         lane[1],
+        lane[2],
         t0.elapsed().as_secs_f64()
     );
     observer.event(settle_s + measure_s, &text);

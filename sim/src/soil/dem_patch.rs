@@ -33,6 +33,8 @@ pub struct DemPatchSoil {
     pub patch: DemPatch,
     /// The last load's DEM sub-step count (0 before the first step).
     pub substeps: usize,
+    /// Particles held still over the last step (see `PatchSpec::free_m`).
+    pub held: usize,
 }
 
 impl DemPatchSoil {
@@ -60,6 +62,7 @@ impl DemPatchSoil {
         Ok(Self {
             patch: DemPatch::new(&spec, belt, v3(centre_m))?,
             substeps: 0,
+            held: 0,
         })
     }
 }
@@ -126,6 +129,7 @@ impl SoilModel for DemPatchSoil {
         };
         let load = self.patch.step(&belt, dt_s)?;
         self.substeps = load.substeps;
+        self.held = load.held;
         let f = v3(load.force_n);
         let torque = v3(load.torque_nm) + (centre - com).cross(f);
         Ok(TrackLoad {
@@ -166,6 +170,10 @@ pub struct DemPatchOptions {
     /// default 0.2 m, or 6 diameters if more).
     #[serde(default)]
     pub wall_gap_m: Option<f64>,
+    /// Sand kept free ahead of the belt's front and behind its rear (its idlers' far points),
+    /// m (2 particle diameters ..= 100 m; default 0.2 m, or 4 diameters if more); the sand beyond is held still.
+    #[serde(default)]
+    pub free_m: Option<f64>,
 }
 
 impl DemPatchOptions {
@@ -200,6 +208,7 @@ impl DemPatchOptions {
         LaneSize {
             depth_m: self.depth_m,
             wall_gap_m: self.wall_gap_m,
+            free_m: self.free_m,
         }
     }
 }

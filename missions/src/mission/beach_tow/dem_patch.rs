@@ -78,6 +78,10 @@ pub struct BeachPatchSection {
     /// default 0.2 m, or 6 diameters if more).
     #[serde(default)]
     pub wall_gap_m: Option<f64>,
+    /// Sand kept free ahead of the belt's front and behind its rear (its idlers' far points),
+    /// m (2 particle diameters ..= 100 m; default 0.2 m, or 4 diameters if more); the sand beyond is held still.
+    #[serde(default)]
+    pub free_m: Option<f64>,
     /// A beach zone by name (`[[zones]] name` of the beach file): the stretch is the zone's x
     /// range (within `x_m` if both are given).
     #[serde(default)]
@@ -177,6 +181,7 @@ impl BeachPatchSection {
         LaneSize {
             depth_m: self.depth_m,
             wall_gap_m: self.wall_gap_m,
+            free_m: self.free_m,
         }
     }
 

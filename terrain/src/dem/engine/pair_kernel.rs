@@ -112,10 +112,11 @@ impl PairState<F64x4> {
 }
 
 /// Each listed pair's force and torques into `out` (one slot per pair of `nl`, whose
-/// histories advance over `dt` s), in parallel over chunks of pairs (disjoint writes), from
+/// histories advance over `dt` s; pairs of two `held` particles are skipped), in parallel over chunks of pairs (disjoint writes), from
 /// the particles packed in `state`; `simd` evaluates touching pairs on AVX lanes.
 pub(super) fn pair_forces(
     state: &[PairState],
+    held: &[bool],
     law: &ContactLaw,
     dt: f64,
     simd: bool,
@@ -124,6 +125,7 @@ pub(super) fn pair_forces(
 ) {
     let pairs = PairInputs {
         state,
+        held,
         law,
         dt,
         elastic_rolling: matches!(law.rolling, RollingModel::ElasticPlastic { .. }),
@@ -142,6 +144,8 @@ pub(super) fn pair_forces(
 /// What every pair of a step reads: the packed states and the contact law.
 struct PairInputs<'a> {
     state: &'a [PairState],
+    /// Held particles (see `DemWorld::hold`): a pair of two is skipped.
+    held: &'a [bool],
     law: &'a ContactLaw,
     /// Time step, s.
     dt: f64,
@@ -152,8 +156,9 @@ struct PairInputs<'a> {
 }
 
 impl PairInputs<'_> {
-    /// One chunk of pairs (particles `is[k]`, `js[k]`): pairs apart get a cleared history
-    /// and no force; the touching ones, gathered first so that no lane is wasted on a pair
+    /// One chunk of pairs (particles `is[k]`, `js[k]`): a pair of two held particles keeps
+    /// its history and its last output (neither moves, and no one sums it); pairs apart get
+    /// a cleared history and no force; the touching ones, gathered first so that no lane is wasted on a pair
     /// apart, are evaluated four at a time on AVX lanes where the CPU has them, the rest
     /// one at a time.
     fn chunk(&self, is: &[u32], js: &[u32], hs: &mut [History], outs: &mut [PairOut]) {
@@ -165,6 +170,9 @@ impl PairInputs<'_> {
             .zip(hs.iter_mut().zip(outs.iter_mut()))
             .enumerate()
         {
+            if self.held[i as usize] && self.held[j as usize] {
+                continue;
+            }
             let (a, b) = (&self.state[i as usize], &self.state[j as usize]);
             let sum = a.radius + b.radius;
             if (a.pos - b.pos).norm2() >= sum * sum {

@@ -24,6 +24,9 @@ pub struct Particles {
     /// Constant-torque rolling resistance of the last evaluation: the largest torque against
     /// the spin that the contacts can exert, Σ μr·Fn·R, N·m (see `verlet::spin_kick`).
     pub rolling_cap: Vec<f64>,
+    /// Held still: not moved by the integrator, and its pairs with other held particles not
+    /// evaluated (see `DemWorld::hold`).
+    pub held: Vec<bool>,
 }
 
 impl Particles {
@@ -49,6 +52,7 @@ impl Particles {
         self.force.push(V3::ZERO);
         self.torque.push(V3::ZERO);
         self.rolling_cap.push(0.0);
+        self.held.push(false);
     }
 
     /// Keeps the particles whose `keep[i]` is true, in order.
@@ -66,6 +70,7 @@ impl Particles {
         filter(&mut self.force, keep);
         filter(&mut self.torque, keep);
         filter(&mut self.rolling_cap, keep);
+        filter(&mut self.held, keep);
     }
 
     /// Largest radius, m (0 when empty).

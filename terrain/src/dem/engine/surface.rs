@@ -83,6 +83,14 @@ impl SurfaceContacts {
         self.keys.partition_point(|k| (k.0 as usize) < i)
     }
 
+    /// Moves `*k` past the contacts of particle `i` (see [`Self::add_to_particle`]).
+    #[inline]
+    pub(super) fn skip_particle(&self, i: usize, k: &mut usize) {
+        while *k < self.keys.len() && self.keys[*k].0 as usize == i {
+            *k += 1;
+        }
+    }
+
     /// Adds the contacts of particle `i`, from key `*k` on, to its `force` (N), `torque`
     /// (N·m) and constant-torque rolling bound `cap` (N·m) in key order, and moves `*k` past
     /// them.

@@ -29,7 +29,7 @@ pub(super) fn kick_drift(
     state.resize(p.len(), PairState::default());
     let matched = ref_pos.len() == p.len();
     let (force, torque, cap) = (&p.force, &p.torque, &p.rolling_cap);
-    let (mass, inertia, radius) = (&p.mass, &p.inertia, &p.radius);
+    let (mass, inertia, radius, held) = (&p.mass, &p.inertia, &p.radius, &p.held);
     let chunk = chunk_len(mass.len(), PARTICLE_CHUNK);
     p.pos
         .par_chunks_mut(chunk)
@@ -48,9 +48,11 @@ pub(super) fn kick_drift(
                 .enumerate()
             {
                 let i = base + o;
-                *v += force[i] * (h / mass[i]);
-                *w = spin_kick(*w, torque[i], cap[i], inertia[i], h);
-                *x += *v * dt;
+                if !held[i] {
+                    *v += force[i] * (h / mass[i]);
+                    *w = spin_kick(*w, torque[i], cap[i], inertia[i], h);
+                    *x += *v * dt;
+                }
                 *u = PairState::new(*x, *v, *w, radius[i], mass[i], inertia[i]);
                 if matched {
                     moved = moved.max((*x - ref_pos[i]).norm2());

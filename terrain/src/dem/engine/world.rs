@@ -174,6 +174,36 @@ impl DemWorld {
         self.bodies.len() - 1
     }
 
+    /// Holds still the particles at whose position `hold` is true and frees the others;
+    /// returns how many are held. A held particle is not moved, its velocity and spin are
+    /// zero, its pairs with other held particles are not evaluated (their histories are kept,
+    /// as neither moves) and it feels no force, while its contacts with free particles and
+    /// surfaces act on them as a rigid grain's would: a far field that costs little. A
+    /// particle freed starts from rest with no force of its last evaluation (it is
+    /// evaluated at the end of the next step), so it loses one half kick, ½Δt·F/m.
+    pub fn hold(&mut self, hold: impl Fn(V3) -> bool + Sync) -> usize {
+        let p = &mut self.particles;
+        p.held
+            .par_iter_mut()
+            .zip(p.pos.par_iter())
+            .zip(p.vel.par_iter_mut())
+            .zip(p.omega.par_iter_mut())
+            .zip(p.force.par_iter_mut().zip(p.torque.par_iter_mut()))
+            .zip(p.rolling_cap.par_iter_mut())
+            .with_min_len(PARTICLE_CHUNK)
+            .map(|(((((h, &x), v), w), (f, t)), cap)| {
+                let now = hold(x);
+                if now && !*h {
+                    (*v, *w) = (V3::ZERO, V3::ZERO);
+                } else if !now && *h {
+                    (*f, *t, *cap) = (V3::ZERO, V3::ZERO, 0.0);
+                }
+                *h = now;
+                usize::from(now)
+            })
+            .sum()
+    }
+
     /// Keeps the particles with `keep[i]`, with their contact histories.
     pub fn retain_particles(&mut self, keep: &[bool]) {
         self.particles.retain(keep);
@@ -243,6 +273,7 @@ impl DemWorld {
     fn pair_forces(&mut self) {
         pair_forces(
             &self.state,
+            &self.particles.held,
             &self.law,
             self.params.time_step_s,
             self.simd,
@@ -259,7 +290,7 @@ impl DemWorld {
         let surfaces = &self.surfaces;
         let g = self.gravity;
         let p = &mut self.particles;
-        let (mass, inertia) = (&p.mass, &p.inertia);
+        let (mass, inertia, held) = (&p.mass, &p.inertia, &p.held);
         let chunk = chunk_len(mass.len(), PARTICLE_CHUNK);
         p.force
             .par_chunks_mut(chunk)
@@ -280,6 +311,12 @@ impl DemWorld {
                     .enumerate()
                 {
                     let i = base + o;
+                    if held[i] {
+                        // Its surface contacts are evaluated (a wall's load stays whole) but
+                        // move nothing.
+                        surfaces.skip_particle(i, &mut hit);
+                        continue;
+                    }
                     let m = mass[i];
                     let mut fsum = g * m;
                     let mut tsum = V3::ZERO;

@@ -125,15 +125,11 @@ pub fn post_track_belt() -> BeltSpec {
 /// Static load of one post-vehicle track, N: a quarter of its 4079 kg URDF mass × g.
 pub const POST_TRACK_LOAD_N: f64 = 10_000.0;
 
-/// The default patch of `scale` × 3 mm particles under [`post_track_belt`], its ground run
-/// centred at the origin.
-pub fn post_track_patch(scale: f64) -> Result<DemPatch, ParamError> {
+/// The patch of `scale` × 3 mm particles in a lane of `lane`'s size under [`post_track_belt`],
+/// its ground run centred at the origin.
+pub fn post_track_patch(scale: f64, lane: LaneSize) -> Result<DemPatch, ParamError> {
     let belt = post_track_belt();
-    DemPatch::new(
-        &PatchSpec::for_belt(&belt, scale, LaneSize::default())?,
-        belt,
-        V3::ZERO,
-    )
+    DemPatch::new(&PatchSpec::for_belt(&belt, scale, lane)?, belt, V3::ZERO)
 }
 
 /// The dead-load rig of the patch bench: [`POST_TRACK_LOAD_N`], belts at 1 m/s, slip 0.1,
@@ -150,9 +146,9 @@ pub fn post_track_rig(travel_s: f64) -> DeadLoadRig {
     }
 }
 
-/// The DEM patch's cost: [`post_track_rig`] on [`post_track_patch`]; the run's
-/// [`RigRun::wall_s_per_sim_s`] is the bench's `dem_patch_wall_s_per_sim_s` (fill
-/// excluded; `RigRun::step_times` says where it went).
-pub fn patch_cost(scale: f64, travel_s: f64) -> Result<RigRun, ParamError> {
-    post_track_rig(travel_s).run(&mut post_track_patch(scale)?, V3::ZERO)
+/// The DEM patch's cost: [`post_track_rig`] on [`post_track_patch`] in a lane of `lane`'s
+/// size; the run's [`RigRun::wall_s_per_sim_s`] in the default lane is the bench's
+/// `dem_patch_wall_s_per_sim_s` (fill excluded; `RigRun::step_times` says where it went).
+pub fn patch_cost(scale: f64, travel_s: f64, lane: LaneSize) -> Result<RigRun, ParamError> {
+    post_track_rig(travel_s).run(&mut post_track_patch(scale, lane)?, V3::ZERO)
 }

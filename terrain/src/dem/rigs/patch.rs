@@ -88,6 +88,12 @@ pub struct PatchSpec {
     pub start_gap_m: f64,
     /// Radius of the idlers the belt wraps round at both ends of the ground run, m.
     pub idler_radius_m: f64,
+    /// Sand kept free ahead of the belt's front and behind its rear (the idlers' far points
+    /// along the module's x), m; the sand beyond is held still each vehicle step
+    /// (`DemWorld::hold`): it neither moves nor costs its pairs, and its grains bound the
+    /// free sand as rigid ones would. Ahead it is the settled slabs the belt has not reached;
+    /// behind, the rut it has left, which can no longer slump.
+    pub free_m: f64,
     /// Verlet skin in minimum particle radii (see [`PATCH_SKIN_PER_RADIUS`]): only the cost
     /// depends on it (`tests/dem_patch.rs`: a fill and a moving-belt run come out the same
     /// to the bit with 0.3 R and 1.0 R).
@@ -105,6 +111,9 @@ pub struct LaneSize {
     pub depth_m: Option<f64>,
     /// Gap between each belt edge and its side wall, m: 2 particle diameters ..= 3 m.
     pub wall_gap_m: Option<f64>,
+    /// Sand kept free ahead of the belt's front and behind its rear, m: 2 particle diameters
+    /// ..= 100 m; the sand beyond is held still (see [`PatchSpec::free_m`]).
+    pub free_m: Option<f64>,
 }
 
 /// Lowest angle of repose of Table 1's sand over the scales measured (27–33°, README: the
@@ -124,6 +133,16 @@ pub fn trail_for_depth(depth_m: f64) -> f64 {
 
 /// Largest lane depth and wall gap a user may set, m.
 const LANE_LIMIT_M: f64 = 3.0;
+
+/// Largest free zone a user may set, m: longer than any lane (the whole lane free).
+const FREE_LIMIT_M: f64 = 100.0;
+
+/// Sand kept free ahead of the belt's front and behind its rear by default, m (and at least 4
+/// particle diameters). Under the post track at 15 mm grains, against the whole lane free, it
+/// changes the tractive force by −2.6 % and +0.4 % and the sinkage by +1.7 % and +1.8 % at
+/// slips 0.3 and 0.1 (the packing's own scatter is ±2 % and ±3.5 %), and holds 35 % of the
+/// sand still: 1.36–1.41 times less CPU time (README: *The held far field*).
+pub const FREE_DEFAULT_M: f64 = 0.2;
 
 /// Most particles a patch may hold: about 3 GB of particle state and neighbour lists, and
 /// hours per simulated second at the measured 0.3 µs per particle-step.
@@ -177,6 +196,16 @@ impl LaneSize {
                 "m (2 diameters up)",
             )?;
         }
+        if let Some(v) = self.free_m {
+            check_range(
+                owner,
+                "free_m",
+                v,
+                diameters(2.0),
+                FREE_LIMIT_M,
+                "m (2 diameters up)",
+            )?;
+        }
         Ok(())
     }
 }
@@ -184,7 +213,8 @@ impl LaneSize {
 impl PatchSpec {
     /// A patch for `belt` with particles `scale` × 3 mm in a lane of `lane`'s size, by
     /// default belt width plus 0.2 m (and at least 6 particle diameters) each side and 0.4 m
-    /// deep (at least 8 diameters); 0.25 m lead, a trail of [`trail_for_depth`], slabs of 8
+    /// deep (at least 8 diameters); the sand more than [`FREE_DEFAULT_M`] (at least 4
+    /// diameters) ahead of the belt or behind it held still; 0.25 m lead, a trail of [`trail_for_depth`], slabs of 8
     /// diameters (at least 0.2 m), idlers of [`IDLER_RADIUS_M`], the sand's equal-volume
     /// surface starting half a grain radius below the grouser tips. Under the post track the
     /// default lane gives the tractive force and sinkage of one 1.0 m deep to 0.5 % and 3.2 %,
@@ -206,6 +236,7 @@ impl PatchSpec {
             belt_interaction: Interaction::TABLE1_PARTICLE_RUBBER,
             start_gap_m: 0.5 * cg.radius(),
             idler_radius_m: IDLER_RADIUS_M,
+            free_m: lane.free_m.unwrap_or((4.0 * d).max(FREE_DEFAULT_M)),
             skin_per_radius: PATCH_SKIN_PER_RADIUS,
             seed: DEFAULT_PATCH_SEED,
         })
@@ -255,6 +286,8 @@ pub struct BeltLoad {
     pub sinkage_m: f64,
     /// DEM sub-steps taken.
     pub substeps: usize,
+    /// Particles held still over the step (see [`PatchSpec::free_m`]).
+    pub held: usize,
 }
 
 /// A DEM soil patch following one track.
@@ -282,7 +315,7 @@ pub struct DemPatch {
     debt_s: f64,
     /// Particles added and removed by recycling.
     recycled: (usize, usize),
-    /// Wall clock spent recycling, s.
+    /// Wall clock spent recycling and holding the far field, s.
     recycle_s: f64,
 }
 
@@ -312,6 +345,7 @@ impl DemPatch {
         )?;
         check_range("DEM patch", "lead_m", spec.lead_m, 0.0, 10.0, "m")?;
         check_range("DEM patch", "trail_m", spec.trail_m, 0.0, 10.0, "m")?;
+        check_range("DEM patch", "free_m", spec.free_m, 0.0, FREE_LIMIT_M, "m")?;
         check_range(
             "DEM patch",
             "skin_per_radius",
@@ -421,7 +455,7 @@ impl DemPatch {
         self.recycled
     }
 
-    /// Wall clock spent recycling so far, s.
+    /// Wall clock spent recycling and holding the far field so far, s.
     pub fn recycle_s(&self) -> f64 {
         self.recycle_s
     }
@@ -505,7 +539,10 @@ impl DemPatch {
         let ex = state.rotation.apply(V3::new(1.0, 0.0, 0.0));
         let half = ex * self.belt.half_reach_m();
         let t0 = std::time::Instant::now();
-        self.recycle((state.centre + half).x, (state.centre - half).x)?;
+        let (front, rear) = ((state.centre + half).x, (state.centre - half).x);
+        self.recycle(front, rear)?;
+        let (lo, hi) = (rear - self.spec.free_m, front + self.spec.free_m);
+        let held = self.world.hold(|p| p.x < lo || p.x > hi);
         self.recycle_s += t0.elapsed().as_secs_f64();
         let dt = self.world.dt();
         self.debt_s += dt_s;
@@ -532,6 +569,7 @@ impl DemPatch {
             normal_n: force.z,
             sinkage_m: self.surface_z - state.centre.z,
             substeps: n,
+            held,
         })
     }
 }
