@@ -28,6 +28,21 @@ fn belt() -> BeltSpec {
     }
 }
 
+/// A lane smaller than the default (which is sized for the vehicle's tracks), for speed, under
+/// [`belt`] with 50 mm idlers: 0.1 m each side, `depth_m` deep, `trail_m` of trail, slabs of
+/// `slab_m`, particles `scale` × 3 mm.
+fn small_lane(scale: f64, depth_m: f64, trail_m: f64, slab_m: f64) -> PatchSpec {
+    let b = belt();
+    PatchSpec {
+        width_m: b.width_m + 0.2,
+        depth_m,
+        trail_m,
+        slab_m,
+        idler_radius_m: 0.05,
+        ..PatchSpec::for_belt(&b, scale, LaneSize::default()).unwrap()
+    }
+}
+
 /// The rig at slip `slip`, carriage at V: rest `settle_s`, travel `travel_s`, mean over the
 /// last `window_s` s.
 fn run(patch: &DemPatch, slip: f64, settle_s: f64, travel_s: f64, window_s: f64) -> RigRun {
@@ -46,17 +61,8 @@ fn run(patch: &DemPatch, slip: f64, settle_s: f64, travel_s: f64, window_s: f64)
 
 #[test]
 fn patch_carries_the_belt_recycles_and_grips_harder_with_slip() {
-    let b = belt();
-    // A lane smaller than the default (which is sized for the vehicle's tracks), for speed:
-    // this test is about the coupling, not the converged figures (`dem_patch_study.rs`).
-    let spec = PatchSpec {
-        width_m: b.width_m + 0.2,
-        depth_m: 0.25,
-        trail_m: 0.1,
-        slab_m: 0.15,
-        idler_radius_m: 0.05,
-        ..PatchSpec::for_belt(&b, 5.0, LaneSize::default()).unwrap()
-    };
+    // This test is about the coupling, not the converged figures (`dem_patch_study.rs`).
+    let (b, spec) = (belt(), small_lane(5.0, 0.25, 0.1, 0.15));
     let patch = DemPatch::new(&spec, b, V3::new(0.0, 0.0, 0.0)).unwrap();
     let rolling = run(&patch, 0.0, 0.15, 0.6, 0.3);
     let slipping = run(&patch, 0.5, 0.15, 0.6, 0.3);
@@ -209,13 +215,8 @@ fn skin_does_not_change_a_moving_belt() {
     let b = belt();
     let bits = |skin: f64| {
         let spec = PatchSpec {
-            width_m: b.width_m + 0.2,
-            depth_m: 0.2,
-            trail_m: 0.1,
-            slab_m: 0.2,
-            idler_radius_m: 0.05,
             skin_per_radius: skin,
-            ..PatchSpec::for_belt(&b, 8.0, LaneSize::default()).unwrap()
+            ..small_lane(8.0, 0.2, 0.1, 0.2)
         };
         let mut patch = DemPatch::new(&spec, b, V3::ZERO).unwrap();
         let r = DeadLoadRig {
@@ -366,13 +367,8 @@ fn the_laid_sand_does_not_slump_under_the_belt() {
 fn the_far_field_is_held_and_the_free_zone_follows_the_belt() {
     let b = belt();
     let spec = PatchSpec {
-        width_m: b.width_m + 0.2,
-        depth_m: 0.2,
-        trail_m: 0.4,
-        slab_m: 0.2,
-        idler_radius_m: 0.05,
         free_m: 0.1,
-        ..PatchSpec::for_belt(&b, 8.0, LaneSize::default()).unwrap()
+        ..small_lane(8.0, 0.2, 0.4, 0.2)
     };
     let mut patch = DemPatch::new(&spec, b, V3::ZERO).unwrap();
     let reach = 0.5 * b.length_m + spec.idler_radius_m;
