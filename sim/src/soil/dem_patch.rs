@@ -171,7 +171,8 @@ pub struct DemPatchOptions {
     #[serde(default)]
     pub wall_gap_m: Option<f64>,
     /// Sand kept free ahead of the belt's front and behind its rear (its idlers' far points),
-    /// m (2 particle diameters ..= 100 m; default 0.2 m, or 4 diameters if more); the sand beyond is held still.
+    /// m (2 particle diameters ..= 100 m; default 0.2 m, or 4 diameters if more); the sand
+    /// beyond is held still.
     #[serde(default)]
     pub free_m: Option<f64>,
 }

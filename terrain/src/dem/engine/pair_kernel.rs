@@ -112,8 +112,9 @@ impl PairState<F64x4> {
 }
 
 /// Each listed pair's force and torques into `out` (one slot per pair of `nl`, whose
-/// histories advance over `dt` s; pairs of two `held` particles are skipped), in parallel over chunks of pairs (disjoint writes), from
-/// the particles packed in `state`; `simd` evaluates touching pairs on AVX lanes.
+/// histories advance over `dt` s; pairs of two `held` particles are skipped), in parallel
+/// over chunks of pairs (disjoint writes), from the particles packed in `state`; `simd`
+/// evaluates touching pairs on AVX lanes.
 pub(super) fn pair_forces(
     state: &[PairState],
     held: &[bool],
@@ -158,9 +159,9 @@ struct PairInputs<'a> {
 impl PairInputs<'_> {
     /// One chunk of pairs (particles `is[k]`, `js[k]`): a pair of two held particles keeps
     /// its history and its last output (neither moves, and no one sums it); pairs apart get
-    /// a cleared history and no force; the touching ones, gathered first so that no lane is wasted on a pair
-    /// apart, are evaluated four at a time on AVX lanes where the CPU has them, the rest
-    /// one at a time.
+    /// a cleared history and no force; the touching ones, gathered first so that no lane is
+    /// wasted on a pair apart, are evaluated four at a time on AVX lanes where the CPU has
+    /// them, the rest one at a time.
     fn chunk(&self, is: &[u32], js: &[u32], hs: &mut [History], outs: &mut [PairOut]) {
         let mut touching = [0u32; PAIR_CHUNK];
         let mut n = 0;

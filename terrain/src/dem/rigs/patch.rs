@@ -214,8 +214,9 @@ impl PatchSpec {
     /// A patch for `belt` with particles `scale` × 3 mm in a lane of `lane`'s size, by
     /// default belt width plus 0.2 m (and at least 6 particle diameters) each side and 0.4 m
     /// deep (at least 8 diameters); the sand more than [`FREE_DEFAULT_M`] (at least 4
-    /// diameters) ahead of the belt or behind it held still; 0.25 m lead, a trail of [`trail_for_depth`], slabs of 8
-    /// diameters (at least 0.2 m), idlers of [`IDLER_RADIUS_M`], the sand's equal-volume
+    /// diameters) ahead of the belt or behind it held still; 0.25 m lead, a trail of
+    /// [`trail_for_depth`], slabs of 8 diameters (at least 0.2 m), idlers of
+    /// [`IDLER_RADIUS_M`], the sand's equal-volume
     /// surface starting half a grain radius below the grouser tips. Under the post track the
     /// default lane gives the tractive force and sinkage of one 1.0 m deep to 0.5 % and 3.2 %,
     /// of one 0.4 m from the walls to 5 % and 6.4 % (README: *The lane*).
