@@ -7,8 +7,10 @@ use crate::belt::ContactParams;
 /// The defaults are chosen for speed at a stated accuracy (measured on the drawbar-pull rig,
 /// pre and post, i = 0.05–0.5, against dt = 1 ms, 4 iterations, 20 stations):
 /// - dt = 4 ms: the soil forces are explicit and the contact's tangent stiffness is bounded
-///   for the step ([`crate::soil::station::contact_stiffness_bound`], ω·dt ≤ 1), so every soil
-///   runs stably; against 1 ms the steady drawbar pull moves by at most 0.1 % on every preset.
+///   for the step ([`crate::soil::station::contact_stiffness_bound`], ω·dt ≤ 1, and no stiffer
+///   than the f32 poses resolve), so every soil runs stably; against 1 ms the steady drawbar
+///   pull moves by at most 0.1 % on every preset whose Bekker sinkage the 4 ms toe keeps (not
+///   joint-sand, whose micrometres it does not: 99 N, 3.8 %, on pre).
 ///   The calibrated sand keeps Bekker's sinkage up to 6.9 ms (post,
 ///   [`crate::soil::station::bekker_step_limit`]) and runs up to 10 ms.
 /// - 2 solver iterations: the joints only carry the hull on its four pivots; more iterations

@@ -34,7 +34,7 @@ use crate::observer::{Observer, Sample, TrackSample};
 use crate::pipeline::Pipeline;
 use crate::scene::{BodyPose, Load, Scene, TrackScene, v32, v64};
 use crate::soil::SoilModel;
-use crate::soil::station::contact_stiffness_bound;
+use crate::soil::station::{bodies_height_m, contact_stiffness_bound};
 
 /// One track module in the world.
 struct TrackBody {
@@ -100,7 +100,13 @@ impl Sim {
         config: SimConfig,
     ) -> Self {
         let mut bed = bed;
-        bed.set_toe_stiffness(contact_stiffness_bound(vehicle, &geometry, config.dt_s));
+        let height = bodies_height_m(bed.max_abs_height_m(), vehicle);
+        bed.set_toe_stiffness(contact_stiffness_bound(
+            vehicle,
+            &geometry,
+            config.dt_s,
+            height,
+        ));
         let mut world = PhysicsWorld::default();
         let g = terrain::GRAVITY as f32;
         world.gravity = Vec3::new(

@@ -50,6 +50,48 @@ fn static_sinkage_is_bekkers() {
 }
 
 #[test]
+fn a_near_rigid_soil_sinks_to_the_toe_the_step_and_the_f32_pose_allow() {
+    // joint-sand: Bekker's sinkage under a track is micrometres (7.9 µm for pre), below the
+    // linear toe at either step, so each track sinks the toe's z = (N/W)·z_toe. z_toe is
+    // g·dt² at the step's bound (ω·dt = 1: 157 µm at 4 ms) or 256 f32 spacings of the hull
+    // origin's height (0.5 m over the rig's bed at z = 0: 15.3 µm), the larger.
+    let soil = Soil::preset("joint-sand").unwrap();
+    for name in ["pre", "post"] {
+        for dt_s in [0.004, 0.0005] {
+            let mut s = setup(name);
+            s.soil = soil.clone();
+            s.config.dt_s = dt_s;
+            let w = s.track_weight_n();
+            let z_toe = (terrain::GRAVITY * dt_s * dt_s).max(256.0 * 0.5 * f64::from(f32::EPSILON));
+            let bekker = resistance::track_sinkage(&s.soil, &s.geometry, w);
+            assert!(bekker < 0.6 * z_toe, "{name}: Bekker {bekker} m");
+            let mut sim = s.sim(2.0, 0.0).unwrap();
+            let samples = run(&mut sim, 0.5);
+            for t in &samples.last().unwrap().tracks {
+                let toe = z_toe * t.normal_n / w;
+                assert!(
+                    (t.sinkage_m / toe - 1.0).abs() < 0.02,
+                    "{name} at {dt_s} s: {:.2} µm vs the toe's {:.2} µm",
+                    t.sinkage_m * 1e6,
+                    toe * 1e6
+                );
+            }
+            // At rest the load holds: no f32 rounding chatter.
+            for k in 0..TRACKS {
+                let loads: Vec<f64> = samples.iter().map(|x| x.tracks[k].normal_n).collect();
+                let swing = loads
+                    .iter()
+                    .fold(0.0_f64, |m, n| m.max((n - loads[0]).abs()));
+                assert!(
+                    swing < 0.005 * w,
+                    "{name} at {dt_s} s: track {k} swings {swing} N"
+                );
+            }
+        }
+    }
+}
+
+#[test]
 fn parked_vehicle_creeps_less_than_a_millimetre_in_ten_seconds() {
     let s = setup("post");
     let mut sim = s.sim(2.0, 0.0).unwrap();

@@ -21,7 +21,8 @@
 //! may bound the tangent with a linear toe ([`Heightfield::set_toe_stiffness`]): below the
 //! sinkage z_e where the secant k·z_e^(n−1) equals the bound k_t, p = k_t·z, which meets the
 //! Bekker curve at z_e (continuous, and steeper than it nowhere above). Only sinkages below
-//! z_e change; the simulation sets k_t from its step and the track's mass (`sim::world`).
+//! z_e change; the simulation sets k_t from its step, the track's mass and the f32 resolution
+//! of its poses at the bed's height (`sim::soil::station::contact_stiffness_bound`).
 //!
 //! Zone edges: by default a zone's soil starts sharply at its edge. A bed may instead grade the
 //! pressure–sinkage law across every x edge over a band of width w ([`Heightfield::with_transition`]):
@@ -160,6 +161,13 @@ impl Heightfield {
     pub fn with_zone(mut self, zone: Zone) -> Self {
         self.zones.push(zone);
         self
+    }
+
+    /// Largest magnitude of the undisturbed surface height anywhere on the bed, m.
+    pub fn max_abs_height_m(&self) -> f64 {
+        self.nodes
+            .iter()
+            .fold(self.surface_z_m.abs(), |m, z| m.max(z.abs()))
     }
 
     /// Bounds the virgin curve's tangent stiffness by `stiffness_pa_m`, Pa/m, with a linear toe
@@ -456,6 +464,16 @@ mod tests {
             assert_eq!(ceil_i(v) as f64, v.ceil(), "{v}");
             assert_eq!(round_i(v) as f64, v.round(), "{v}");
         }
+    }
+
+    #[test]
+    fn the_largest_height_is_the_surface_farthest_from_zero() {
+        assert_eq!(bed().max_abs_height_m(), 0.0);
+        // A ramp from -3 m at x = 0 to +1 m at x = 2 m: its low end is the farthest.
+        let ramp = bed().with_surface(|x, _| 2.0 * x - 3.0);
+        assert_eq!(ramp.max_abs_height_m(), 3.0);
+        let raised = Heightfield::new([0.0, 0.0], [1.0, 1.0], 2, 2, 1.5, bed().base.clone());
+        assert_eq!(raised.max_abs_height_m(), 1.5);
     }
 
     #[test]

@@ -135,10 +135,12 @@ fn drawbar_pull_is_steady_and_the_models_on_every_soil() {
             let shipped = drawbar(None);
             let bad = drawbar_misses(soil, vehicle, &shipped);
             // A soil too stiff for the shipped step is warned of, with the step that keeps
-            // Bekker's sinkage (the runner's `toe_warning`). Where the shipped step misses the
-            // model, that advice is what the test holds the sim to: at the advised step the
-            // model must be met (joint-sand with pre: 99 N below it at 4 ms, within 0.4 % at
-            // 0.9 ms). The shipped step's misses are kept when there is no such advice.
+            // Bekker's sinkage, or where none does (Bekker's below what the f32 pose resolves)
+            // the step that gives the least (the runner's `toe_warning`). Where the shipped
+            // step misses the model, that advice is what the test holds the sim to: at the
+            // advised step the model must be met (joint-sand with pre: 99 N below it at 4 ms;
+            // Bekker's 7.9 µm is under the rig's 15.3 µm, advice 1.25 ms, within 0.2 % there).
+            // The shipped step's misses are kept when there is no such advice.
             match advised_step(&shipped.warnings) {
                 Some(dt) if !bad.is_empty() => drawbar_misses(soil, vehicle, &drawbar(Some(dt)))
                     .into_iter()
@@ -152,7 +154,8 @@ fn drawbar_pull_is_steady_and_the_models_on_every_soil() {
 }
 
 /// The step the runner's warning gives for a soil too stiff for the mission's step, s
-/// ("… dt_s ≤ 8.98e-4 s keeps Bekker's sinkage"), if it warned.
+/// ("… dt_s ≤ 8.98e-4 s keeps Bekker's sinkage", "… dt_s ≤ 1.25e-3 s gives the least"), if
+/// it warned.
 fn advised_step(warnings: &[String]) -> Option<f64> {
     warnings.iter().find_map(|w| {
         let rest = w.split("dt_s ≤ ").nth(1)?;

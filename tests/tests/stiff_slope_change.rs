@@ -4,6 +4,9 @@
 //! divergence detector stopping it, at the shipped 4 ms and at 2 ms. There each flat belt
 //! bridges the bend on its two end stations only; before the belt kept its whole footprint in
 //! its pass, an end station met its own cell as a finished rut and its load chattered.
+//! And the same run at the smallest steps the mission file accepts: there the toe bounded by
+//! the step alone was so stiff that one f32 spacing of the pose at the berm's height was 5 %
+//! of the track's weight (0.5 ms), and the rounding of the pose chattered.
 
 use std::path::Path;
 
@@ -55,4 +58,14 @@ fn joint_sand_crosses_the_dune_toe_at_4_ms_without_chatter() {
 fn joint_sand_crosses_the_dune_toe_at_2_ms_without_chatter() {
     let x = over_the_dune_toe(0.002).unwrap();
     assert!(x > 70.0, "{x}");
+}
+
+#[test]
+fn joint_sand_runs_at_the_smallest_steps_without_chatter() {
+    // Before the toe was bounded by the f32 pose's resolution the whole one-sand tow stopped
+    // as diverged at 1 ms (x = 64.0 m, on the berm) and 0.5 ms (x = 21.3 m).
+    for dt_s in [0.0005, 0.0001] {
+        let x = over_the_dune_toe(dt_s).unwrap();
+        assert!(x > 70.0, "dt {dt_s}: {x}");
+    }
 }

@@ -122,18 +122,36 @@ fn sweep_slips(d: &DrawbarPullSection) -> Vec<f64> {
 /// (the motors saturated), dimensionless.
 const SLIP_MISMATCH: f64 = 0.01;
 
-/// The warning for a soil too stiff for the step: its contact stiffness is bounded
-/// (`sim::soil::station::contact_stiffness_bound`), so the track sinks more than Bekker's.
+/// The warning for a soil too stiff for the step or for the f32 pose: its contact stiffness is
+/// bounded (`sim::soil::station::contact_stiffness_bound`), so the track sinks more than
+/// Bekker's; with the step that keeps Bekker's sinkage, or, where none does, the step that
+/// gives the least.
 fn toe_warning(setup: &Setup) -> Option<String> {
+    if setup.soil.n() >= 1.0 {
+        return None;
+    }
     let dt = setup.config.dt_s;
-    let limit = sim::soil::station::bekker_step_limit(&setup.vehicle, &setup.geometry, &setup.soil);
-    (dt > limit).then(|| {
-        format!(
-            "{} is too stiff for dt_s = {dt} s: its contact stiffness is bounded for a stable \
-             step, so the track sinks more than Bekker's (bulldozing and compaction follow); \
-             dt_s ≤ {limit:.2e} s keeps Bekker's sinkage",
-            setup.soil.name()
-        )
+    let bekker = resistance::track_sinkage(&setup.soil, &setup.geometry, setup.track_weight_n());
+    let (toe, least) = setup.toe_sinkage_m();
+    let name = setup.soil.name();
+    (bekker < toe).then(|| {
+        if bekker >= least {
+            let limit =
+                sim::soil::station::bekker_step_limit(&setup.vehicle, &setup.geometry, &setup.soil);
+            format!(
+                "{name} is too stiff for dt_s = {dt} s: its contact stiffness is bounded for a \
+                 stable step, so the track sinks more than Bekker's (bulldozing and compaction \
+                 follow); dt_s ≤ {limit:.2e} s keeps Bekker's sinkage"
+            )
+        } else {
+            let best = (least / terrain::GRAVITY).sqrt();
+            format!(
+                "{name} is too stiff for the f32 pose: Bekker's sinkage under the track, \
+                 {bekker:.2e} m, is below the {least:.2e} m the simulation resolves, so the track \
+                 sinks {toe:.2e} m at dt_s = {dt} s (bulldozing and compaction follow); no step \
+                 keeps Bekker's sinkage, and dt_s ≤ {best:.2e} s gives the least"
+            )
+        }
     })
 }
 

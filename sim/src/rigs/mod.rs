@@ -20,7 +20,7 @@ use vehicle_models::{TRACKS, Track, Vehicle};
 
 use crate::config::SimConfig;
 use crate::error::SimError;
-use crate::soil::TrackSoils;
+use crate::soil::{TrackSoils, station};
 use crate::world::Sim;
 
 /// Soil-bed cell size along x, m: smaller than a station, so no cell is shared by two
@@ -31,6 +31,8 @@ const CELL_Y_M: f64 = 0.1;
 /// Gravity ramp and hold of the initial settling, s.
 const SETTLE_RAMP_S: f64 = 0.5;
 const SETTLE_HOLD_S: f64 = 0.25;
+/// Height of the rigs' flat bed surface, m.
+const SURFACE_Z_M: f64 = 0.0;
 /// Bed half-width, m.
 const BED_HALF_WIDTH_M: f64 = 3.0;
 
@@ -78,8 +80,19 @@ impl Setup {
             [CELL_X_M, CELL_Y_M],
             nx,
             ny,
-            0.0,
+            SURFACE_Z_M,
             self.soil.clone(),
+        )
+    }
+
+    /// The sinkage at which a track's weight share lies on the contact's linear toe on the
+    /// rigs' bed at this step, m ([`station::toe_sinkage_m`]), and the least of it at any
+    /// step, the f32 pose's ([`station::resolvable_sinkage_m`]).
+    pub fn toe_sinkage_m(&self) -> (f64, f64) {
+        let height = station::bodies_height_m(SURFACE_Z_M.abs(), &self.vehicle);
+        (
+            station::toe_sinkage_m(self.config.dt_s, height),
+            station::resolvable_sinkage_m(height),
         )
     }
 

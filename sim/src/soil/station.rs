@@ -16,15 +16,64 @@ use super::{SoilError, SoilModel, TrackLoad, TrackState};
 use crate::belt::{Belt, ContactParams};
 use crate::scene::{StationForce, v32, v64};
 
+/// Sinkage that carries a track's weight share on the contact's linear toe, counted in f32
+/// spacings of the bodies' coordinates, below which the toe is not made stiffer
+/// (dimensionless).
+///
+/// Rapier holds poses in f32, so a track's sinkage moves in steps of its height's f32 spacing
+/// (0.12 µm at 1–2 m). At the step's bound (ω·dt = 1) the pose rounds into a limit cycle a few
+/// spacings wide, and one spacing is m·spacing/dt² of force: on the one-sand beach's berm (1.2 m
+/// up) 1.2 % of the weight at 1 ms, 4.9 % at 0.5 ms, so the load chattered (mean step change 5 %)
+/// and the run stopped as diverged. With the toe's sinkage 256 spacings deep a spacing is 0.4 %
+/// of the weight: the same tow runs at every step from 0.1 to 4 ms (sampled load noise 0.1–0.4 %
+/// of the weight, where 2 ms gave 0.5 % before).
+const TOE_SPACINGS: f64 = 256.0;
+
+/// The least sinkage at a track's weight share, m, that the f32 pose of bodies up to
+/// `height_m` (m) from the world origin resolves ([`TOE_SPACINGS`] spacings of f32 there).
+///
+/// Assumption: the height sets the spacing. On a slope the along-track coordinate's spacing
+/// also moves the surface under a station, by the slope times it (0.25 × 7.6 µm at x = 70 m on
+/// the 14° dune); that is a rounding of a moving coordinate, not a limit cycle of the contact,
+/// and is not counted.
+pub fn resolvable_sinkage_m(height_m: f64) -> f64 {
+    TOE_SPACINGS * height_m.abs() * f64::from(f32::EPSILON)
+}
+
 /// The bound on the soil's tangent contact stiffness under a track of `geometry` on `vehicle`
-/// at step `dt_s`, s (the linear toe, `Heightfield::set_toe_stiffness`), Pa/m.
+/// at step `dt_s`, s, on a bed whose bodies sit up to `height_m` (m) from the world origin
+/// (the linear toe, `Heightfield::set_toe_stiffness`), Pa/m.
 ///
 /// The soil force is explicit in the step, so it is bounded such that a track's heave on it,
 /// with the track's share m of the vehicle mass, has ω·dt ≤ 1: K ≤ m/dt² over the contact area.
-/// Near-rigid soils reach it (Wong's heavy clays); a soil whose Bekker secant p/z at the
-/// track's weight exceeds it sinks more than Bekker's at that step ([`bekker_step_limit`]).
-pub fn contact_stiffness_bound(vehicle: &Vehicle, geometry: &TrackGeometry, dt_s: f64) -> f64 {
-    vehicle.mass_kg() / TRACKS as f64 / (dt_s.powi(2) * geometry.contact_area())
+/// Nor is it stiffer than carrying the track's weight over [`resolvable_sinkage_m`], which binds
+/// below √(that/g) (1.25 ms on a level rig, 3.6 ms on the built-in beaches). Near-rigid soils
+/// reach it (Wong's heavy clays); a soil whose Bekker secant p/z at the track's weight exceeds it
+/// sinks more than Bekker's ([`bekker_step_limit`], [`toe_sinkage_m`]).
+pub fn contact_stiffness_bound(
+    vehicle: &Vehicle,
+    geometry: &TrackGeometry,
+    dt_s: f64,
+    height_m: f64,
+) -> f64 {
+    let m = vehicle.mass_kg() / TRACKS as f64;
+    let stability = m / (dt_s.powi(2) * geometry.contact_area());
+    let resolution =
+        m * terrain::GRAVITY / (geometry.contact_area() * resolvable_sinkage_m(height_m));
+    stability.min(resolution)
+}
+
+/// The largest distance from the world origin, m, of the bodies of `vehicle` on a bed whose
+/// surface reaches `max_abs_height_m` (m) from it: that plus the hull origin's height over the
+/// belts' ground run (`Vehicle::ground_depth_m`), the highest body.
+pub fn bodies_height_m(max_abs_height_m: f64, vehicle: &Vehicle) -> f64 {
+    max_abs_height_m + vehicle.ground_depth_m().abs()
+}
+
+/// The sinkage, m, at which the linear toe of [`contact_stiffness_bound`] carries a track's
+/// weight share: g·dt² (the step's bound) or [`resolvable_sinkage_m`], the larger.
+pub fn toe_sinkage_m(dt_s: f64, height_m: f64) -> f64 {
+    (terrain::GRAVITY * dt_s.powi(2)).max(resolvable_sinkage_m(height_m))
 }
 
 /// The largest step, s, at which `soil`'s Bekker secant p/z at the track's weight share stays
