@@ -17,21 +17,25 @@ use missions::mission::spec::{MissionFile, assets_dir};
 use missions::progress::Silent;
 
 /// The one-sand beach tow from the level berm (x = 58 m) over the dune toe at step `dt_s`, s:
-/// how far it got, m, or the error that stopped it.
-fn over_the_dune_toe(dt_s: f64) -> Result<f64, String> {
+/// how far it got, m, and its warnings, or the error that stopped it.
+fn over_the_dune_toe(dt_s: f64) -> Result<(f64, Vec<String>), String> {
     let path = assets_dir().join("beach-tow-one-sand.toml");
     let beach = assets_dir().join("../terrain/beach-one-sand.toml");
-    let text = std::fs::read_to_string(&path)
-        .unwrap()
-        .replace("dt_s = 0.004", &format!("dt_s = {dt_s}"))
-        .replace(
+    let mut text = std::fs::read_to_string(&path).unwrap();
+    for (from, to) in [
+        ("dt_s = 0.002", format!("dt_s = {dt_s}")),
+        (
             "beach = \"../terrain/beach-one-sand.toml\"",
-            &format!("beach = {:?}", beach.to_str().unwrap()),
-        )
-        .replace("start_m = [-20.0, 0.0]", "start_m = [58.0, 2.5]")
-        .replace("[[10.0, 2.5], [92.0, 2.5]]", "[[92.0, 2.5]]")
-        .replace("time_limit_s = 240.0", "time_limit_s = 20.0")
-        .replace("segments = 20", "segments = 4");
+            format!("beach = {:?}", beach.to_str().unwrap()),
+        ),
+        ("start_m = [-20.0, 0.0]", "start_m = [58.0, 2.5]".into()),
+        ("[[10.0, 2.5], [92.0, 2.5]]", "[[92.0, 2.5]]".into()),
+        ("time_limit_s = 240.0", "time_limit_s = 20.0".into()),
+        ("segments = 20", "segments = 4".into()),
+    ] {
+        assert!(text.contains(from), "the mission file has no `{from}`");
+        text = text.replacen(from, &to, 1);
+    }
     let m = MissionFile::parse(&text, Path::new("dune-toe.toml")).unwrap();
     let cal = Calibration::resolve("joint-sand").unwrap();
     let v = missions::mission::vehicle("post").unwrap();
@@ -42,7 +46,7 @@ fn over_the_dune_toe(dt_s: f64) -> Result<f64, String> {
     match out.results {
         Results::BeachTow(r) => {
             println!("dt {dt_s} s: {} at x = {:.2} m", r.outcome, r.final_x_m);
-            Ok(r.final_x_m)
+            Ok((r.final_x_m, r.warnings))
         }
         _ => panic!("not a beach-tow result"),
     }
@@ -50,13 +54,27 @@ fn over_the_dune_toe(dt_s: f64) -> Result<f64, String> {
 
 #[test]
 fn joint_sand_crosses_the_dune_toe_at_4_ms_without_chatter() {
-    let x = over_the_dune_toe(0.004).unwrap();
+    let (x, warnings) = over_the_dune_toe(0.004).unwrap();
     assert!(x > 70.0, "{x}");
+    // Both of the beach's joint sands sink micrometres by Bekker, below the toe at 4 ms and
+    // below the f32 floor of the beach's heights: the run says so, with the zones, once a soil.
+    assert_eq!(warnings.len(), 2, "{warnings:#?}");
+    for (zones, soil) in [
+        ("zones wet-sand, dune: joint-sand ", "joint-sand"),
+        ("zone dry-sand: joint-dry-sand ", "joint-dry-sand"),
+    ] {
+        assert!(
+            warnings
+                .iter()
+                .any(|w| w.starts_with(zones) && w.contains("too stiff for the f32 pose")),
+            "{soil}: {warnings:#?}"
+        );
+    }
 }
 
 #[test]
 fn joint_sand_crosses_the_dune_toe_at_2_ms_without_chatter() {
-    let x = over_the_dune_toe(0.002).unwrap();
+    let (x, _) = over_the_dune_toe(0.002).unwrap();
     assert!(x > 70.0, "{x}");
 }
 
@@ -65,7 +83,7 @@ fn joint_sand_runs_at_the_smallest_steps_without_chatter() {
     // Before the toe was bounded by the f32 pose's resolution the whole one-sand tow stopped
     // as diverged at 1 ms (x = 64.0 m, on the berm) and 0.5 ms (x = 21.3 m).
     for dt_s in [0.0005, 0.0001] {
-        let x = over_the_dune_toe(dt_s).unwrap();
+        let (x, _) = over_the_dune_toe(dt_s).unwrap();
         assert!(x > 70.0, "dt {dt_s}: {x}");
     }
 }

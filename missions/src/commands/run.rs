@@ -261,6 +261,7 @@ fn summary(results: &Results) -> Result<(), Error> {
             if let (Some(x), Some(z)) = (r.stalled_at_x_m, &r.stalled_zone) {
                 crate::say!("  stalled at x = {x:.2} m ({z})");
             }
+            warnings(&r.warnings)?;
         }
     }
     Ok(())

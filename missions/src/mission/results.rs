@@ -135,6 +135,9 @@ pub struct BeachTowResults {
     /// the analytic track just before it, with its wall clock.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub dem_patch: Vec<sim::soil::patch_stretch::PatchVisit>,
+    /// What the run warns of: the beach's soils too stiff for the step or for the f32 pose
+    /// (their tracks sink more than Bekker's).
+    pub warnings: Vec<String>,
 }
 
 /// Any mission's results.

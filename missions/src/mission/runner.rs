@@ -2,9 +2,10 @@
 //! beach tow (`super::beach_tow`).
 
 use sim::rigs::{STEADY_CV_LIMIT, Setup, climb_point};
+use sim::soil::station;
 use sim::{Discard, Observer, Recorder, SimError, Tee, TrackSoils};
 use terrain::performance::{self, Operating};
-use terrain::{resistance, track};
+use terrain::{Soil, resistance, track};
 use vehicle_models::Vehicle;
 
 use super::results::{DrawbarResults, GradeResults, Header, Results, RunTrace};
@@ -123,21 +124,21 @@ fn sweep_slips(d: &DrawbarPullSection) -> Vec<f64> {
 const SLIP_MISMATCH: f64 = 0.01;
 
 /// The warning for a soil too stiff for the step or for the f32 pose: its contact stiffness is
-/// bounded (`sim::soil::station::contact_stiffness_bound`), so the track sinks more than
-/// Bekker's; with the step that keeps Bekker's sinkage, or, where none does, the step that
-/// gives the least.
-fn toe_warning(setup: &Setup) -> Option<String> {
-    if setup.soil.n() >= 1.0 {
+/// bounded (`sim::soil::station::contact_stiffness_bound`, here with the vehicle's bodies up to
+/// `height_m` (m) from the world origin), so the track sinks more than Bekker's; with the step
+/// that keeps Bekker's sinkage, or, where none does, the step that gives the least.
+pub(crate) fn toe_warning(setup: &Setup, soil: &Soil, height_m: f64) -> Option<String> {
+    if soil.n() >= 1.0 {
         return None;
     }
     let dt = setup.config.dt_s;
-    let bekker = resistance::track_sinkage(&setup.soil, &setup.geometry, setup.track_weight_n());
-    let (toe, least) = setup.toe_sinkage_m();
-    let name = setup.soil.name();
+    let bekker = resistance::track_sinkage(soil, &setup.geometry, setup.track_weight_n());
+    let toe = station::toe_sinkage_m(dt, height_m);
+    let least = station::resolvable_sinkage_m(height_m);
+    let name = soil.name();
     (bekker < toe).then(|| {
         if bekker >= least {
-            let limit =
-                sim::soil::station::bekker_step_limit(&setup.vehicle, &setup.geometry, &setup.soil);
+            let limit = station::bekker_step_limit(&setup.vehicle, &setup.geometry, soil);
             format!(
                 "{name} is too stiff for dt_s = {dt} s: its contact stiffness is bounded for a \
                  stable step, so the track sinks more than Bekker's (bulldozing and compaction \
@@ -191,7 +192,8 @@ pub fn drawbar(
         warnings: Vec::new(),
         dem_patch: Vec::new(),
     };
-    r.warnings.extend(toe_warning(setup));
+    r.warnings
+        .extend(toe_warning(setup, &setup.soil, setup.bodies_height_m()));
     let mut traces = Vec::new();
     let mut error = None;
     for &i in &slips {
@@ -295,7 +297,8 @@ pub fn grade(
         warnings: Vec::new(),
         limited_by_ramps: false,
     };
-    r.warnings.extend(toe_warning(setup));
+    r.warnings
+        .extend(toe_warning(setup, &setup.soil, setup.bodies_height_m()));
     let mut traces = Vec::new();
     let bisections = ((g
         .slopes_deg

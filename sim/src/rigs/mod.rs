@@ -85,15 +85,10 @@ impl Setup {
         )
     }
 
-    /// The sinkage at which a track's weight share lies on the contact's linear toe on the
-    /// rigs' bed at this step, m ([`station::toe_sinkage_m`]), and the least of it at any
-    /// step, the f32 pose's ([`station::resolvable_sinkage_m`]).
-    pub fn toe_sinkage_m(&self) -> (f64, f64) {
-        let height = station::bodies_height_m(SURFACE_Z_M.abs(), &self.vehicle);
-        (
-            station::toe_sinkage_m(self.config.dt_s, height),
-            station::resolvable_sinkage_m(height),
-        )
+    /// The largest distance of the rigs' bodies from the world origin, m
+    /// ([`station::bodies_height_m`] on the rigs' flat bed), which sets the contact's f32 floor.
+    pub fn bodies_height_m(&self) -> f64 {
+        station::bodies_height_m(SURFACE_Z_M.abs(), &self.vehicle)
     }
 
     /// Where the rigs' vehicle ([`Setup::sim_on`]: hull origin over the origin, on the flat

@@ -5,6 +5,7 @@ use std::path::Path;
 
 use sim::pipeline::PipelineNumerics;
 use sim::rigs::Setup;
+use sim::soil::station::bodies_height_m;
 use sim::water::{BoxHull, Water};
 use sim::{Observer, Recorder, Sim, SimError, Tee};
 use terrain::heightfield::Heightfield;
@@ -15,7 +16,7 @@ use super::schema::{BeachTowSection, PipelineSection};
 use super::statistics::TowStatistics;
 use crate::error::Error;
 use crate::mission::results::{BeachTowResults, Header, Results, RunTrace};
-use crate::mission::runner::{Outcome, TRACE_EVERY};
+use crate::mission::runner::{Outcome, TRACE_EVERY, toe_warning};
 use crate::progress::Progress;
 
 /// How the mission ended.
@@ -75,6 +76,11 @@ pub fn run(
     };
     let vehicle = &setup.vehicle;
     let bed = Heightfield::from_beach(&beach, b.cell_m);
+    let warnings = stiff_soils(
+        setup,
+        &beach,
+        bodies_height_m(bed.max_abs_height_m(), vehicle),
+    );
     let water = Water::sea(beach.water_level());
     let hull = BoxHull::new(b.hull_size_m);
     let mut sim = Sim::new(vehicle, setup.geometry, bed, 0.0, start, setup.config)
@@ -207,6 +213,7 @@ pub fn run(
         stalled_at_x_m: stalled_at,
         stalled_zone: stalled_at.map(|x| stats.zone_at(x)),
         dem_patch,
+        warnings,
     };
     Ok(Outcome {
         results: Results::BeachTow(results),
@@ -216,6 +223,26 @@ pub fn run(
         }],
         error,
     })
+}
+
+/// The toe warning (`runner::toe_warning`) of each soil of `beach` too stiff for the step or
+/// for the f32 pose of bodies up to `height_m` (m) from the origin, with the zones it lies in.
+fn stiff_soils(setup: &Setup, beach: &terrain::beach::Beach, height_m: f64) -> Vec<String> {
+    let zones = &beach.spec().zones;
+    let mut out: Vec<(String, Vec<&str>, String)> = Vec::new();
+    for (soil, zone) in beach.soils().iter().zip(zones) {
+        if let Some(seen) = out.iter_mut().find(|(name, ..)| name == soil.name()) {
+            seen.1.push(&zone.name);
+        } else if let Some(w) = toe_warning(setup, soil, height_m) {
+            out.push((soil.name().to_string(), vec![&zone.name], w));
+        }
+    }
+    out.into_iter()
+        .map(|(_, zones, w)| {
+            let label = if zones.len() == 1 { "zone" } else { "zones" };
+            format!("{label} {}: {w}", zones.join(", "))
+        })
+        .collect()
 }
 
 /// A visit to a patch in one line, for the events.
