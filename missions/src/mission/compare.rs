@@ -302,6 +302,17 @@ pub fn markdown(c: &Comparison) -> String {
         }
         out.push('\n');
     }
+    let warned: Vec<_> = c
+        .runs
+        .iter()
+        .flat_map(|r| r.results.warnings.iter().map(move |w| (&r.name, w)))
+        .collect();
+    if !warned.is_empty() {
+        out.push('\n');
+    }
+    for (name, w) in warned {
+        let _ = writeln!(out, "- {name}: warning: {w}");
+    }
     out
 }
 
