@@ -165,9 +165,11 @@ impl Heightfield {
 
     /// Largest magnitude of the undisturbed surface height anywhere on the bed, m.
     pub fn max_abs_height_m(&self) -> f64 {
-        self.nodes
-            .iter()
-            .fold(self.surface_z_m.abs(), |m, z| m.max(z.abs()))
+        // A shaped bed's surface is its nodes alone (`surface_z_m` is then unused).
+        if self.nodes.is_empty() {
+            return self.surface_z_m.abs();
+        }
+        self.nodes.iter().fold(0.0, |m, z| m.max(z.abs()))
     }
 
     /// Bounds the virgin curve's tangent stiffness by `stiffness_pa_m`, Pa/m, with a linear toe
