@@ -690,4 +690,20 @@ fn soil_bin_packings_average_independently_packed_beds() {
     let sd = (by[0] - by[1]).abs() / std::f64::consts::SQRT_2;
     assert!((f(r2, "dem_thrust_packing_sd_n") - sd).abs() < 1e-9, "{r2}");
     assert_eq!(f(r1, "dem_thrust_packing_sd_n"), 0.0);
+    // The thrust split by where it acts is averaged over the packings as the thrust is.
+    for r in [r1, r2] {
+        let parts = &r["dem_thrust_parts_n"];
+        let sum: f64 = [
+            "leading_n",
+            "inner_fronts_n",
+            "rears_n",
+            "undersides_n",
+            "flanks_n",
+            "top_n",
+        ]
+        .iter()
+        .map(|k| f(parts, k))
+        .sum();
+        assert!((sum - f(r, "dem_thrust_n")).abs() < 1e-9 * sum.abs(), "{r}");
+    }
 }

@@ -110,6 +110,31 @@ fn thrust_rises_with_v_angle() {
     );
 }
 
+/// The thrust split by where on the shoe it acts adds up to the thrust, on every shoe; and
+/// the parts are where the physics puts them: the leading face pushes sand ahead (resists),
+/// and on a plate carrying two grousers the sand held between them drives the rear grouser's
+/// front face.
+#[test]
+fn the_thrust_parts_add_up_to_the_thrust() {
+    for (case, r) in CASES.iter().zip(&campaign().records) {
+        let p = &r.steady_thrust_parts;
+        eprintln!("{case:?}: {p:?}");
+        assert!(
+            (p.total() - r.steady_thrust_n).abs() < 1e-9 * r.steady_thrust_n.abs().max(1.0),
+            "{case:?}: parts {} N against the thrust {} N",
+            p.total(),
+            r.steady_thrust_n
+        );
+        assert!(
+            p.leading_n > 0.0,
+            "{case:?}: leading face {} N",
+            p.leading_n
+        );
+    }
+    let two = &campaign().records[5].steady_thrust_parts;
+    assert!(two.inner_fronts_n > 0.0, "2 × 100 mm: {two:?}");
+}
+
 /// A small bin filled and a shoe dragged on one thread and on two give identical bits.
 #[test]
 fn results_do_not_depend_on_the_thread_count() {

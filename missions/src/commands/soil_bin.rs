@@ -10,7 +10,7 @@ use recording::dem_sink::{DemRecorders, ShoeSample};
 use serde::Serialize;
 use terrain::dem::rigs::shoe::{GROUSER_THICKNESS_M, ShoeSpec};
 use terrain::dem::rigs::shoe_drag::{
-    DragCampaign, DragRecord, DragSample, DragTest, QUICK_SCALE, Timeline,
+    DragCampaign, DragRecord, DragSample, DragTest, QUICK_SCALE, ThrustParts, Timeline,
 };
 use terrain::shoe_plate::{self, PlateThrust, Reading};
 use terrain::{Soil, TrackGeometry, grouser};
@@ -103,6 +103,9 @@ struct Row {
     dem_vertical_n: f64,
     /// Sinkage at the end of the drag, mean over the packings, mm.
     dem_final_sinkage_mm: f64,
+    /// The steady thrust split by the part of the shoe it acts on (leading face, the other
+    /// grousers' fronts, rears, undersides, flanks, top), mean over the packings, N.
+    dem_thrust_parts_n: ThrustParts,
     /// The analytic thrust the DEM is set against, N: with `--plate-mm` the plate model
     /// (`terrain::shoe_plate`) in its default reading, else the one-pitch shoe (eqs 8–18).
     analytic_thrust_n: f64,
@@ -266,6 +269,9 @@ pub fn run(args: &SoilBinArgs) -> Result<(), Error> {
                 dem_thrust_by_packing_n: by_packing,
                 dem_vertical_n: mean(&|r| r.steady_vertical_n),
                 dem_final_sinkage_mm: mean(&|r| r.sinkage_m.last().copied().unwrap_or(0.0)) * 1e3,
+                dem_thrust_parts_n: ThrustParts::mean(
+                    records.iter().map(|r| &r.steady_thrust_parts),
+                ),
                 analytic_thrust_n: plate
                     .iter()
                     .find(|t| t.reading == shoe_plate::DEFAULT_READING)
@@ -342,6 +348,28 @@ pub fn run(args: &SoilBinArgs) -> Result<(), Error> {
             r.analytic_thrust_n,
             r.dem_thrust_n / r.analytic_thrust_n,
             readings.join("  ")
+        );
+    }
+    crate::say!(
+        "  where the DEM thrust acts, N: the leading grouser's front (and the plate's edge), the \
+         other grousers' fronts, the rears, the undersides (plate and tips), the flanks, the top"
+    );
+    crate::say!("  h/mm  l/mm   n  α/°   W/N  leading  fronts   rears  undersides  flanks    top");
+    for r in &report.rows {
+        let p = &r.dem_thrust_parts_n;
+        crate::say!(
+            "  {:4.0} {:5.0} {:3} {:4.0} {:6.0} {:8.1} {:7.1} {:7.1} {:11.1} {:7.1} {:6.1}",
+            r.grouser_height_mm,
+            r.grouser_spacing_mm,
+            r.grousers,
+            r.v_angle_deg,
+            r.load_n,
+            p.leading_n,
+            p.inner_fronts_n,
+            p.rears_n,
+            p.undersides_n,
+            p.flanks_n,
+            p.top_n
         );
     }
     Ok(())

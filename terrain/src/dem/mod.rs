@@ -15,7 +15,7 @@
 pub mod engine;
 pub mod rigs;
 
-pub use engine::body::{RigidBody, Shape};
+pub use engine::body::{FACES, Face, RigidBody, Shape};
 pub use engine::contact::ContactLaw;
 pub use engine::params::{CoarseGraining, DemParams, Interaction, Material, RollingModel};
 pub use engine::snapshot::ParticleSnapshot;

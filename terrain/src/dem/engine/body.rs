@@ -64,6 +64,48 @@ pub struct RigidBody {
     pub force: V3,
     /// Total contact torque about `position` at the last evaluation, N·m.
     pub torque: V3,
+    /// The contact force split by shape (as `shapes`) and by the face of it that the
+    /// particles touched ([`Face`]) at the last evaluation, N: the split that tells which part
+    /// of a body (a grouser's front, the plate's underside, its flanks) carries the force.
+    pub face_force: Vec<[V3; FACES]>,
+}
+
+/// Faces a shape's contacts are split by.
+pub const FACES: usize = 6;
+
+/// The face of a shape a contact acts on: the axis of the shape's own frame (a box's axes, an
+/// idler's body axes) its outward normal lies nearest, with its sign; a plane has one face,
+/// counted as `PosZ`. A particle on an edge or corner counts on the face its normal leans to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Face {
+    /// Normal nearest −x (the rear face, for a shape moving along +x).
+    NegX = 0,
+    /// Normal nearest +x (the front face).
+    PosX = 1,
+    /// Normal nearest −y.
+    NegY = 2,
+    /// Normal nearest +y.
+    PosY = 3,
+    /// Normal nearest −z (the underside).
+    NegZ = 4,
+    /// Normal nearest +z (the top).
+    PosZ = 5,
+}
+
+impl Face {
+    /// The face whose axis the unit normal `n` (shape frame) lies nearest.
+    fn of(n: V3) -> Face {
+        let (ax, ay, az) = (n.x.abs(), n.y.abs(), n.z.abs());
+        if ax >= ay && ax >= az {
+            if n.x < 0.0 { Face::NegX } else { Face::PosX }
+        } else if ay >= az {
+            if n.y < 0.0 { Face::NegY } else { Face::PosY }
+        } else if n.z < 0.0 {
+            Face::NegZ
+        } else {
+            Face::PosZ
+        }
+    }
 }
 
 /// Where a particle touches a shape (world frame).
@@ -75,6 +117,8 @@ pub(crate) struct Touch {
     pub overlap: f64,
     /// The contact point on the surface, m.
     pub point: V3,
+    /// The shape's face it acts on.
+    pub face: Face,
 }
 
 impl RigidBody {
@@ -90,6 +134,7 @@ impl RigidBody {
             law,
             force: V3::ZERO,
             torque: V3::ZERO,
+            face_force: Vec::new(),
         }
     }
 
@@ -270,6 +315,7 @@ impl Placed {
                     normal,
                     overlap,
                     point: c - normal * (r - overlap),
+                    face: Face::PosZ,
                 })
             }
             Placed::Box { center, rot, half } => {
@@ -306,6 +352,7 @@ impl Placed {
                     normal: rot.apply(n_local),
                     overlap,
                     point: center + rot.apply(p_local),
+                    face: Face::of(n_local),
                 })
             }
             Placed::Idler {
@@ -353,6 +400,7 @@ impl Placed {
                     normal: rot.apply(n_local),
                     overlap,
                     point: center + rot.apply(p_local),
+                    face: Face::of(n_local),
                 })
             }
         }

@@ -5,7 +5,7 @@
 
 use rayon::prelude::*;
 
-use super::body::{Placed, RigidBody, surface_geometry};
+use super::body::{FACES, Placed, RigidBody, surface_geometry};
 use super::chunks::{PARTICLE_CHUNK, chunk_len};
 use super::contact::{Forces, History, Kinematics};
 use super::grid::{NeighbourList, renumbering};
@@ -19,6 +19,7 @@ struct SurfaceHit {
     forces: Forces,
     point: V3,
     arm: V3,
+    face: usize,
 }
 
 /// One body's surface-candidate list, the list build and placed shapes it was searched for,
@@ -238,12 +239,15 @@ impl SurfaceContacts {
                         forces,
                         point: t.point,
                         arm,
+                        face: t.face as usize,
                     };
                 }
             });
         for b in bodies.iter_mut() {
             b.force = V3::ZERO;
             b.torque = V3::ZERO;
+            b.face_force.clear();
+            b.face_force.resize(b.shapes.len(), [V3::ZERO; FACES]);
         }
         for (h, key) in self.hits.iter().zip(keys) {
             if !h.touching {
@@ -252,6 +256,7 @@ impl SurfaceContacts {
             let f = h.forces.force_i;
             let b = &mut bodies[key.1 as usize];
             b.force -= f;
+            b.face_force[key.2 as usize][h.face] -= f;
             b.torque += (h.point - b.position).cross(-f) + h.forces.rolling_j;
         }
     }

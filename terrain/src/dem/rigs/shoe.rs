@@ -3,11 +3,30 @@
 use serde::Serialize;
 
 use super::grouser::{check_grouser, push_grouser};
-use crate::dem::{Rot3, Shape, V3};
+use crate::dem::{Face, Rot3, Shape, V3};
 use crate::error::{ParamError, check_range};
 
 /// Grouser thickness of the Table 2 shoes, m (also the grouser base d of the analytic model).
 pub const GROUSER_THICKNESS_M: f64 = 0.01;
+
+/// Where on a dragged shoe a contact force acts (the shoe moves along +x).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ShoePart {
+    /// The front faces of the leading grouser and the plate's front edge: the sand pushed
+    /// ahead into the free surface.
+    Leading,
+    /// The front faces of the grousers behind it: the sand held between the grousers pushing
+    /// on them as it shears on the tip plane.
+    InnerFronts,
+    /// The rear faces of the plate and grousers.
+    Rears,
+    /// The undersides of the plate and the grouser tips.
+    Undersides,
+    /// The side faces of the plate and grousers.
+    Flanks,
+    /// The top of the plate (sand spilled over it).
+    Top,
+}
 
 /// A track shoe with one or more straight or V-shaped grousers, SI units.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -98,6 +117,27 @@ impl ShoeSpec {
                 + 0.5 * self.width_m * self.v_angle_rad.tan()
                 + self.grouser_thickness_m,
         )
+    }
+
+    /// The part of the shoe that face `face` of its shape `shape` (an index into
+    /// [`Self::shapes`]) belongs to, for splitting the drag by where it acts.
+    pub fn part(&self, shape: usize, face: Face) -> ShoePart {
+        match face {
+            Face::NegX => ShoePart::Rears,
+            Face::NegY | Face::PosY => ShoePart::Flanks,
+            Face::NegZ => ShoePart::Undersides,
+            Face::PosZ => ShoePart::Top,
+            Face::PosX => {
+                // Shape 0 is the plate (its front edge leads); then each grouser's boxes in
+                // order of x, the last grouser leading.
+                let per = if self.v_angle_rad == 0.0 { 1 } else { 2 };
+                if shape == 0 || (shape - 1) / per + 1 == self.grousers {
+                    ShoePart::Leading
+                } else {
+                    ShoePart::InnerFronts
+                }
+            }
+        }
     }
 
     /// The shoe's boxes in its frame: origin at the plate's bottom centre, x along the drag,

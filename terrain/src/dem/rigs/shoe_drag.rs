@@ -15,8 +15,8 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use super::bin::{BinSpec, FILL_FRICTION, SoilBed, bulk_density, fill, gross_bulk_density};
-use super::shoe::ShoeSpec;
-use crate::dem::{CoarseGraining, DemParams, DemWorld, Interaction, RigidBody, V3};
+use super::shoe::{ShoePart, ShoeSpec};
+use crate::dem::{CoarseGraining, DemParams, DemWorld, FACES, Face, Interaction, RigidBody, V3};
 use crate::error::{ParamError, check_range};
 
 /// The test's timeline and speed (paper §3.3), s and m/s.
@@ -132,6 +132,88 @@ pub struct DragRecord {
     pub steady_thrust_std_n: f64,
     /// Mean vertical reaction over the steady window, N (≈ the load once settled).
     pub steady_vertical_n: f64,
+    /// The steady thrust split by the part of the shoe it acts on, N.
+    pub steady_thrust_parts: ThrustParts,
+}
+
+/// Soil thrust split by the part of the shoe it acts on ([`ShoePart`]), N; the parts sum to
+/// the thrust.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct ThrustParts {
+    /// On the leading grouser's front faces and the plate's front edge.
+    pub leading_n: f64,
+    /// On the front faces of the grousers behind the leading one.
+    pub inner_fronts_n: f64,
+    /// On the rear faces (negative where the sand behind pushes the shoe on).
+    pub rears_n: f64,
+    /// On the plate's underside and the grouser tips.
+    pub undersides_n: f64,
+    /// On the side faces.
+    pub flanks_n: f64,
+    /// On the top of the plate.
+    pub top_n: f64,
+}
+
+impl ThrustParts {
+    /// The thrust on `shoe` whose shapes carry `face_force` (as [`RigidBody::face_force`]),
+    /// split by part, N.
+    fn of(shoe: &ShoeSpec, face_force: &[[V3; FACES]]) -> Self {
+        const ORDER: [Face; FACES] = [
+            Face::NegX,
+            Face::PosX,
+            Face::NegY,
+            Face::PosY,
+            Face::NegZ,
+            Face::PosZ,
+        ];
+        let mut parts = Self::default();
+        for (shape, faces) in face_force.iter().enumerate() {
+            for (&face, f) in ORDER.iter().zip(faces) {
+                *parts.slot(shoe.part(shape, face)) -= f.x;
+            }
+        }
+        parts
+    }
+
+    /// The field of `part`.
+    fn slot(&mut self, part: ShoePart) -> &mut f64 {
+        match part {
+            ShoePart::Leading => &mut self.leading_n,
+            ShoePart::InnerFronts => &mut self.inner_fronts_n,
+            ShoePart::Rears => &mut self.rears_n,
+            ShoePart::Undersides => &mut self.undersides_n,
+            ShoePart::Flanks => &mut self.flanks_n,
+            ShoePart::Top => &mut self.top_n,
+        }
+    }
+
+    /// These parts plus `o` times `w`.
+    fn plus(self, o: &Self, w: f64) -> Self {
+        Self {
+            leading_n: self.leading_n + w * o.leading_n,
+            inner_fronts_n: self.inner_fronts_n + w * o.inner_fronts_n,
+            rears_n: self.rears_n + w * o.rears_n,
+            undersides_n: self.undersides_n + w * o.undersides_n,
+            flanks_n: self.flanks_n + w * o.flanks_n,
+            top_n: self.top_n + w * o.top_n,
+        }
+    }
+
+    /// The mean of `parts`.
+    pub fn mean<'a>(parts: impl ExactSizeIterator<Item = &'a ThrustParts>) -> Self {
+        let w = 1.0 / parts.len().max(1) as f64;
+        parts.fold(Self::default(), |acc, p| acc.plus(p, w))
+    }
+
+    /// Their sum, N (the thrust).
+    pub fn total(&self) -> f64 {
+        self.leading_n
+            + self.inner_fronts_n
+            + self.rears_n
+            + self.undersides_n
+            + self.flanks_n
+            + self.top_n
+    }
 }
 
 /// What a drag test shows an observer after each sample (e.g. a recorder).
@@ -217,17 +299,21 @@ pub fn drag_observed(
         steady_thrust_n: 0.0,
         steady_thrust_std_n: 0.0,
         steady_vertical_n: 0.0,
+        steady_thrust_parts: ThrustParts::default(),
     };
     let mut vz = 0.0;
     let t0 = world.time();
+    let mut steady_parts = ThrustParts::default();
     for _ in 0..samples {
         let (mut fx, mut fz) = (0.0, 0.0);
+        let mut parts = ThrustParts::default();
         for _ in 0..per_sample {
             world.step();
             let t = world.time() - t0;
             let b = &mut world.bodies[id];
             fx += b.force.x;
             fz += b.force.z;
+            parts = parts.plus(&ThrustParts::of(shoe, &b.face_force), 1.0);
             if mass > 0.0 {
                 vz += dt * (b.force.z - shoe.load_n) / mass;
             }
@@ -235,6 +321,9 @@ pub fn drag_observed(
             b.position += b.velocity * dt;
         }
         let k = per_sample as f64;
+        if world.time() - t0 > timeline.steady_from_s {
+            steady_parts = steady_parts.plus(&parts, 1.0 / k);
+        }
         rec.time_s.push(world.time() - t0);
         rec.thrust_n.push(-fx / k);
         rec.vertical_n.push(fz / k);
@@ -258,6 +347,7 @@ pub fn drag_observed(
     let mean = |v: &[f64]| steady.iter().map(|&i| v[i]).sum::<f64>() / n;
     rec.steady_thrust_n = mean(&rec.thrust_n);
     rec.steady_vertical_n = mean(&rec.vertical_n);
+    rec.steady_thrust_parts = ThrustParts::default().plus(&steady_parts, 1.0 / n);
     let m = rec.steady_thrust_n;
     rec.steady_thrust_std_n = (steady
         .iter()
