@@ -420,3 +420,36 @@ pub(crate) fn surface_geometry(t: &Touch, r: f64, m: f64, inertia: f64) -> Geome
         rolling_inertia: inertia + m * r * r,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A contact counts on the face of the box's own frame it touches, whatever the box's
+    /// turn: a V-rib turned 30° about z is pushed on its front face by a particle ahead of it
+    /// along its own x, not along the body's.
+    #[test]
+    fn a_touch_counts_on_the_face_of_the_shape_it_touches() {
+        let rot = Rot3::about_z(30f64.to_radians());
+        let b = Placed::Box {
+            center: V3::ZERO,
+            rot,
+            half: V3::new(0.005, 0.1, 0.01),
+        };
+        let r = 0.004;
+        let at = |local: V3| b.touch(rot.apply(local), r).map(|t| t.face);
+        assert_eq!(at(V3::new(0.008, 0.0, 0.0)), Some(Face::PosX));
+        assert_eq!(at(V3::new(-0.008, 0.02, 0.0)), Some(Face::NegX));
+        assert_eq!(at(V3::new(0.0, 0.103, 0.0)), Some(Face::PosY));
+        assert_eq!(at(V3::new(0.0, -0.05, -0.013)), Some(Face::NegZ));
+        assert_eq!(at(V3::new(0.0, 0.0, 0.013)), Some(Face::PosZ));
+        let floor = Placed::Plane {
+            point: V3::ZERO,
+            normal: V3::new(0.0, 0.0, 1.0),
+        };
+        assert_eq!(
+            floor.touch(V3::new(0.0, 0.0, 0.003), r).map(|t| t.face),
+            Some(Face::PosZ)
+        );
+    }
+}

@@ -170,3 +170,30 @@ impl ShoeSpec {
         shapes
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The leading grouser is the last one in x (the drag goes along +x): one box when straight,
+    /// two ribs when V-shaped; the plate's own front edge leads too.
+    #[test]
+    fn the_front_of_the_last_grouser_leads() {
+        for v in [0.0, 45.0] {
+            let shoe = ShoeSpec::from_mm_deg(280.0, 15.0, 100.0, v, 1000.0)
+                .and_then(|s| s.with_grousers(3))
+                .unwrap();
+            let shapes = shoe.shapes().len();
+            let leading: Vec<usize> = (0..shapes)
+                .filter(|&k| shoe.part(k, Face::PosX) == ShoePart::Leading)
+                .collect();
+            let per = shapes / 3;
+            let expect: Vec<usize> = std::iter::once(0).chain(shapes - per..shapes).collect();
+            assert_eq!(leading, expect, "V {v}°");
+            assert_eq!(shoe.part(1, Face::PosX), ShoePart::InnerFronts);
+            assert_eq!(shoe.part(shapes - 1, Face::NegX), ShoePart::Rears);
+            assert_eq!(shoe.part(0, Face::NegZ), ShoePart::Undersides);
+            assert_eq!(shoe.part(2, Face::PosY), ShoePart::Flanks);
+        }
+    }
+}
