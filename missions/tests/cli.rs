@@ -690,20 +690,26 @@ fn soil_bin_packings_average_independently_packed_beds() {
     let sd = (by[0] - by[1]).abs() / std::f64::consts::SQRT_2;
     assert!((f(r2, "dem_thrust_packing_sd_n") - sd).abs() < 1e-9, "{r2}");
     assert_eq!(f(r1, "dem_thrust_packing_sd_n"), 0.0);
-    // The thrust split by where it acts is averaged over the packings as the thrust is.
+    // The thrust and the vertical reaction split by where they act are averaged over the
+    // packings as the wholes are.
     for r in [r1, r2] {
-        let parts = &r["dem_thrust_parts_n"];
-        let sum: f64 = [
-            "leading_n",
-            "inner_fronts_n",
-            "rears_n",
-            "undersides_n",
-            "flanks_n",
-            "top_n",
-        ]
-        .iter()
-        .map(|k| f(parts, k))
-        .sum();
-        assert!((sum - f(r, "dem_thrust_n")).abs() < 1e-9 * sum.abs(), "{r}");
+        for (parts, whole) in [
+            ("dem_thrust_parts_n", "dem_thrust_n"),
+            ("dem_vertical_parts_n", "dem_vertical_n"),
+        ] {
+            let sum: f64 = [
+                "leading_n",
+                "inner_fronts_n",
+                "rears_n",
+                "plate_underside_n",
+                "tips_n",
+                "flanks_n",
+                "top_n",
+            ]
+            .iter()
+            .map(|k| f(&r[parts], k))
+            .sum();
+            assert!((sum - f(r, whole)).abs() < 1e-9 * sum.abs(), "{parts}: {r}");
+        }
     }
 }

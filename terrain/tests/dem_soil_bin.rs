@@ -110,26 +110,48 @@ fn thrust_rises_with_v_angle() {
     );
 }
 
-/// The thrust split by where on the shoe it acts adds up to the thrust, on every shoe; and
-/// the parts are where the physics puts them: the leading face pushes sand ahead (resists),
-/// and on a plate carrying two grousers the sand held between them drives the rear grouser's
-/// front face.
+/// The thrust and the vertical reaction split by where on the shoe they act add up to the
+/// wholes, on every shoe; and the parts are where the physics puts them: the leading face
+/// pushes sand ahead (resists), the undersides carry most of the load, and on a plate
+/// carrying two grousers the sand held between them drives the rear
+/// grouser's front face.
 #[test]
-fn the_thrust_parts_add_up_to_the_thrust() {
+fn the_force_parts_add_up_to_the_forces() {
     for (case, r) in CASES.iter().zip(&campaign().records) {
-        let p = &r.steady_thrust_parts;
-        eprintln!("{case:?}: {p:?}");
-        assert!(
-            (p.total() - r.steady_thrust_n).abs() < 1e-9 * r.steady_thrust_n.abs().max(1.0),
-            "{case:?}: parts {} N against the thrust {} N",
-            p.total(),
-            r.steady_thrust_n
+        let (p, v) = (&r.steady_thrust_parts, &r.steady_vertical_parts);
+        eprintln!(
+            "{case:?}: thrust {:.0?}, vertical {:.0?}",
+            [
+                p.leading_n,
+                p.inner_fronts_n,
+                p.rears_n,
+                p.plate_underside_n,
+                p.tips_n
+            ],
+            [
+                v.leading_n,
+                v.inner_fronts_n,
+                v.rears_n,
+                v.plate_underside_n,
+                v.tips_n
+            ]
         );
+        for (part, whole) in [(p, r.steady_thrust_n), (v, r.steady_vertical_n)] {
+            assert!(
+                (part.total() - whole).abs() < 1e-9 * whole.abs().max(1.0),
+                "{case:?}: parts {} N against the whole {whole} N",
+                part.total()
+            );
+        }
         assert!(
             p.leading_n > 0.0,
             "{case:?}: leading face {} N",
             p.leading_n
         );
+        // The load is carried from below (the plate's underside and the grouser tips, the
+        // fronts' wall friction the rest); a misplaced face would put it elsewhere.
+        let below = v.plate_underside_n + v.tips_n;
+        assert!(below > 0.5 * v.total(), "{case:?}: {v:?}");
     }
     let two = &campaign().records[5].steady_thrust_parts;
     assert!(two.inner_fronts_n > 0.0, "2 × 100 mm: {two:?}");

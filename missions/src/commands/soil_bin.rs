@@ -10,7 +10,7 @@ use recording::dem_sink::{DemRecorders, ShoeSample};
 use serde::Serialize;
 use terrain::dem::rigs::shoe::{GROUSER_THICKNESS_M, ShoeSpec};
 use terrain::dem::rigs::shoe_drag::{
-    DragCampaign, DragRecord, DragSample, DragTest, QUICK_SCALE, ThrustParts, Timeline,
+    DragCampaign, DragRecord, DragSample, DragTest, ForceParts, QUICK_SCALE, Timeline,
 };
 use terrain::shoe_plate::{self, PlateThrust, Reading};
 use terrain::{Soil, TrackGeometry, grouser};
@@ -104,8 +104,11 @@ struct Row {
     /// Sinkage at the end of the drag, mean over the packings, mm.
     dem_final_sinkage_mm: f64,
     /// The steady thrust split by the part of the shoe it acts on (leading face, the other
-    /// grousers' fronts, rears, undersides, flanks, top), mean over the packings, N.
-    dem_thrust_parts_n: ThrustParts,
+    /// grousers' fronts, rears, the plate's underside, the grouser tips, flanks, top), mean
+    /// over the packings, N.
+    dem_thrust_parts_n: ForceParts,
+    /// The steady vertical reaction split the same way (what carries the load), N.
+    dem_vertical_parts_n: ForceParts,
     /// The analytic thrust the DEM is set against, N: with `--plate-mm` the plate model
     /// (`terrain::shoe_plate`) in its default reading, else the one-pitch shoe (eqs 8–18).
     analytic_thrust_n: f64,
@@ -269,8 +272,11 @@ pub fn run(args: &SoilBinArgs) -> Result<(), Error> {
                 dem_thrust_by_packing_n: by_packing,
                 dem_vertical_n: mean(&|r| r.steady_vertical_n),
                 dem_final_sinkage_mm: mean(&|r| r.sinkage_m.last().copied().unwrap_or(0.0)) * 1e3,
-                dem_thrust_parts_n: ThrustParts::mean(
+                dem_thrust_parts_n: ForceParts::mean(
                     records.iter().map(|r| &r.steady_thrust_parts),
+                ),
+                dem_vertical_parts_n: ForceParts::mean(
+                    records.iter().map(|r| &r.steady_vertical_parts),
                 ),
                 analytic_thrust_n: plate
                     .iter()
@@ -350,15 +356,28 @@ pub fn run(args: &SoilBinArgs) -> Result<(), Error> {
             readings.join("  ")
         );
     }
+    print_parts(&report.rows, "thrust", |r| &r.dem_thrust_parts_n)?;
+    print_parts(&report.rows, "vertical reaction", |r| {
+        &r.dem_vertical_parts_n
+    })?;
+    Ok(())
+}
+
+/// Prints the DEM `force` (thrust or vertical reaction) of every row split by where on the
+/// shoe it acts.
+fn print_parts(rows: &[Row], force: &str, pick: fn(&Row) -> &ForceParts) -> Result<(), Error> {
     crate::say!(
-        "  where the DEM thrust acts, N: the leading grouser's front (and the plate's edge), the \
-         other grousers' fronts, the rears, the undersides (plate and tips), the flanks, the top"
+        "  where the DEM {force} acts, N: the leading grouser's front (and the plate's edge), \
+         the other grousers' fronts, the rears, the plate's underside, the grouser tips, the \
+         flanks, the top"
     );
-    crate::say!("  h/mm  l/mm   n  α/°   W/N  leading  fronts   rears  undersides  flanks    top");
-    for r in &report.rows {
-        let p = &r.dem_thrust_parts_n;
+    crate::say!(
+        "  h/mm  l/mm   n  α/°   W/N  leading  fronts   rears  plate base    tips  flanks    top"
+    );
+    for r in rows {
+        let p = pick(r);
         crate::say!(
-            "  {:4.0} {:5.0} {:3} {:4.0} {:6.0} {:8.1} {:7.1} {:7.1} {:11.1} {:7.1} {:6.1}",
+            "  {:4.0} {:5.0} {:3} {:4.0} {:6.0} {:8.1} {:7.1} {:7.1} {:11.1} {:7.1} {:7.1} {:6.1}",
             r.grouser_height_mm,
             r.grouser_spacing_mm,
             r.grousers,
@@ -367,7 +386,8 @@ pub fn run(args: &SoilBinArgs) -> Result<(), Error> {
             p.leading_n,
             p.inner_fronts_n,
             p.rears_n,
-            p.undersides_n,
+            p.plate_underside_n,
+            p.tips_n,
             p.flanks_n,
             p.top_n
         );

@@ -20,8 +20,10 @@ pub enum ShoePart {
     InnerFronts,
     /// The rear faces of the plate and grousers.
     Rears,
-    /// The undersides of the plate and the grouser tips.
-    Undersides,
+    /// The plate's underside (between and beyond the grousers).
+    PlateUnderside,
+    /// The grouser tips (their undersides).
+    Tips,
     /// The side faces of the plate and grousers.
     Flanks,
     /// The top of the plate (sand spilled over it).
@@ -125,7 +127,8 @@ impl ShoeSpec {
         match face {
             Face::NegX => ShoePart::Rears,
             Face::NegY | Face::PosY => ShoePart::Flanks,
-            Face::NegZ => ShoePart::Undersides,
+            Face::NegZ if shape == 0 => ShoePart::PlateUnderside,
+            Face::NegZ => ShoePart::Tips,
             Face::PosZ => ShoePart::Top,
             Face::PosX => {
                 // Shape 0 is the plate (its front edge leads); then each grouser's boxes in
@@ -192,7 +195,8 @@ mod tests {
             assert_eq!(leading, expect, "V {v}°");
             assert_eq!(shoe.part(1, Face::PosX), ShoePart::InnerFronts);
             assert_eq!(shoe.part(shapes - 1, Face::NegX), ShoePart::Rears);
-            assert_eq!(shoe.part(0, Face::NegZ), ShoePart::Undersides);
+            assert_eq!(shoe.part(0, Face::NegZ), ShoePart::PlateUnderside);
+            assert_eq!(shoe.part(1, Face::NegZ), ShoePart::Tips);
             assert_eq!(shoe.part(2, Face::PosY), ShoePart::Flanks);
         }
     }

@@ -133,31 +133,35 @@ pub struct DragRecord {
     /// Mean vertical reaction over the steady window, N (≈ the load once settled).
     pub steady_vertical_n: f64,
     /// The steady thrust split by the part of the shoe it acts on, N.
-    pub steady_thrust_parts: ThrustParts,
+    pub steady_thrust_parts: ForceParts,
+    /// The steady vertical reaction split by the part of the shoe it acts on, N.
+    pub steady_vertical_parts: ForceParts,
 }
 
-/// Soil thrust split by the part of the shoe it acts on ([`ShoePart`]), N; the parts sum to
-/// the thrust.
+/// A force on the shoe split by the part of it that the force acts on ([`ShoePart`]), N;
+/// the parts sum to the force.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
-pub struct ThrustParts {
+pub struct ForceParts {
     /// On the leading grouser's front faces and the plate's front edge.
     pub leading_n: f64,
     /// On the front faces of the grousers behind the leading one.
     pub inner_fronts_n: f64,
-    /// On the rear faces (negative where the sand behind pushes the shoe on).
+    /// On the rear faces.
     pub rears_n: f64,
-    /// On the plate's underside and the grouser tips.
-    pub undersides_n: f64,
+    /// On the plate's underside.
+    pub plate_underside_n: f64,
+    /// On the grouser tips.
+    pub tips_n: f64,
     /// On the side faces.
     pub flanks_n: f64,
     /// On the top of the plate.
     pub top_n: f64,
 }
 
-impl ThrustParts {
-    /// The thrust on `shoe` whose shapes carry `face_force` (as [`RigidBody::face_force`]),
-    /// split by part, N.
-    fn of(shoe: &ShoeSpec, face_force: &[[V3; FACES]]) -> Self {
+impl ForceParts {
+    /// The soil thrust (−x) and the vertical reaction (+z) on `shoe` whose shapes carry
+    /// `face_force` (as [`RigidBody::face_force`]), each split by part, N.
+    fn of(shoe: &ShoeSpec, face_force: &[[V3; FACES]]) -> (Self, Self) {
         const ORDER: [Face; FACES] = [
             Face::NegX,
             Face::PosX,
@@ -166,13 +170,15 @@ impl ThrustParts {
             Face::NegZ,
             Face::PosZ,
         ];
-        let mut parts = Self::default();
+        let (mut thrust, mut vertical) = (Self::default(), Self::default());
         for (shape, faces) in face_force.iter().enumerate() {
             for (&face, f) in ORDER.iter().zip(faces) {
-                *parts.slot(shoe.part(shape, face)) -= f.x;
+                let part = shoe.part(shape, face);
+                *thrust.slot(part) -= f.x;
+                *vertical.slot(part) += f.z;
             }
         }
-        parts
+        (thrust, vertical)
     }
 
     /// The field of `part`.
@@ -181,7 +187,8 @@ impl ThrustParts {
             ShoePart::Leading => &mut self.leading_n,
             ShoePart::InnerFronts => &mut self.inner_fronts_n,
             ShoePart::Rears => &mut self.rears_n,
-            ShoePart::Undersides => &mut self.undersides_n,
+            ShoePart::PlateUnderside => &mut self.plate_underside_n,
+            ShoePart::Tips => &mut self.tips_n,
             ShoePart::Flanks => &mut self.flanks_n,
             ShoePart::Top => &mut self.top_n,
         }
@@ -193,24 +200,26 @@ impl ThrustParts {
             leading_n: self.leading_n + w * o.leading_n,
             inner_fronts_n: self.inner_fronts_n + w * o.inner_fronts_n,
             rears_n: self.rears_n + w * o.rears_n,
-            undersides_n: self.undersides_n + w * o.undersides_n,
+            plate_underside_n: self.plate_underside_n + w * o.plate_underside_n,
+            tips_n: self.tips_n + w * o.tips_n,
             flanks_n: self.flanks_n + w * o.flanks_n,
             top_n: self.top_n + w * o.top_n,
         }
     }
 
     /// The mean of `parts`.
-    pub fn mean<'a>(parts: impl ExactSizeIterator<Item = &'a ThrustParts>) -> Self {
+    pub fn mean<'a>(parts: impl ExactSizeIterator<Item = &'a ForceParts>) -> Self {
         let w = 1.0 / parts.len().max(1) as f64;
         parts.fold(Self::default(), |acc, p| acc.plus(p, w))
     }
 
-    /// Their sum, N (the thrust).
+    /// Their sum, N (the whole force).
     pub fn total(&self) -> f64 {
         self.leading_n
             + self.inner_fronts_n
             + self.rears_n
-            + self.undersides_n
+            + self.plate_underside_n
+            + self.tips_n
             + self.flanks_n
             + self.top_n
     }
@@ -299,21 +308,23 @@ pub fn drag_observed(
         steady_thrust_n: 0.0,
         steady_thrust_std_n: 0.0,
         steady_vertical_n: 0.0,
-        steady_thrust_parts: ThrustParts::default(),
+        steady_thrust_parts: ForceParts::default(),
+        steady_vertical_parts: ForceParts::default(),
     };
     let mut vz = 0.0;
     let t0 = world.time();
-    let mut steady_parts = ThrustParts::default();
+    let mut steady_parts = (ForceParts::default(), ForceParts::default());
     for _ in 0..samples {
         let (mut fx, mut fz) = (0.0, 0.0);
-        let mut parts = ThrustParts::default();
+        let mut parts = (ForceParts::default(), ForceParts::default());
         for _ in 0..per_sample {
             world.step();
             let t = world.time() - t0;
             let b = &mut world.bodies[id];
             fx += b.force.x;
             fz += b.force.z;
-            parts = parts.plus(&ThrustParts::of(shoe, &b.face_force), 1.0);
+            let (thrust, vertical) = ForceParts::of(shoe, &b.face_force);
+            parts = (parts.0.plus(&thrust, 1.0), parts.1.plus(&vertical, 1.0));
             if mass > 0.0 {
                 vz += dt * (b.force.z - shoe.load_n) / mass;
             }
@@ -322,7 +333,10 @@ pub fn drag_observed(
         }
         let k = per_sample as f64;
         if world.time() - t0 > timeline.steady_from_s {
-            steady_parts = steady_parts.plus(&parts, 1.0 / k);
+            steady_parts = (
+                steady_parts.0.plus(&parts.0, 1.0 / k),
+                steady_parts.1.plus(&parts.1, 1.0 / k),
+            );
         }
         rec.time_s.push(world.time() - t0);
         rec.thrust_n.push(-fx / k);
@@ -347,7 +361,8 @@ pub fn drag_observed(
     let mean = |v: &[f64]| steady.iter().map(|&i| v[i]).sum::<f64>() / n;
     rec.steady_thrust_n = mean(&rec.thrust_n);
     rec.steady_vertical_n = mean(&rec.vertical_n);
-    rec.steady_thrust_parts = ThrustParts::default().plus(&steady_parts, 1.0 / n);
+    rec.steady_thrust_parts = ForceParts::default().plus(&steady_parts.0, 1.0 / n);
+    rec.steady_vertical_parts = ForceParts::default().plus(&steady_parts.1, 1.0 / n);
     let m = rec.steady_thrust_n;
     rec.steady_thrust_std_n = (steady
         .iter()
