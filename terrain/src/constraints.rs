@@ -2,6 +2,7 @@
 
 use serde::Serialize;
 
+use crate::earth_pressure::rankine_passive_reach;
 use crate::error::{ParamError, check_range};
 use crate::geometry::TrackGeometry;
 use crate::performance::{Operating, evaluate};
@@ -91,6 +92,6 @@ pub fn power(
 /// (length h/tan(45° − φ/2), counted twice) must fit within the grouser spacing, in m.
 pub fn grouser_height(soil: &Soil, geometry: &TrackGeometry) -> ConstraintValue {
     let phi = soil.friction_angle();
-    let wedge = 2.0 * geometry.grouser.height_m / (std::f64::consts::FRAC_PI_4 - phi / 2.0).tan();
+    let wedge = 2.0 * rankine_passive_reach(geometry.grouser.height_m, phi);
     ConstraintValue::new(wedge, geometry.grouser.spacing_m)
 }

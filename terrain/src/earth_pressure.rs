@@ -7,6 +7,13 @@ pub fn rankine_passive(phi: f64) -> f64 {
     (FRAC_PI_4 + phi / 2.0).tan().powi(2)
 }
 
+/// Reach of a Rankine passive wedge of depth `depth_m` ahead of the wall it resists, m: its
+/// failure plane rises from the wall's foot at 45° − φ/2 to the horizontal, so it meets the
+/// surface depth/tan(45° − φ/2) ahead (Terzaghi, *Theoretical Soil Mechanics*, 1943, §§ 9–10).
+pub fn rankine_passive_reach(depth_m: f64, phi: f64) -> f64 {
+    depth_m / (FRAC_PI_4 - phi / 2.0).tan()
+}
+
 /// Terzaghi's local-shear friction angle φ′ with tan φ′ = (2/3)·tan φ, rad (paper eq 26 notes).
 pub fn local_shear_angle(phi: f64) -> f64 {
     (2.0 / 3.0 * phi.tan()).atan()

@@ -5,7 +5,9 @@
 //! (`SHEAR_PLATE_KPA`, default 15, about a Table 2 shoe's 12 kPa) from one packing
 //! (`SHEAR_PLATE_SEED`, default 31, the one `uatv soil-test` packs) and prints the interior
 //! shear's Janosi–Hanamoto τmax over the mean normal stress, and K. At scale 2.5 the drag is
-//! the 15 kPa one of `uatv soil-test --dem --scale 2.5`.
+//! the 15 kPa one of `uatv soil-test --dem --scale 2.5`. `SHEAR_PLATE_AHEAD_MM` lengthens the
+//! bin by that much ahead of the plates, to see whether its far wall props the long plate's
+//! passive wedge (the standard bin leaves 12 particle radii and 10 mm ahead of it).
 
 use std::time::Instant;
 
@@ -25,7 +27,8 @@ fn shear_plate_by_scale() {
     let pressure_pa = env("SHEAR_PLATE_KPA").unwrap_or(15.0) * 1e3;
     let seed = env("SHEAR_PLATE_SEED").map_or(31, |s| s as u64);
     let spec = ShearPlate::STANDARD;
-    let bin = spec.bin(CoarseGraining::table1(scale).unwrap().radius(), seed);
+    let mut bin = spec.bin(CoarseGraining::table1(scale).unwrap().radius(), seed);
+    bin.length_m += env("SHEAR_PLATE_AHEAD_MM").unwrap_or(0.0) * 1e-3;
     let start = Instant::now();
     let bed = fill(&bin, DemParams::table1(bin.min_radius()).unwrap()).unwrap();
     let fill_s = start.elapsed().as_secs_f64();

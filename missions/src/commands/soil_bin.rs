@@ -130,6 +130,8 @@ struct Report {
     /// Particles in the first packing's bed.
     particles: usize,
     particle_radius_mm: f64,
+    /// The bin's length, width and depth, m (lengthened for the longest shoe).
+    bin_m: [f64; 3],
     coarse_graining_scale: f64,
     time_step_s: f64,
     shoe_width_mm: f64,
@@ -298,6 +300,7 @@ pub fn run(args: &SoilBinArgs) -> Result<(), Error> {
         packings: args.packings,
         particles: campaign.particles,
         particle_radius_mm: test.bin.radius_m * 1e3,
+        bin_m: [test.bin.length_m, test.bin.width_m, test.bin.depth_m],
         coarse_graining_scale: test.coarse_graining.scale,
         time_step_s: campaign.time_step_s,
         shoe_width_mm: args.width_mm,
@@ -311,8 +314,12 @@ pub fn run(args: &SoilBinArgs) -> Result<(), Error> {
         return print_json(&report);
     }
     crate::say!(
-        "DEM soil bin ({} mode): {} particles of {:.1} mm, bulk density {:.0} kg/m³, Δt = {:.2e} s",
+        "DEM soil bin ({} mode): {:.3} × {:.3} × {:.3} m, {} particles of {:.1} mm, bulk density \
+         {:.0} kg/m³, Δt = {:.2e} s",
         report.mode,
+        report.bin_m[0],
+        report.bin_m[1],
+        report.bin_m[2],
         report.particles,
         report.particle_radius_mm,
         report.bulk_density_kg_m3,

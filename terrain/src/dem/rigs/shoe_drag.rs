@@ -17,6 +17,7 @@ use serde::Serialize;
 use super::bin::{BinSpec, FILL_FRICTION, SoilBed, bulk_density, fill, gross_bulk_density};
 use super::shoe::{ShoePart, ShoeSpec};
 use crate::dem::{CoarseGraining, DemParams, DemWorld, FACES, Face, Interaction, RigidBody, V3};
+use crate::earth_pressure::rankine_passive_reach;
 use crate::error::{ParamError, check_range};
 
 /// The test's timeline and speed (paper §3.3), s and m/s.
@@ -245,7 +246,8 @@ pub struct DragSample<'a> {
 /// Drags `shoe` through a copy of `bed` on `timeline`, the shoe–sand contact having the
 /// sand's elastic moduli (the paper gives none for rubber) and `interaction`'s coefficients
 /// (Table 1 particle–rubber by default). The shoe starts at the −x end with its grouser tips
-/// at the surface; the bin must be long enough for the travel.
+/// at the surface; the bin must be long enough for the travel (and for a drag free of the far
+/// wall, as long as [`bin_length_for`] makes it).
 pub fn drag(
     bed: &SoilBed,
     shoe: &ShoeSpec,
@@ -373,6 +375,23 @@ pub fn drag_observed(
     Ok(rec)
 }
 
+/// Peak friction angle of the Table 1 sand, rad: 40.4°, from dem-sand's grousered shear
+/// plate at scale 2.5 (`assets/soils/dem-sand.toml`).
+const TABLE1_PEAK_FRICTION_RAD: f64 = 40.4 * std::f64::consts::PI / 180.0;
+
+/// Bin length a drag of a plate `plate_length_m` long needs on `timeline`, m: four particle
+/// radii behind the plate at the start, its travel, and ahead of it at the end the reach of a
+/// Rankine passive wedge as deep as the bin (no failure in the bin reaches further). A shorter
+/// clearance ahead lets the far wall prop the sand the plate pushes: at scale 2.5 the 300 mm
+/// Table 2 plate (15 mm grousers, 100 mm apart, 1000 N) draws 767 N with 30 mm ahead, 703 N
+/// with 60 mm and 562–609 N from 100 to 300 mm (`tests/dem_bin_clearance.rs`).
+pub fn bin_length_for(bin: &BinSpec, plate_length_m: f64, timeline: &Timeline) -> f64 {
+    4.0 * bin.radius_m
+        + plate_length_m
+        + timeline.travel()
+        + rankine_passive_reach(bin.depth_m, TABLE1_PEAK_FRICTION_RAD)
+}
+
 /// Coarse graining of [`DragTest::quick`]'s particles (7.5 mm).
 pub const QUICK_SCALE: f64 = 2.5;
 
@@ -411,9 +430,9 @@ impl DragTest {
         })
     }
 
-    /// The quick test: 7.5 mm particles (scale [`QUICK_SCALE`]) in a 0.4 × 0.34 × 0.1 m bin,
-    /// enough for a 280 mm shoe and the widest Table 2 V, on the quick timeline (about 4,600
-    /// particles).
+    /// The quick test: 7.5 mm particles (scale [`QUICK_SCALE`]) in a 0.4 × 0.34 × 0.1 m bin
+    /// (about 4,600 particles), wide enough for a 280 mm shoe and lengthened for long shoes
+    /// by [`Self::run`], on the quick timeline.
     pub fn quick() -> Self {
         Self::quick_bin(CoarseGraining {
             reference_radius_m: 3e-3,
@@ -446,14 +465,13 @@ impl DragTest {
     }
 
     /// The test with its bin lengthened where needed to hold the longest of `shoes`, its
-    /// travel and four particle diameters at each end.
+    /// travel, four particle radii behind and the passive wedge ahead ([`bin_length_for`]).
     pub fn with_room_for(mut self, shoes: &[ShoeSpec]) -> Self {
         let longest = shoes.iter().map(|s| s.plate_length()).fold(0.0, f64::max);
-        let margin = 8.0 * self.bin.radius_m;
-        self.bin.length_m = self
-            .bin
-            .length_m
-            .max(longest + self.timeline.travel() + margin + 0.01);
+        self.bin.length_m =
+            self.bin
+                .length_m
+                .max(bin_length_for(&self.bin, longest, &self.timeline));
         self
     }
 
@@ -462,14 +480,16 @@ impl DragTest {
         fill(&self.bin, DemParams::table1(self.bin.min_radius())?)
     }
 
-    /// Fills the bin and drags each shoe through a fresh copy of it, the shoes in parallel
+    /// Fills the bin, lengthened where needed ([`Self::with_room_for`]), and drags each shoe
+    /// through a fresh copy of it, the shoes in parallel
     /// (each drag is independent of the thread count, so the results are those of one
     /// thread).
     pub fn run(&self, shoes: &[ShoeSpec]) -> Result<DragCampaign, ParamError> {
-        let bed = self.prepare()?;
+        let test = self.with_room_for(shoes);
+        let bed = test.prepare()?;
         let records = shoes
             .par_iter()
-            .map(|s| drag(&bed, s, &self.shoe_interaction, &self.timeline))
+            .map(|s| drag(&bed, s, &test.shoe_interaction, &test.timeline))
             .collect::<Result<Vec<_>, _>>()?;
         Ok(campaign(&bed, records))
     }
@@ -482,7 +502,8 @@ impl DragTest {
         shoes: &[ShoeSpec],
         observe: &mut dyn FnMut(usize, &DragSample<'_>) -> ControlFlow<()>,
     ) -> Result<DragCampaign, ParamError> {
-        let bed = self.prepare()?;
+        let test = self.with_room_for(shoes);
+        let bed = test.prepare()?;
         let mut records = Vec::with_capacity(shoes.len());
         let mut stopped = false;
         for (k, s) in shoes.iter().enumerate() {
@@ -491,12 +512,12 @@ impl DragTest {
                 stopped |= flow.is_break();
                 flow
             };
-            let interaction = &self.shoe_interaction;
+            let interaction = &test.shoe_interaction;
             records.push(drag_observed(
                 &bed,
                 s,
                 interaction,
-                &self.timeline,
+                &test.timeline,
                 &mut watch,
             )?);
             if stopped {
