@@ -81,6 +81,13 @@ fn rankine_and_terzaghi_factors() {
         3.0,
         1e-12,
     );
+    // A passive wedge 0.1 m deep at φ = 30° fails on a plane at 30° to the horizontal: it
+    // reaches 0.1/tan 30° = 0.173 205 m ahead.
+    close(
+        earth_pressure::rankine_passive_reach(0.1, 30f64.to_radians()),
+        0.1 * 3f64.sqrt(),
+        1e-12,
+    );
     // Terzaghi's tabulated general-shear factors (Terzaghi 1943; e.g. Das, Principles of
     // Foundation Engineering, Table 3.1): φ = 30°: Nc 37.16, Nq 22.46; φ = 20°: Nc 17.69, Nq 7.44.
     let f30 = earth_pressure::terzaghi(30f64.to_radians());

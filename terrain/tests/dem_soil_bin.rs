@@ -205,6 +205,26 @@ fn results_do_not_depend_on_the_thread_count() {
     );
 }
 
+/// The campaign lengthens its bin to hold the plate, its travel, four radii behind and, ahead,
+/// the reach of a passive wedge down to the floor at the sand's 40.4° peak φ:
+/// 0.1 m · tan(65.2°) = 0.216 29 m in the quick bin; 0.03 + 0.3 + 0.065 + 0.216 29 m in all.
+#[test]
+fn the_campaign_bin_holds_the_passive_wedge_ahead() {
+    let plate = ShoeSpec::from_mm_deg(280.0, 15.0, 100.0, 0.0, 1000.0)
+        .and_then(|s| s.with_grousers(3))
+        .unwrap();
+    let test = DragTest::quick().with_room_for(&[plate]);
+    let expected = 4.0 * 7.5e-3 + 0.3 + 0.065 + 0.1 * 65.2f64.to_radians().tan();
+    assert!(
+        (test.bin.length_m - expected).abs() < 1e-9,
+        "bin {} m, expected {expected} m",
+        test.bin.length_m
+    );
+    // A short plate keeps the quick bin's own length.
+    let pitch = ShoeSpec::from_mm_deg(280.0, 15.0, 50.0, 0.0, 1000.0).unwrap();
+    assert_eq!(DragTest::quick().with_room_for(&[pitch]).bin.length_m, 0.4);
+}
+
 #[test]
 fn bad_shoe_and_bin_parameters_name_the_field() {
     assert_eq!(
