@@ -375,8 +375,8 @@ pub fn drag_observed(
     Ok(rec)
 }
 
-/// Peak friction angle of the Table 1 sand, rad: 40.4°, from dem-sand's grousered shear
-/// plate at scale 2.5 (`assets/soils/dem-sand.toml`).
+/// Peak friction angle of the Table 1 sand, rad: 40.4°, the direct shear box's peak at scale
+/// 2.5 (in `assets/soils/dem-sand.toml`'s provenance), the steepest the sand fails at.
 const TABLE1_PEAK_FRICTION_RAD: f64 = 40.4 * std::f64::consts::PI / 180.0;
 
 /// Bin length a drag of a plate `plate_length_m` long needs on `timeline`, m: four particle
