@@ -45,7 +45,6 @@ fn spacing_trend() {
             }
         })
         .collect();
-    let test = test.with_room_for(&shoes);
     let c = test.run(&shoes).unwrap();
     for (s, r) in shoes.iter().zip(&c.records) {
         let sink = r.sinkage_m.last().copied().unwrap_or(0.0);
